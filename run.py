@@ -1,0 +1,83 @@
+"""Command line for the homework: ``python run.py <subcommand> [options]``.
+
+Every subcommand writes its files into ``--out`` (default ``out/``) and prints where they went.
+Bad input is reported as one line on stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+DEFAULT_OUT = Path("out")
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are a single line on stderr and exit status 2."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _add_out(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--out", type=Path, default=DEFAULT_OUT, help="output folder (default out/)"
+    )
+
+
+def _done(*paths) -> None:
+    for path in paths:
+        print(f"wrote {path}")
+
+
+# --- subcommand handlers ------------------------------------------------------------------------
+# Each handler takes the parsed arguments and returns an exit status (None means 0).
+
+
+# Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
+ALL_STEPS: list[list[str]] = []
+
+
+def cmd_all(args) -> int:
+    """Run every step the writeup needs into one output folder."""
+    parser = build_parser()
+    for step in ALL_STEPS:
+        print(f"== run.py {' '.join(step)}", flush=True)
+        step_args = parser.parse_args([*step, "--out", str(args.out)])
+        status = step_args.func(step_args)
+        if status:
+            return status
+    return 0
+
+
+# --- parser -------------------------------------------------------------------------------------
+
+
+def build_parser() -> OneLineParser:
+    parser = OneLineParser(prog="run.py", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, metavar="subcommand")
+
+    # Each subcommand: p = sub.add_parser(name, help=...); arguments; _add_out(p);
+    # p.set_defaults(func=handler)
+
+    p = sub.add_parser("all", help="run every study and build the report")
+    _add_out(p)
+    p.set_defaults(func=cmd_all)
+
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args) or 0
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"run.py {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

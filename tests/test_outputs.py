@@ -1,0 +1,30 @@
+"""Output files are written whole or not at all."""
+
+import json
+
+import pytest
+
+from outputs import atomic_path, write_json
+
+
+def test_write_json_round_trip(tmp_path):
+    path = write_json(tmp_path / "sub" / "a.json", {"x": [1, 2]})
+    assert json.loads(path.read_text()) == {"x": [1, 2]}
+    assert list(path.parent.iterdir()) == [path]
+
+
+def test_failed_write_leaves_old_file_and_no_temporary(tmp_path):
+    path = tmp_path / "a.txt"
+    path.write_text("old")
+    with pytest.raises(RuntimeError), atomic_path(path) as tmp:
+        tmp.write_text("half")
+        raise RuntimeError("writer failed")
+    assert path.read_text() == "old"
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_temporary_keeps_suffix(tmp_path):
+    with atomic_path(tmp_path / "fig.png") as tmp:
+        assert tmp.suffix == ".png"
+        tmp.write_bytes(b"x")
+    assert (tmp_path / "fig.png").read_bytes() == b"x"

@@ -1,0 +1,162 @@
+"""MapEnvironment: a planar map from JSON (bounds, obstacles, start/goal, inspection points).
+
+Map files are JSON objects with upper-case keys::
+
+    WIDTH, HEIGHT         map size in map units; valid points satisfy 0 <= x <= WIDTH - 1,
+                          0 <= y <= HEIGHT - 1
+    OBSTACLES             list of polygons, each a list of [x, y] vertices (open or closed)
+    START, GOAL           optional configurations (C-space, radians)
+    INSPECTION_POINTS     optional list of [x, y] workspace points
+
+Other keys (for example the tethered robot's BASE and L) are kept in ``MapEnvironment.data`` and
+can be checked with the validators below, so every map goes through the same checks.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+HERE = Path(__file__).resolve().parent
+
+
+def read_json(path: str | Path) -> dict:
+    """Parse the JSON object in ``path``.
+
+    Raises FileNotFoundError naming the path when it does not exist, and ValueError with line and
+    column when the text is not JSON or not an object.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"map file not found: {path}")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise ValueError(
+            f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
+        ) from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a JSON object with keys WIDTH, HEIGHT, OBSTACLES")
+    return data
+
+
+def as_number(value, name: str, positive: bool = False) -> float:
+    """``value`` as a finite float (strictly positive if asked); ValueError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    if positive and value <= 0:
+        raise ValueError(f"{name} must be positive, got {value!r}")
+    return float(value)
+
+
+def as_vector(value, name: str, length: int | None = None) -> np.ndarray:
+    """``value`` as a finite float vector of the given length; ValueError naming ``name``."""
+    try:
+        vec = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a list of numbers, got {value!r}") from None
+    if vec.ndim != 1 or (length is not None and vec.shape[0] != length):
+        want = f"{length} numbers" if length is not None else "a flat list of numbers"
+        raise ValueError(f"{name} must be {want}, got {value!r}")
+    if not np.all(np.isfinite(vec)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return vec
+
+
+def as_points(value, name: str) -> np.ndarray:
+    """``value`` as an (N, 2) array of finite points (N may be 0); ValueError naming ``name``."""
+    if not isinstance(value, list):
+        raise ValueError(f"{name} must be a list of [x, y] points, got {value!r}")
+    if not value:
+        return np.zeros((0, 2))
+    return np.array([as_vector(p, f"{name}[{i}]", 2) for i, p in enumerate(value)])
+
+
+def as_polygon(value, name: str) -> np.ndarray:
+    """``value`` as a simple polygon: (V, 2) vertices, V >= 3, closing vertex dropped.
+
+    Raises ValueError naming ``name`` when there are fewer than 3 distinct vertices or the boundary
+    intersects itself.
+    """
+    pts = as_points(value, name)
+    if len(pts) >= 2 and np.array_equal(pts[0], pts[-1]):
+        pts = pts[:-1]
+    if len(pts) < 3:
+        raise ValueError(f"{name} has {len(pts)} vertices; a polygon needs at least 3")
+    poly = shapely.Polygon(pts)
+    if not poly.is_valid or poly.area <= 0:
+        reason = shapely.is_valid_reason(poly)
+        raise ValueError(f"{name} is not a simple polygon ({reason})")
+    return pts
+
+
+class MapEnvironment:
+    """A planar map read from JSON.
+
+    Attributes
+    ----------
+    xlimit, ylimit : (2,) arrays, the valid range of x and y in map units, [0, WIDTH - 1] and
+        [0, HEIGHT - 1].
+    obstacles : list of (V_i, 2) arrays, polygon vertices in map units (not repeated at the end).
+    obstacle_polygons : list of shapely Polygons of the same obstacles.
+    start, goal : (dof,) arrays in radians, or None when the map has none.
+    inspection_points : (P, 2) array of workspace points (P may be 0).
+    data : the parsed JSON object, for keys this class does not interpret.
+    """
+
+    def __init__(self, json_file: str | Path = HERE / "map_mp.json", dof: int = 4):
+        self.path = Path(json_file)
+        data = read_json(self.path)
+        self.data = data
+        where = str(self.path)
+
+        for key in ("WIDTH", "HEIGHT", "OBSTACLES"):
+            if key not in data:
+                raise ValueError(f"{where}: missing key {key}")
+        width = as_number(data["WIDTH"], f"{where}: WIDTH", positive=True)
+        height = as_number(data["HEIGHT"], f"{where}: HEIGHT", positive=True)
+        if width <= 1 or height <= 1:
+            raise ValueError(f"{where}: WIDTH and HEIGHT must exceed 1, got {width}, {height}")
+        self.xlimit = np.array([0.0, width - 1])
+        self.ylimit = np.array([0.0, height - 1])
+
+        if not isinstance(data["OBSTACLES"], list):
+            raise ValueError(f"{where}: OBSTACLES must be a list of polygons")
+        self.obstacles = []
+        for i, raw in enumerate(data["OBSTACLES"]):
+            name = f"{where}: OBSTACLES[{i}]"
+            poly = as_polygon(raw, name)
+            outside = ~self.contains_points(poly)
+            if outside.any():
+                x, y = poly[np.argmax(outside)]
+                raise ValueError(
+                    f"{name} has vertex ({x:g}, {y:g}) outside the map "
+                    f"[0, {width - 1:g}] x [0, {height - 1:g}]"
+                )
+            self.obstacles.append(poly)
+        self.obstacle_polygons = [shapely.Polygon(p) for p in self.obstacles]
+
+        self.start = self._optional_vector("START", dof)
+        self.goal = self._optional_vector("GOAL", dof)
+        raw = data.get("INSPECTION_POINTS", [])
+        self.inspection_points = as_points(raw, f"{where}: INSPECTION_POINTS")
+
+    def _optional_vector(self, key: str, length: int) -> np.ndarray | None:
+        if key not in self.data:
+            return None
+        return as_vector(self.data[key], f"{self.path}: {key}", length)
+
+    def contains_points(self, points: np.ndarray) -> np.ndarray:
+        """True where points, shape (..., 2), lie inside the map bounds (boundary included)."""
+        points = np.asarray(points, dtype=float)
+        x, y = points[..., 0], points[..., 1]
+        return (
+            (x >= self.xlimit[0])
+            & (x <= self.xlimit[1])
+            & (y >= self.ylimit[0])
+            & (y <= self.ylimit[1])
+        )
