@@ -1,0 +1,298 @@
+"""RRTTree and the goal-biased RRT, on a toy point robot among boxes (exact shapely geometry)."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from RRTTree import RRTTree
+from twoD.rrt import RRTPlanner, goal_biased_sampler
+
+
+class PointBlocks:
+    """Building blocks of a point robot in the square [0, 10]^2 among polygon obstacles.
+
+    Validity is exact: a point or a whole segment is valid when it stays in the square and touches
+    no obstacle (shapely intersection tests). The metric is sqrt(sum_i w_i (a_i - b_i)^2).
+    """
+
+    dof = 2
+
+    def __init__(self, obstacles=(), weights=(1.0, 1.0)):
+        self.limits = np.array([[0.0, 10.0], [0.0, 10.0]])
+        self.metric_weights = np.asarray(weights, dtype=float)
+        self.obstacles = shapely.union_all([shapely.box(*b) for b in obstacles])
+        self.free = shapely.box(0, 0, 10, 10)
+        self.edge_checks = 0
+
+    def config_validity_checker(self, q):
+        q = np.asarray(q, dtype=float)
+        points = shapely.points(q)
+        return shapely.covered_by(points, self.free) & ~shapely.intersects(points, self.obstacles)
+
+    def edge_validity_checker(self, q1, q2):
+        self.edge_checks += 1
+        q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
+        lines = shapely.linestrings(np.stack([q1, q2], axis=-2))
+        return shapely.covered_by(lines, self.free) & ~shapely.intersects(lines, self.obstacles)
+
+    def compute_distance(self, a, b):
+        diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+        return np.sqrt(np.sum(self.metric_weights * diff**2, axis=-1))
+
+    def compute_path_cost(self, path):
+        path = np.asarray(path, dtype=float)
+        return float(np.sum(self.compute_distance(path[:-1], path[1:])))
+
+
+def loop_distance(w, a, b):
+    """Reference metric, one configuration at a time."""
+    return math.sqrt(sum(wi * (ai - bi) ** 2 for wi, ai, bi in zip(w, a, b, strict=True)))
+
+
+WALL_WITH_GAP = [(4, 0, 6, 4), (4, 6, 6, 10)]
+FULL_WALL = [(4, 0, 6, 10)]
+
+
+# --- RRTTree ------------------------------------------------------------------------------------
+
+
+def test_tree_costs_parents_and_path_by_hand():
+    tree = RRTTree(PointBlocks())
+    assert tree.add_vertex([0, 0]) == tree.get_root_id() == 0
+    assert tree.add_vertex([3, 4], parent_id=0, edge_cost=5.0) == 1
+    assert tree.add_vertex([3, 6], parent_id=1, edge_cost=2.0) == 2
+    assert tree.add_vertex([1, 0], parent_id=0, edge_cost=1.0) == 3
+    np.testing.assert_array_equal(tree.parents, [-1, 0, 1, 0])
+    np.testing.assert_array_equal(tree.costs, [0.0, 5.0, 7.0, 1.0])
+    np.testing.assert_array_equal(tree.path_to(2), [[0, 0], [3, 4], [3, 6]])
+    np.testing.assert_array_equal(tree.path_to(0), [[0, 0]])
+    vid, conf = tree.get_nearest_config([2.9, 5.8])
+    assert vid == 2
+    np.testing.assert_array_equal(conf, [3, 6])
+
+
+def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
+    rng = np.random.default_rng(1)
+    configs = rng.uniform(0, 10, size=(100, 2))
+    tree = RRTTree(PointBlocks(), capacity=2)
+    tree.add_vertex(configs[0])
+    for i in range(1, 100):
+        tree.add_vertex(configs[i], parent_id=i - 1, edge_cost=1.0)
+    np.testing.assert_array_equal(tree.vertices, configs)
+    np.testing.assert_array_equal(tree.costs, np.arange(100.0))
+    assert len(tree.path_to(99)) == 100
+
+
+def test_nearest_and_k_nearest_match_a_brute_force_loop_in_a_weighted_metric():
+    rng = np.random.default_rng(2)
+    bb = PointBlocks(weights=(0.3, 2.5))
+    tree = RRTTree(bb)
+    vertices = rng.uniform(0, 10, size=(300, 2))
+    tree.add_vertex(vertices[0])
+    for v in vertices[1:]:
+        tree.add_vertex(v, parent_id=0, edge_cost=0.0)
+    for query in rng.uniform(0, 10, size=(2000, 2)):
+        dists = [loop_distance(bb.metric_weights, v, query) for v in vertices]
+        vid, conf = tree.get_nearest_config(query)
+        assert dists[vid] == pytest.approx(min(dists), abs=1e-12)
+        np.testing.assert_array_equal(conf, vertices[vid])
+    for query in rng.uniform(0, 10, size=(200, 2)):
+        dists = np.array([loop_distance(bb.metric_weights, v, query) for v in vertices])
+        ids, confs = tree.get_k_nearest_neighbors(query, 7)
+        np.testing.assert_allclose(dists[ids], np.sort(dists)[:7], atol=1e-12)
+        np.testing.assert_array_equal(confs, vertices[ids])
+    ids, _ = tree.get_k_nearest_neighbors([5, 5], 1000)
+    assert sorted(ids.tolist()) == list(range(300))
+
+
+def test_tree_rejects_bad_input():
+    tree = RRTTree(PointBlocks())
+    with pytest.raises(ValueError, match="empty"):
+        tree.get_nearest_config([1, 1])
+    with pytest.raises(ValueError, match="root"):
+        tree.add_vertex([0, 0], parent_id=0)
+    tree.add_vertex([0, 0])
+    with pytest.raises(ValueError, match="parent_id"):
+        tree.add_vertex([1, 1], parent_id=5)
+    with pytest.raises(ValueError, match="parent_id"):
+        tree.add_vertex([1, 1])
+    with pytest.raises(ValueError, match="shape"):
+        tree.add_vertex([1, 1, 1], parent_id=0)
+    with pytest.raises(ValueError, match="finite"):
+        tree.add_vertex([np.nan, 1], parent_id=0)
+    with pytest.raises(ValueError, match="k must"):
+        tree.get_k_nearest_neighbors([1, 1], 0)
+    with pytest.raises(ValueError, match="metric_weights"):
+        RRTTree(PointBlocks(weights=(1.0, 0.0)))
+
+
+# --- the sampler ----------------------------------------------------------------------------------
+
+
+def test_default_sampler_bias_limits_and_seed():
+    limits = np.array([[-1.0, 2.0], [3.0, 4.0]])
+    goal = np.array([0.5, 3.5])
+    sample = goal_biased_sampler(limits, 0.2, seed=3)
+    draws = np.array([sample(goal) for _ in range(10000)])
+    is_goal = np.all(draws == goal, axis=1)
+    # Binomial(10000, 0.2): standard deviation 0.004, so 0.02 is five of them.
+    assert abs(is_goal.mean() - 0.2) < 0.02
+    others = draws[~is_goal]
+    assert np.all((others >= limits[:, 0]) & (others <= limits[:, 1]))
+    assert others[:, 0].min() < -0.9 and others[:, 0].max() > 1.9
+    again = goal_biased_sampler(limits, 0.2, seed=3)
+    np.testing.assert_array_equal(draws[:50], [again(goal) for _ in range(50)])
+    never = goal_biased_sampler(limits, 0.0, seed=3)
+    assert not any(np.array_equal(never(goal), goal) for _ in range(1000))
+    always = goal_biased_sampler(limits, 1.0, seed=3)
+    assert all(np.array_equal(always(goal), goal) for _ in range(100))
+    with pytest.raises(ValueError, match="p_bias"):
+        goal_biased_sampler(limits, 1.5)
+
+
+# --- the planner ----------------------------------------------------------------------------------
+
+
+def test_rrt_in_free_space_with_full_bias_walks_straight_to_the_goal():
+    # Start (1, 1) to goal (9, 7) is 10 long; steps of 3 go along (0.8, 0.6): after three steps the
+    # vertex (8.2, 6.4) is 1 from the goal, which then joins directly.
+    result = RRTPlanner(PointBlocks(), [1, 1], [9, 7], max_step=3.0, p_bias=1.0, seed=0).plan()
+    np.testing.assert_allclose(result.path, [[1, 1], [3.4, 2.8], [5.8, 4.6], [8.2, 6.4], [9, 7]])
+    assert result.iterations == 3
+    assert result.nodes == 5
+    assert result.cost == pytest.approx(10.0)
+
+
+def test_rrt_start_next_to_goal_needs_no_sample():
+    result = RRTPlanner(PointBlocks(), [1, 1], [1.5, 1], max_step=1.0, seed=0).plan()
+    np.testing.assert_array_equal(result.path, [[1, 1], [1.5, 1]])
+    assert result.iterations == 0
+
+
+@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("weights", [(1.0, 1.0), (0.25, 4.0)])
+def test_rrt_paths_through_a_gap_are_valid_and_respect_the_step(seed, weights):
+    bb = PointBlocks(WALL_WITH_GAP, weights)
+    start, goal = np.array([1.0, 1.0]), np.array([9.0, 1.0])
+    result = RRTPlanner(bb, start, goal, max_step=0.7, p_bias=0.1, seed=seed).plan()
+    assert result.success
+    path = result.path
+    np.testing.assert_array_equal(path[0], start)
+    np.testing.assert_array_equal(path[-1], goal)
+    assert np.all(bb.config_validity_checker(path))
+    assert np.all(bb.edge_validity_checker(path[:-1], path[1:]))
+    # The path crosses the wall's line x = 5 only through the gap 4 < y < 6.
+    assert path[:, 0].max() > 5
+    steps = bb.compute_distance(path[:-1], path[1:])
+    assert np.all(steps <= 0.7 + 1e-9)
+    # Every step but the last (the jump onto the goal) is a full step unless it reached its sample.
+    assert np.sum(np.isclose(steps, 0.7)) >= len(steps) // 2
+    assert result.cost == pytest.approx(bb.compute_path_cost(path))
+    assert result.cost == pytest.approx(result.tree.costs[-1])
+    # A path around the wall is longer than the straight line through it.
+    assert result.cost > float(bb.compute_distance(start, goal))
+
+
+def test_every_tree_edge_is_valid_and_every_vertex_is_within_a_step_of_its_parent():
+    bb = PointBlocks(WALL_WITH_GAP, (0.5, 2.0))
+    result = RRTPlanner(bb, [1, 1], [9, 1], max_step=0.7, seed=11).plan()
+    tree = result.tree
+    children = np.arange(1, len(tree))
+    parents = tree.parents[1:]
+    assert np.all(parents < children)
+    assert np.all(bb.edge_validity_checker(tree.vertices[parents], tree.vertices[children]))
+    edge = bb.compute_distance(tree.vertices[parents], tree.vertices[children])
+    assert np.all(edge <= 0.7 + 1e-9)
+    np.testing.assert_allclose(tree.costs[children], tree.costs[parents] + edge)
+
+
+def test_same_seed_same_path_other_seed_other_path():
+    def plan(seed):
+        return RRTPlanner(PointBlocks(WALL_WITH_GAP), [1, 1], [9, 1], seed=seed).plan()
+
+    a, b, c = plan(5), plan(5), plan(6)
+    np.testing.assert_array_equal(a.path, b.path)
+    assert a.cost == b.cost
+    assert a.path.shape != c.path.shape or not np.array_equal(a.path, c.path)
+
+
+def test_rrt_gives_up_when_the_goal_is_cut_off():
+    bb = PointBlocks(FULL_WALL)
+    result = RRTPlanner(bb, [1, 1], [9, 1], max_iterations=400, seed=0).plan()
+    assert not result.success
+    assert result.path is None and result.cost is None
+    assert result.iterations == 400
+    assert result.nodes > 50
+    assert np.all(result.tree.vertices[:, 0] < 4)
+
+
+def test_rrt_draws_from_the_sampler_it_is_given():
+    calls = []
+    rng = np.random.default_rng(0)
+
+    def sampler(goal_conf):
+        calls.append(np.array(goal_conf))
+        return rng.uniform(0, 10, size=2)
+
+    goal = np.array([9.0, 9.0])
+    result = RRTPlanner(PointBlocks(), [1, 1], goal, sampler=sampler, max_iterations=2000).plan()
+    assert result.success
+    assert len(calls) == result.iterations > 0
+    assert all(np.array_equal(c, goal) for c in calls)
+
+
+def loop_rrt(bb, start, goal, max_step, sampler, max_iterations):
+    """Reference RRT: the same algorithm with a Python loop over vertices for the nearest one."""
+    vertices, parents = [np.asarray(start, float)], [-1]
+    w = bb.metric_weights
+    for _ in range(max_iterations):
+        target = np.asarray(sampler(goal), float)
+        dists = [loop_distance(w, v, target) for v in vertices]
+        near_id = int(np.argmin(dists))
+        if dists[near_id] == 0:
+            continue
+        near = vertices[near_id]
+        d = dists[near_id]
+        new = target.copy() if d <= max_step else near + (target - near) * (max_step / d)
+        if not bb.edge_validity_checker(near, new):
+            continue
+        vertices.append(new)
+        parents.append(near_id)
+        if np.array_equal(new, goal):
+            break
+        if loop_distance(w, new, goal) <= max_step and bb.edge_validity_checker(new, goal):
+            vertices.append(np.asarray(goal, float))
+            parents.append(len(vertices) - 2)
+            break
+    return np.array(vertices), np.array(parents)
+
+
+def test_rrt_grows_the_same_tree_as_a_loop_reference():
+    bb = PointBlocks(WALL_WITH_GAP, (0.7, 1.6))
+    start, goal = [1.0, 1.0], [9.0, 1.0]
+    result = RRTPlanner(
+        bb, start, goal, max_step=0.6, sampler=goal_biased_sampler(bb.limits, 0.05, 21)
+    ).plan()
+    vertices, parents = loop_rrt(
+        bb, start, goal, 0.6, goal_biased_sampler(bb.limits, 0.05, 21), 20000
+    )
+    np.testing.assert_allclose(result.tree.vertices, vertices, atol=1e-12)
+    np.testing.assert_array_equal(result.tree.parents, parents)
+
+
+def test_rrt_rejects_bad_input():
+    bb = PointBlocks(WALL_WITH_GAP)
+    with pytest.raises(ValueError, match="start"):
+        RRTPlanner(bb, [5, 1], [9, 1])
+    with pytest.raises(ValueError, match="goal"):
+        RRTPlanner(bb, [1, 1], [5, 9])
+    with pytest.raises(ValueError, match="goal"):
+        RRTPlanner(bb, [1, 1], [1, 1, 1])
+    with pytest.raises(ValueError, match="max_step"):
+        RRTPlanner(bb, [1, 1], [9, 1], max_step=0)
+    with pytest.raises(ValueError, match="max_iterations"):
+        RRTPlanner(bb, [1, 1], [9, 1], max_iterations=0)
+    with pytest.raises(ValueError, match="p_bias"):
+        RRTPlanner(bb, [1, 1], [9, 1], p_bias=-0.1)

@@ -1,0 +1,196 @@
+"""A goal-biased RRT over any building blocks (the planar arm, the UR5e).
+
+The planner knows the robot only through the building blocks' interface: ``dof``, ``limits``,
+``config_validity_checker``, ``edge_validity_checker``, ``compute_distance`` and ``metric_weights``.
+Algorithm (LaValle, "Rapidly-exploring random trees", 1998): draw a sample (the goal with
+probability p_bias), find the nearest tree vertex, step from it towards the sample by at most
+``max_step`` in the building blocks' metric, keep the new configuration when the straight segment
+to it is valid, and stop as soon as the goal joins the tree.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from RRTTree import RRTTree
+
+Sampler = Callable[[np.ndarray], np.ndarray]
+
+
+def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
+    """A sampler: ``sampler(goal_conf)`` returns ``goal_conf`` with probability ``p_bias``, else a
+    configuration drawn uniformly within ``limits``.
+
+    Parameters
+    ----------
+    limits : (dof, 2) array
+        [low, high] of each joint, radians.
+    p_bias : float
+        Goal bias, in [0, 1].
+    seed : int, numpy.random.Generator or None
+        Source of randomness.
+    """
+    limits = np.asarray(limits, dtype=float)
+    if limits.ndim != 2 or limits.shape[1] != 2 or not np.all(limits[:, 0] <= limits[:, 1]):
+        raise ValueError(f"limits must be a (dof, 2) array of [low, high] rows, got {limits!r}")
+    p_bias = _check_p_bias(p_bias)
+    rng = np.random.default_rng(seed)
+    low, high = limits[:, 0], limits[:, 1]
+
+    def sample(goal_conf) -> np.ndarray:
+        if rng.random() < p_bias:
+            return np.array(goal_conf, dtype=float)
+        return rng.uniform(low, high)
+
+    return sample
+
+
+def _check_p_bias(p_bias) -> float:
+    if isinstance(p_bias, bool) or not isinstance(p_bias, (int, float)) or not 0 <= p_bias <= 1:
+        raise ValueError(f"p_bias must be a number in [0, 1], got {p_bias!r}")
+    return float(p_bias)
+
+
+@dataclass
+class RRTResult:
+    """Outcome of one RRT run.
+
+    Attributes
+    ----------
+    path : (m, dof) array or None
+        Configurations from start to goal (radians), or None when the goal was not reached.
+    cost : float or None
+        Path cost in the building blocks' metric (sum of ``compute_distance`` along the path).
+    iterations : int
+        Number of samples drawn.
+    nodes : int
+        Number of tree vertices (start and goal included).
+    runtime_s : float
+        Wall-clock time of the run, seconds.
+    tree : RRTTree
+        The grown tree.
+    """
+
+    path: np.ndarray | None
+    cost: float | None
+    iterations: int
+    nodes: int
+    runtime_s: float
+    tree: RRTTree
+
+    @property
+    def success(self) -> bool:
+        return self.path is not None
+
+
+class RRTPlanner:
+    """Goal-biased RRT from ``start`` to ``goal`` over the building blocks ``bb``.
+
+    Parameters
+    ----------
+    bb : building blocks
+        The robot and its environment, through the planner interface.
+    start, goal : (dof,) array
+        Configurations, radians; both must be valid.
+    max_step : float
+        Largest distance, in the building blocks' metric, that one extension moves.
+    sampler : callable or None
+        ``sampler(goal_conf) -> (dof,)`` configuration; for the UR5e, ``bb.sample`` (which applies
+        its own p_bias). None: a uniform sampler within ``bb.limits`` with goal bias ``p_bias``,
+        drawing from ``seed``.
+    p_bias : float
+        Goal bias of the default sampler, in [0, 1]; ignored when ``sampler`` is given.
+    max_iterations : int
+        Number of samples after which the planner gives up.
+    seed : int, numpy.random.Generator or None
+        Randomness of the default sampler.
+    """
+
+    def __init__(
+        self,
+        bb,
+        start,
+        goal,
+        max_step: float = 0.5,
+        sampler: Sampler | None = None,
+        p_bias: float = 0.05,
+        max_iterations: int = 20000,
+        seed=None,
+    ):
+        self.bb = bb
+        self.start = self._check_conf(start, "start")
+        self.goal = self._check_conf(goal, "goal")
+        if isinstance(max_step, bool) or not isinstance(max_step, (int, float)) or max_step <= 0:
+            raise ValueError(f"max_step must be a positive number, got {max_step!r}")
+        self.max_step = float(max_step)
+        if (
+            isinstance(max_iterations, bool)
+            or not isinstance(max_iterations, (int, np.integer))
+            or max_iterations < 1
+        ):
+            raise ValueError(f"max_iterations must be a positive integer, got {max_iterations!r}")
+        self.max_iterations = int(max_iterations)
+        self.sampler = goal_biased_sampler(bb.limits, p_bias, seed) if sampler is None else sampler
+
+    def _check_conf(self, conf, name: str) -> np.ndarray:
+        q = np.asarray(conf, dtype=float)
+        if q.shape != (self.bb.dof,) or not np.all(np.isfinite(q)):
+            raise ValueError(f"{name} must be {self.bb.dof} finite joint angles, got {conf!r}")
+        if not self.bb.config_validity_checker(q):
+            raise ValueError(f"{name} configuration {q.tolist()} is not valid (collides)")
+        return q
+
+    def extend(self, near: np.ndarray, target: np.ndarray, distance: float) -> np.ndarray:
+        """The configuration ``max_step`` from ``near`` towards ``target``, or ``target`` itself
+        when it is at most ``max_step`` away (``distance`` = metric distance near -> target)."""
+        if distance <= self.max_step:
+            return np.array(target, dtype=float)
+        # The metric is a weighted norm, so scaling the joint-space step scales its length.
+        return near + (target - near) * (self.max_step / distance)
+
+    def plan(self) -> RRTResult:
+        """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn."""
+        t0 = time.perf_counter()
+        bb, goal = self.bb, self.goal
+        tree = RRTTree(bb)
+        tree.add_vertex(self.start)
+        goal_id = None
+        start_to_goal = float(bb.compute_distance(self.start, goal))
+        if start_to_goal <= self.max_step and bb.edge_validity_checker(self.start, goal):
+            goal_id = tree.add_vertex(goal, 0, start_to_goal)
+        iterations = 0
+        while goal_id is None and iterations < self.max_iterations:
+            iterations += 1
+            target = np.asarray(self.sampler(goal), dtype=float)
+            dist = tree.distances_to(target)
+            near_id = int(np.argmin(dist))
+            if dist[near_id] == 0:
+                continue
+            near = tree.vertices[near_id]
+            new = self.extend(near, target, float(dist[near_id]))
+            if not bb.edge_validity_checker(near, new):
+                continue
+            new_id = tree.add_vertex(new, near_id, float(bb.compute_distance(near, new)))
+            if np.array_equal(new, goal):
+                goal_id = new_id
+                break
+            # Close enough to finish: join the goal directly when that segment is valid.
+            to_goal = float(bb.compute_distance(new, goal))
+            if to_goal <= self.max_step and bb.edge_validity_checker(new, goal):
+                goal_id = tree.add_vertex(goal, new_id, to_goal)
+        path = cost = None
+        if goal_id is not None:
+            path = tree.path_to(goal_id)
+            cost = float(tree.costs[goal_id])
+        return RRTResult(
+            path=path,
+            cost=cost,
+            iterations=iterations,
+            nodes=len(tree),
+            runtime_s=time.perf_counter() - t0,
+            tree=tree,
+        )
