@@ -37,6 +37,20 @@ def _done(*paths) -> None:
 # Each handler takes the parsed arguments and returns an exit status (None means 0).
 
 
+def cmd_ball_volume(args) -> int:
+    """eta_d(eps) near the unit ball's surface, Monte-Carlo check, PRM* radius material."""
+    from exercises import ball_volume
+
+    print(f"ball volume: formula and {args.samples} Monte-Carlo samples per d ...", flush=True)
+    study = ball_volume.compute(n_samples=args.samples, seed=args.seed)
+    figure, connection = args.out / "ball_volume.png", args.out / "ball_volume_connection.png"
+    ball_volume.draw(study, figure)
+    ball_volume.draw_connection(study, connection)
+    ball_volume.write(study, args.out / "ball_volume.json")
+    _done(figure, connection, args.out / "ball_volume.json")
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -62,6 +76,12 @@ def build_parser() -> OneLineParser:
 
     # Each subcommand: p = sub.add_parser(name, help=...); arguments; _add_out(p);
     # p.set_defaults(func=handler)
+
+    p = sub.add_parser("ball-volume", help="volume of a d-ball near its surface (section 2)")
+    p.add_argument("--samples", type=int, default=200_000, help="Monte-Carlo samples per d")
+    p.add_argument("--seed", type=int, default=0, help="Monte-Carlo seed")
+    _add_out(p)
+    p.set_defaults(func=cmd_ball_volume)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)
