@@ -1,0 +1,310 @@
+"""PRMController and Dijkstra: against brute force, networkx and exact geometry."""
+
+import itertools
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from twoD.prm import PRMController, dijkstra, resolve_k
+
+
+class BallWorld:
+    """A point robot in the unit cube [0, 1]^dof among ball obstacles; exact validity.
+
+    Implements the planner interface of the building blocks. The metric is weighted so that the
+    KD-tree scaling by sqrt(w) is exercised.
+    """
+
+    def __init__(self, centres, radii, weights):
+        self.centres = np.asarray(centres, dtype=float)
+        self.radii = np.asarray(radii, dtype=float)
+        self.dof = self.centres.shape[1]
+        self.limits = np.tile([0.0, 1.0], (self.dof, 1))
+        self.metric_weights = np.asarray(weights, dtype=float)
+
+    def config_validity_checker(self, q):
+        q = np.asarray(q, dtype=float)
+        d = np.linalg.norm(q[..., None, :] - self.centres, axis=-1)
+        inside = np.all((q >= 0) & (q <= 1), axis=-1)
+        return inside & np.all(d > self.radii, axis=-1)
+
+    def edge_validity_checker(self, q1, q2):
+        q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
+        u = (q2 - q1)[..., None, :]
+        w = self.centres - q1[..., None, :]
+        # Closest point of the segment to each centre: clamp the projection parameter to [0, 1].
+        t = np.clip(np.sum(w * u, -1) / np.maximum(np.sum(u * u, -1), 1e-300), 0, 1)
+        closest = q1[..., None, :] + t[..., None] * u
+        d = np.linalg.norm(closest - self.centres, axis=-1)
+        ends = self.config_validity_checker(q1) & self.config_validity_checker(q2)
+        return ends & np.all(d > self.radii, axis=-1)
+
+    def compute_distance(self, a, b):
+        diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+        return np.sqrt(np.sum(self.metric_weights * diff**2, axis=-1))
+
+    def compute_path_cost(self, path):
+        path = np.asarray(path, dtype=float)
+        return float(np.sum(self.compute_distance(path[:-1], path[1:])))
+
+
+def plane_world():
+    """Two-dimensional world: three discs between the corners (0.05, 0.05) and (0.95, 0.95)."""
+    return BallWorld([[0.5, 0.5], [0.25, 0.7], [0.75, 0.3]], [0.2, 0.12, 0.12], [1.0, 1.0])
+
+
+def weighted_world():
+    """Three-dimensional world with an anisotropic metric."""
+    return BallWorld([[0.5, 0.5, 0.5], [0.2, 0.8, 0.3]], [0.25, 0.1], [1.0, 4.0, 0.25])
+
+
+START2, GOAL2 = [0.05, 0.05], [0.95, 0.95]
+START3, GOAL3 = [0.05, 0.05, 0.05], [0.95, 0.95, 0.95]
+
+
+# --- Dijkstra ---------------------------------------------------------------------------------
+
+
+def random_graph(rng, n, m):
+    graph = nx.gnm_random_graph(n, m, seed=int(rng.integers(2**31)))
+    for u, v in graph.edges:
+        graph[u][v]["weight"] = float(rng.uniform(0.0, 10.0))
+    return graph
+
+
+def test_dijkstra_matches_networkx_on_random_graphs():
+    rng = np.random.default_rng(1)
+    disconnected = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 40))
+        graph = random_graph(rng, n, int(rng.integers(0, 2 * n)))
+        s, t = (int(x) for x in rng.integers(0, n, size=2))
+        length, path = dijkstra(graph, s, t)
+        try:
+            expected = nx.shortest_path_length(graph, s, t, weight="weight")
+        except nx.NetworkXNoPath:
+            disconnected += 1
+            assert length == math.inf and path is None
+            continue
+        assert length == pytest.approx(expected, rel=1e-12, abs=1e-12)
+        assert path[0] == s and path[-1] == t
+        assert sum(graph[u][v]["weight"] for u, v in itertools.pairwise(path)) == pytest.approx(
+            length, rel=1e-12, abs=1e-12
+        )
+    assert disconnected > 20  # the sample really contains unreachable targets
+
+
+def test_dijkstra_known_answer_prefers_two_cheap_edges():
+    graph = nx.Graph()
+    graph.add_weighted_edges_from(
+        [("a", "b", 1.0), ("b", "c", 1.5), ("a", "c", 3.0), ("c", "d", 1)]
+    )
+    assert dijkstra(graph, "a", "d") == (3.5, ["a", "b", "c", "d"])
+    assert dijkstra(graph, "a", "a") == (0.0, ["a"])
+
+
+def test_dijkstra_rejects_missing_nodes_and_negative_weights():
+    graph = nx.Graph()
+    graph.add_edge(0, 1, weight=-1.0)
+    with pytest.raises(ValueError, match="target node 7"):
+        dijkstra(graph, 0, 7)
+    with pytest.raises(ValueError, match="negative weight"):
+        dijkstra(graph, 0, 1)
+
+
+# --- k rules ----------------------------------------------------------------------------------
+
+
+def test_resolve_k_rules_by_hand():
+    # ln 100 = 4.605, ln 700 = 6.551; e (1 + 1/4) = 3.398
+    assert resolve_k("logn", 100, 4) == 5
+    assert resolve_k("10logn", 100, 4) == 47
+    assert resolve_k("10logn", 700, 4) == 66
+    assert resolve_k("n/10", 700, 4) == 70
+    assert resolve_k("n/10", 105, 4) == 11
+    assert resolve_k("kprm", 100, 4) == 16  # 15.65 rounded up
+    assert resolve_k("kprm", 700, 4) == 23  # 22.26 rounded up
+    assert resolve_k("kprm", 700, 6) == 21  # e (7/6) ln 700 = 20.78
+    assert resolve_k("5", 300, 4) == 5
+    assert resolve_k(12, 300, 4) == 12
+
+
+@pytest.mark.parametrize("rule", ["0", 0, -3, "logk", "n/0", 2.5, True])
+def test_resolve_k_rejects_bad_rules(rule):
+    with pytest.raises(ValueError, match="k"):
+        resolve_k(rule, 100, 4)
+
+
+def test_resolve_k_rejects_bad_n():
+    with pytest.raises(ValueError, match="n must be a positive integer"):
+        resolve_k("logn", 0, 4)
+
+
+# --- sampling and neighbours ------------------------------------------------------------------
+
+
+def test_gen_coords_valid_within_limits_and_seeded():
+    bb = plane_world()
+    q = PRMController(START2, GOAL2, bb, seed=3).gen_coords(500)
+    assert q.shape == (500, 2)
+    assert bb.config_validity_checker(q).all()
+    assert np.all((q >= 0) & (q <= 1))
+    again = PRMController(START2, GOAL2, bb, seed=3).gen_coords(500)
+    other = PRMController(START2, GOAL2, bb, seed=4).gen_coords(500)
+    np.testing.assert_array_equal(q, again)
+    assert not np.array_equal(q, other)
+
+
+def test_gen_coords_gives_up_on_an_empty_free_space():
+    bb = BallWorld([[0.5, 0.5]], [2.0], [1.0, 1.0])
+    prm = PRMController.__new__(PRMController)  # start/goal cannot be valid in a full world
+    prm.bb, prm.dof, prm.rng = bb, 2, np.random.default_rng(0)
+    with pytest.raises(ValueError, match="free space"):
+        prm.gen_coords(1)
+
+
+def test_find_nearest_neighbour_matches_brute_force():
+    bb = weighted_world()
+    prm = PRMController(START3, GOAL3, bb, seed=0)
+    prm.add_to_graph(prm.gen_coords(300), 1)
+    nodes = prm._configs
+    rng = np.random.default_rng(5)
+    queries = np.vstack([nodes[rng.choice(len(nodes), 50, replace=False)], rng.random((50, 3))])
+    got = prm.find_nearest_neighbour(queries, 7)
+    assert got.shape == (100, 7)
+    for i, q in enumerate(queries):
+        d = bb.compute_distance(nodes, q)
+        order = [j for j in np.argsort(d, kind="stable") if d[j] > 0][:7]
+        np.testing.assert_array_equal(got[i], order)
+        np.testing.assert_array_equal(prm.find_nearest_neighbour(q, 7), got[i])
+
+
+def reference_edges(bb, nodes, k):
+    """Valid pairs of the symmetric k-nearest-neighbour graph, by loops over all pairs."""
+    n = len(nodes)
+    near = []
+    for i in range(n):
+        d = [(float(bb.compute_distance(nodes[i], nodes[j])), j) for j in range(n) if j != i]
+        near.append({j for _, j in sorted(d)[:k]})
+    edges = {}
+    for i in range(n):
+        for j in range(i + 1, n):
+            if (j in near[i] or i in near[j]) and bb.edge_validity_checker(nodes[i], nodes[j]):
+                edges[(i, j)] = float(bb.compute_distance(nodes[i], nodes[j]))
+    return edges
+
+
+def graph_edges(prm):
+    return {(min(u, v), max(u, v)): w for u, v, w in prm.graph.edges(data="weight")}
+
+
+@pytest.mark.parametrize(
+    "make,start,goal", [(plane_world, START2, GOAL2), (weighted_world, START3, GOAL3)]
+)
+def test_add_to_graph_is_the_symmetric_knn_graph_of_valid_edges(make, start, goal):
+    bb = make()
+    prm = PRMController(start, goal, bb, seed=2)
+    prm.add_to_graph(prm.gen_coords(150), 6)
+    expected = reference_edges(bb, prm._configs, 6)
+    got = graph_edges(prm)
+    assert got.keys() == expected.keys()
+    for key, w in expected.items():
+        assert got[key] == pytest.approx(w, rel=1e-12)
+    for i in prm.graph.nodes:
+        np.testing.assert_array_equal(prm.graph.nodes[i]["config"], prm._configs[i])
+
+
+def test_add_to_graph_in_chunks_equals_one_call_even_when_k_grows():
+    bb = plane_world()
+    milestones = PRMController(START2, GOAL2, bb, seed=7).gen_coords(400)
+    one = PRMController(START2, GOAL2, bb)
+    one.add_to_graph(milestones, resolve_k("10logn", 400, 2))
+    chunked = PRMController(START2, GOAL2, bb)
+    for n in range(100, 401, 100):
+        chunked.add_to_graph(milestones[n - 100 : n], resolve_k("10logn", n, 2))
+    assert graph_edges(chunked) == graph_edges(one)
+    assert chunked.nodes == one.nodes == 402
+
+
+def test_add_to_graph_never_checks_a_pair_twice():
+    bb = plane_world()
+    calls = []
+    checker = bb.edge_validity_checker
+
+    def counting(q1, q2):
+        calls.extend(map(tuple, np.hstack([q1, q2]).round(12)))
+        calls.extend(map(tuple, np.hstack([q2, q1]).round(12)))
+        return checker(q1, q2)
+
+    bb.edge_validity_checker = counting
+    prm = PRMController(START2, GOAL2, bb, seed=1)
+    for _ in range(3):
+        prm.add_to_graph(prm.gen_coords(100), 8)
+    assert len(calls) == len(set(calls)) > 0
+
+
+# --- whole runs -------------------------------------------------------------------------------
+
+
+def test_run_prm_path_is_valid_and_costed_on_every_seed():
+    bb = plane_world()
+    for seed in range(20):
+        prm = PRMController(START2, GOAL2, bb, seed=seed)
+        path = prm.run_PRM(200, resolve_k("10logn", 200, 2))
+        assert path is not None, seed
+        np.testing.assert_array_equal(path[0], START2)
+        np.testing.assert_array_equal(path[-1], GOAL2)
+        assert bb.edge_validity_checker(path[:-1], path[1:]).all()
+        assert prm.cost == pytest.approx(bb.compute_path_cost(path), rel=1e-12)
+        expected = nx.shortest_path_length(prm.graph, 0, 1, weight="weight")
+        assert prm.cost == pytest.approx(expected, rel=1e-12)
+        # No path can beat the straight line, which here crosses the central disc.
+        assert prm.cost > math.dist(START2, GOAL2)
+        assert prm.time > 0 and prm.nodes == 202 and prm.edges > 200
+
+
+def test_same_seed_same_path():
+    bb = weighted_world()
+    a = PRMController(START3, GOAL3, bb, seed=11).run_PRM(300, 10)
+    b = PRMController(START3, GOAL3, bb, seed=11).run_PRM(300, 10)
+    c = PRMController(START3, GOAL3, bb, seed=12).run_PRM(300, 10)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def test_run_prm_reports_no_path_through_a_wall():
+    # Touching discs of radius 0.1 along x = 0.5 close the square off from one side to the other.
+    ys = np.linspace(-0.05, 1.05, 12)
+    bb = BallWorld(np.column_stack([np.full_like(ys, 0.5), ys]), np.full(12, 0.1), [1.0, 1.0])
+    prm = PRMController([0.1, 0.5], [0.9, 0.5], bb, seed=0)
+    assert prm.run_PRM(300, 20) is None
+    assert prm.cost is None and prm.edges > 0
+
+
+def test_run_prm_discards_the_previous_roadmap():
+    bb = plane_world()
+    prm = PRMController(START2, GOAL2, bb, seed=0)
+    prm.run_PRM(200, 5)
+    prm.run_PRM(100, 5)
+    assert prm.nodes == 102
+
+
+@pytest.mark.parametrize("which", ["start", "goal"])
+def test_invalid_query_configuration_names_it(which):
+    bb = plane_world()
+    ends = {"start": START2, "goal": GOAL2}
+    ends[which] = [0.5, 0.5]  # the centre of a disc
+    with pytest.raises(ValueError, match=f"{which} configuration"):
+        PRMController(ends["start"], ends["goal"], bb)
+    ends[which] = [0.5, 0.5, 0.5]
+    with pytest.raises(ValueError, match=f"{which} must be 2"):
+        PRMController(ends["start"], ends["goal"], bb)
+
+
+@pytest.mark.parametrize("n,k", [(0, 5), (-1, 5), (10, 0), (10, -2), (2.5, 5), (10, 1.5)])
+def test_run_prm_rejects_non_positive_n_or_k(n, k):
+    prm = PRMController(START2, GOAL2, plane_world(), seed=0)
+    with pytest.raises(ValueError, match="must be a positive integer"):
+        prm.run_PRM(n, k)

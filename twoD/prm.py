@@ -1,0 +1,379 @@
+"""PRMController: a k-nearest-neighbour probabilistic roadmap over any building blocks.
+
+The controller knows the robot only through the building-blocks interface: ``dof``, ``limits``
+(dof, 2), ``config_validity_checker``, ``edge_validity_checker``, ``compute_distance`` and
+``metric_weights`` (the distance is sqrt(sum_i w_i (a_i - b_i)^2), so nearest neighbours are found
+with a KD-tree on q * sqrt(w)). It therefore plans for the planar arm and the UR5e alike.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+import time
+
+import networkx as nx
+import numpy as np
+from scipy.spatial import cKDTree
+
+# Edges are validated in batches of this many, to bound the memory of the batch checker.
+EDGE_BATCH = 50_000
+# Largest batch of random configurations drawn at once by gen_coords.
+SAMPLE_BATCH = 200_000
+# Node ids of the query end points; milestones get ids 2, 3, ...
+START, GOAL = 0, 1
+
+K_RULES = ("5", "10", "logn", "10logn", "n/10", "kprm")
+K_RULE_DOC = {
+    "5": "k = 5",
+    "10": "k = 10",
+    "logn": "k = ceil(ln n)",
+    "10logn": "k = ceil(10 ln n)",
+    "n/10": "k = ceil(n / 10)",
+    "kprm": "k = ceil(e (1 + 1/d) ln n), the k-PRM* rule, d = dof (an addition to the spec's list)",
+}
+
+
+def _positive_int(value, name: str) -> int:
+    """``value`` as a positive int; ValueError naming ``name`` otherwise."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    if value <= 0:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
+
+
+def resolve_k(rule, n: int, dof: int) -> int:
+    """The number of neighbours k for ``n`` milestones under ``rule``.
+
+    Parameters
+    ----------
+    rule : int or str
+        A positive integer (or its decimal string), or one of the rules of ``K_RULES``:
+        ``"5"``, ``"10"``, ``"logn"`` = ceil(ln n), ``"10logn"`` = ceil(10 ln n),
+        ``"n/10"`` = ceil(n / 10) and ``"kprm"`` = ceil(e (1 + 1/d) ln n), the k-PRM* rule of
+        Karaman and Frazzoli (2011). Logarithms are natural; every rule rounds up (ceil), so k >= 1.
+    n : int
+        Number of milestones (positive).
+    dof : int
+        Dimension d of the configuration space (used by ``"kprm"``).
+
+    Returns
+    -------
+    int
+        k >= 1.
+    """
+    n = _positive_int(n, "n")
+    if isinstance(rule, (int, np.integer)) and not isinstance(rule, (bool, np.bool_)):
+        return _positive_int(rule, "k")
+    text = str(rule).strip().replace(" ", "")
+    if text.isdigit():
+        return _positive_int(int(text), "k")
+    if text == "logn":
+        return max(1, math.ceil(math.log(n)))
+    if text == "10logn":
+        return max(1, math.ceil(10 * math.log(n)))
+    if text == "n/10":
+        return max(1, math.ceil(n / 10))
+    if text == "kprm":
+        return max(1, math.ceil(math.e * (1 + 1 / dof) * math.log(n)))
+    raise ValueError(f"unknown k rule {rule!r}: expected a positive integer or one of {K_RULES}")
+
+
+def dijkstra(graph: nx.Graph, source, target, weight: str = "weight"):
+    """Shortest path from ``source`` to ``target`` by Dijkstra's algorithm with a binary heap.
+
+    Parameters
+    ----------
+    graph : nx.Graph
+        Undirected graph whose edges carry a non-negative ``weight`` attribute.
+    source, target : hashable
+        Nodes of ``graph``.
+
+    Returns
+    -------
+    (float, list or None)
+        The path length and the list of nodes from source to target, or (inf, None) when the target
+        cannot be reached.
+    """
+    for name, node in (("source", source), ("target", target)):
+        if node not in graph:
+            raise ValueError(f"{name} node {node!r} is not in the graph")
+    dist = {source: 0.0}
+    parent = {}
+    done = set()
+    tie = itertools.count()  # breaks ties in the heap so nodes are never compared
+    heap = [(0.0, next(tie), source)]
+    while heap:
+        d, _, u = heapq.heappop(heap)
+        if u in done:
+            continue  # a stale entry: u was already settled at a smaller distance
+        if u == target:
+            path = [u]
+            while path[-1] != source:
+                path.append(parent[path[-1]])
+            return d, path[::-1]
+        done.add(u)
+        for v, attrs in graph.adj[u].items():
+            w = attrs[weight]
+            if w < 0:
+                raise ValueError(f"edge ({u!r}, {v!r}) has negative weight {w}; expected >= 0")
+            nd = d + w
+            if v not in done and nd < dist.get(v, math.inf):
+                dist[v] = nd
+                parent[v] = u
+                heapq.heappush(heap, (nd, next(tie), v))
+    return math.inf, None
+
+
+class PRMController:
+    """Probabilistic roadmap (k-nearest variant) between a start and a goal configuration.
+
+    Parameters
+    ----------
+    start, goal : (dof,) array_like
+        Query configurations in the building blocks' joint space (radians for the arms).
+    bb : building blocks
+        Provides ``dof``, ``limits``, ``config_validity_checker``, ``edge_validity_checker``,
+        ``compute_distance``, ``metric_weights`` (see the module docstring).
+    seed : int, np.random.Generator or None
+        Source of the random milestones; the same seed gives the same roadmap and path.
+
+    Attributes
+    ----------
+    graph : nx.Graph
+        The roadmap. Node ids are ints: 0 is the start, 1 the goal, milestones follow in insertion
+        order; each node has a ``config`` attribute, a (dof,) array. Edge ``weight`` is
+        ``bb.compute_distance`` between the end points.
+    time : float or None
+        Wall-clock seconds of the last ``run_PRM`` (sampling, connecting and query).
+    cost : float or None
+        Cost of the last path found by ``shortest_path`` (None when there was none).
+
+    Raises
+    ------
+    ValueError
+        When start or goal has the wrong shape or is not a valid configuration.
+    """
+
+    def __init__(self, start, goal, bb, seed=None):
+        self.bb = bb
+        self.dof = int(bb.dof)
+        self.rng = np.random.default_rng(seed)
+        self.start = self._query_config(start, "start")
+        self.goal = self._query_config(goal, "goal")
+        weights = np.asarray(bb.metric_weights, dtype=float)
+        if weights.shape != (self.dof,) or np.any(weights <= 0):
+            raise ValueError(f"metric_weights must be {self.dof} positive numbers, got {weights}")
+        self._scale = np.sqrt(weights)
+        self.time = None
+        self.cost = None
+        self.reset()
+
+    def _query_config(self, q, name: str) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.dof,) or not np.all(np.isfinite(q)):
+            raise ValueError(f"{name} must be {self.dof} finite joint values, got {q.tolist()}")
+        if not bool(self.bb.config_validity_checker(q)):
+            raise ValueError(f"{name} configuration {q.tolist()} is not valid (in collision)")
+        return q
+
+    def reset(self) -> None:
+        """Empty the roadmap down to its two query nodes (start and goal, no edges)."""
+        self.graph = nx.Graph()
+        self._configs = np.vstack([self.start, self.goal])
+        self.graph.add_node(START, config=self.start)
+        self.graph.add_node(GOAL, config=self.goal)
+        self._tree = cKDTree(self._configs * self._scale)
+        # Every unordered pair ever checked, as sorted codes lo * 2**32 + hi, with its validity;
+        # later calls of add_to_graph never check a pair twice.
+        self._checked = np.zeros(0, dtype=np.int64)
+        self._checked_valid = np.zeros(0, dtype=bool)
+        self._edges = np.zeros(0, dtype=np.int64)  # sorted codes of the graph's edges
+
+    @property
+    def nodes(self) -> int:
+        """Number of roadmap nodes (milestones plus start and goal)."""
+        return self.graph.number_of_nodes()
+
+    @property
+    def edges(self) -> int:
+        """Number of roadmap edges."""
+        return self.graph.number_of_edges()
+
+    def gen_coords(self, n) -> np.ndarray:
+        """Sample ``n`` valid configurations uniformly within ``bb.limits``.
+
+        Configurations are drawn in batches from the controller's generator and filtered with
+        ``bb.config_validity_checker``; the batch size follows the acceptance rate seen so far, so a
+        map with few valid configurations (about 4% for the planar arm) needs only a few batches.
+
+        Returns
+        -------
+        (n, dof) array
+            The valid configurations in the order they were drawn.
+
+        Raises
+        ------
+        ValueError
+            If n is not a positive integer, or if valid configurations are so rare that fewer than n
+            were found among 1000 n + 10**6 samples.
+        """
+        n = _positive_int(n, "n")
+        limits = np.asarray(self.bb.limits, dtype=float)
+        low, high = limits[:, 0], limits[:, 1]
+        found, have, drawn = [], 0, 0
+        max_draws = 1000 * n + 10**6
+        while have < n:
+            if drawn >= max_draws:
+                raise ValueError(
+                    f"only {have} of {n} valid configurations among {drawn} samples: "
+                    "the free space is (nearly) empty"
+                )
+            rate = (have + 1) / (drawn + 1)  # optimistic start, then the observed acceptance
+            batch = int(min(max(math.ceil(1.25 * (n - have) / rate), 256), SAMPLE_BATCH))
+            q = self.rng.uniform(low, high, size=(batch, self.dof))
+            valid = q[np.asarray(self.bb.config_validity_checker(q), dtype=bool)]
+            found.append(valid)
+            have += len(valid)
+            drawn += batch
+        return np.concatenate(found)[:n]
+
+    def find_nearest_neighbour(self, config, k) -> np.ndarray:
+        """Indices of the k roadmap nodes nearest to ``config`` in the building blocks' metric.
+
+        A node at exactly ``config`` (the configuration itself, when it is a node) is excluded, so a
+        node is never its own neighbour.
+
+        Parameters
+        ----------
+        config : (dof,) or (N, dof) array_like
+        k : int, positive
+
+        Returns
+        -------
+        (k',) or (N, k') int array
+            Node ids, nearest first; k' = min(k, nodes - 1).
+        """
+        k = _positive_int(k, "k")
+        q = np.asarray(config, dtype=float)
+        single = q.ndim == 1
+        q = np.atleast_2d(q)
+        if q.shape[1] != self.dof:
+            raise ValueError(f"config must have {self.dof} columns, got shape {q.shape}")
+        kq = min(k + 1, self.nodes)
+        dist, idx = self._tree.query(q * self._scale, k=kq)
+        dist, idx = dist.reshape(len(q), kq), idx.reshape(len(q), kq)
+        # Drop one column per row: the first node at distance 0 (itself) or else the farthest.
+        zero = dist == 0
+        drop = np.where(zero.any(axis=1), zero.argmax(axis=1), kq - 1)
+        keep = np.ones_like(zero)
+        keep[np.arange(len(q)), drop] = False
+        out = idx[keep].reshape(len(q), kq - 1)
+        return out[0] if single else out
+
+    def add_to_graph(self, configs, k) -> None:
+        """Add milestones and connect every node to its k nearest neighbours.
+
+        After the call the edges are exactly the valid pairs {i, j} of nodes (start and goal
+        included) with j among the k nearest of i or i among the k nearest of j, taken over all the
+        nodes so far. Adding milestones in several calls therefore gives the same roadmap as adding
+        them in one: pairs checked by an earlier call are not checked again, and edges whose end
+        points are no longer among each other's k nearest are dropped. New pairs are checked in
+        batches with ``bb.edge_validity_checker``; weights are ``bb.compute_distance``.
+
+        Parameters
+        ----------
+        configs : (M, dof) array_like
+            New milestones (assumed valid, as from ``gen_coords``); M may be 0.
+        k : int, positive
+        """
+        k = _positive_int(k, "k")
+        configs = np.asarray(configs, dtype=float).reshape(-1, self.dof)
+        first = self.nodes
+        ids = range(first, first + len(configs))
+        self.graph.add_nodes_from((i, {"config": q}) for i, q in zip(ids, configs, strict=True))
+        self._configs = np.vstack([self._configs, configs])
+        self._tree = cKDTree(self._configs * self._scale)
+
+        nbr = self.find_nearest_neighbour(self._configs, k)
+        rows = np.repeat(np.arange(self.nodes, dtype=np.int64), nbr.shape[1])
+        cols = nbr.ravel().astype(np.int64)
+        pairs = rows != cols
+        lo = np.minimum(rows, cols)[pairs]
+        hi = np.maximum(rows, cols)[pairs]
+        wanted = np.unique((lo << 32) | hi)
+
+        new = np.setdiff1d(wanted, self._checked, assume_unique=True)
+        if len(new):
+            valid = self._check_edges(new >> 32, new & 0xFFFFFFFF)
+            codes = np.concatenate([self._checked, new])
+            order = np.argsort(codes, kind="stable")
+            self._checked = codes[order]
+            self._checked_valid = np.concatenate([self._checked_valid, valid])[order]
+        where = np.searchsorted(self._checked, wanted)
+        edges = wanted[self._checked_valid[where]]
+
+        gone = np.setdiff1d(self._edges, edges, assume_unique=True)
+        a, b = gone >> 32, gone & 0xFFFFFFFF
+        self.graph.remove_edges_from(zip(a.tolist(), b.tolist(), strict=True))
+        added = np.setdiff1d(edges, self._edges, assume_unique=True)
+        a, b = added >> 32, added & 0xFFFFFFFF
+        weights = np.asarray(
+            self.bb.compute_distance(self._configs[a], self._configs[b]), dtype=float
+        ).reshape(len(added))
+        self.graph.add_weighted_edges_from(
+            zip(a.tolist(), b.tolist(), weights.tolist(), strict=True)
+        )
+        self._edges = edges
+
+    def _check_edges(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Validity of the segments between nodes a[i] and b[i], checked in batches."""
+        valid = np.empty(len(a), dtype=bool)
+        for s in range(0, len(a), EDGE_BATCH):
+            qa, qb = self._configs[a[s : s + EDGE_BATCH]], self._configs[b[s : s + EDGE_BATCH]]
+            valid[s : s + EDGE_BATCH] = np.asarray(self.bb.edge_validity_checker(qa, qb))
+        return valid
+
+    def shortest_path(self):
+        """The cheapest roadmap path from start to goal (Dijkstra), or None.
+
+        Returns
+        -------
+        (m, dof) array or None
+            Configurations from start to goal; sets ``self.cost`` to its cost (None if no path).
+        """
+        cost, nodes = dijkstra(self.graph, START, GOAL)
+        if nodes is None:
+            self.cost = None
+            return None
+        self.cost = float(cost)
+        return self._configs[nodes]
+
+    def run_PRM(self, num_coords, k):
+        """Build a fresh roadmap of ``num_coords`` milestones with k neighbours and query it.
+
+        Any earlier roadmap is discarded. The wall-clock time of the whole run (sampling,
+        connecting, query) is stored in ``self.time`` (seconds).
+
+        Parameters
+        ----------
+        num_coords : int, positive
+            Number of milestones n (start and goal come on top).
+        k : int, positive
+            Number of nearest neighbours (see ``resolve_k`` for the rules of the study).
+
+        Returns
+        -------
+        (m, dof) array or None
+            The path from start to goal, or None when the roadmap does not connect them.
+        """
+        num_coords = _positive_int(num_coords, "num_coords")
+        k = _positive_int(k, "k")
+        t0 = time.perf_counter()
+        self.reset()
+        self.add_to_graph(self.gen_coords(num_coords), k)
+        path = self.shortest_path()
+        self.time = time.perf_counter() - t0
+        return path
