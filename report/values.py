@@ -1,0 +1,130 @@
+"""Values quoted by the writeup: their container, number formatting, checked reading of JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Source:
+    """A result file, the ``run.py`` subcommand that writes it, and its key prefix."""
+
+    file: str
+    command: str
+    prefix: str
+
+
+@dataclass
+class Values:
+    """Macro values by key, plus the figure files (in the output folder) they refer to."""
+
+    text: dict[str, str] = field(default_factory=dict)
+    figures: dict[str, Source] = field(default_factory=dict)
+
+    def __setitem__(self, key: str, value: str) -> None:
+        if not all(c.isalnum() or c in ".-" for c in key):
+            raise ValueError(f"macro key {key!r} may hold only letters, digits, '.' and '-'")
+        self.text[key] = value
+
+
+class Missing(FileNotFoundError):
+    """Result files absent from the output folder (the message names the subcommands to run)."""
+
+
+class Malformed(ValueError):
+    """A result file lacks a key or holds a value of the wrong kind."""
+
+
+# --- number formatting ---------------------------------------------------------------------------
+
+
+def fixed(x: float, digits: int = 2) -> str:
+    """``x`` with ``digits`` decimals; a minus sign in math mode so it typesets as one."""
+    text = f"{float(x):.{digits}f}"
+    return text.replace("-", "$-$", 1) if text.startswith("-") else text
+
+
+def sig(x: float, digits: int = 3) -> str:
+    """``x`` to ``digits`` significant figures, never in exponent notation."""
+    x = float(x)
+    if x == 0 or not math.isfinite(x):
+        return fixed(x, digits - 1)
+    decimals = max(digits - 1 - math.floor(math.log10(abs(x))), 0)
+    return fixed(round(x, decimals), decimals)
+
+
+def integer(n: float) -> str:
+    """An integer with thin-spaced thousands (``100{,}000``)."""
+    n = int(round(float(n)))
+    return f"{n:,}".replace(",", "{,}")
+
+
+def percent(fraction: float, digits: int = 1) -> str:
+    """A fraction in [0, 1] as a percentage with a LaTeX percent sign."""
+    return fixed(100.0 * float(fraction), digits) + r"\%"
+
+
+def seconds(t: float) -> str:
+    """A duration in seconds, with the unit, to a precision that suits its size."""
+    t = float(t)
+    if t < 1e-3:
+        return sig(t * 1e6, 2) + r"\,\textmu s"
+    if t < 1.0:
+        return sig(t * 1e3, 3) + r"\,ms"
+    return sig(t, 3) + r"\,s"
+
+
+def word(letters: Iterable[int]) -> str:
+    """An h-signature word (signed obstacle indices) in math mode, e.g. ``$o_1 o_2^{-1}$``."""
+    letters = list(letters)
+    if not letters:
+        return r"$\varepsilon$"
+    parts = [f"o_{{{abs(a)}}}" + ("^{-1}" if a < 0 else "") for a in letters]
+    return "$" + r"\,".join(parts) + "$"
+
+
+# --- reading result files ------------------------------------------------------------------------
+
+
+def need(data, key, src: Source):
+    """``data[key]``, or Malformed naming the file, the key and the subcommand to rerun."""
+    try:
+        return data[key]
+    except (KeyError, IndexError, TypeError):
+        raise Malformed(
+            f"{src.file}: no {key!r} (expected as written by `python run.py {src.command}`; "
+            "rerun it)"
+        ) from None
+
+
+def floats(data, key, src: Source) -> np.ndarray:
+    """``data[key]`` as a float array (null -> NaN), or Malformed naming the file and key."""
+    try:
+        return np.array([np.nan if v is None else v for v in need(data, key, src)], dtype=float)
+    except (TypeError, ValueError):
+        raise Malformed(f"{src.file}: {key!r} must be a list of numbers") from None
+
+
+def read_sources(out_dir: Path, sources: Iterable[Source]) -> dict[str, object]:
+    """Load every source's JSON from ``out_dir``; Missing lists all absent files at once."""
+    sources = list(sources)
+    absent = [s for s in sources if not (out_dir / s.file).is_file()]
+    if absent:
+        listed = ", ".join(f"{s.file} (python run.py {s.command})" for s in absent)
+        raise Missing(f"missing in {out_dir}: {listed}")
+    loaded = {}
+    for s in sources:
+        try:
+            loaded[s.file] = json.loads((out_dir / s.file).read_text(encoding="utf-8"))
+        except json.JSONDecodeError as exc:
+            raise Malformed(
+                f"{out_dir / s.file}: not JSON ({exc.msg} at line {exc.lineno}); "
+                f"rerun `python run.py {s.command}`"
+            ) from None
+    return loaded
