@@ -51,6 +51,34 @@ def cmd_ball_volume(args) -> int:
     return 0
 
 
+def cmd_report(args) -> int:
+    """numbers.tex from the results in --out, and report.pdf when latexmk is installed."""
+    from report import build
+
+    print(f"report: numbers and figures from {args.out}, compiling with latexmk ...", flush=True)
+    try:
+        numbers, pdf = build.build(args.out)
+    except RuntimeError as exc:
+        print(f"run.py report: error: {exc}", file=sys.stderr)
+        return 1
+    _done(numbers)
+    if pdf is None:
+        print(f"report: latexmk not found; for the PDF: apt-get install {build.TEX_PACKAGES}")
+    else:
+        _done(pdf)
+    return 0
+
+
+def cmd_submission(args) -> int:
+    """A zip of the tracked code and the PDF writeup."""
+    from report import submission
+
+    path, count = submission.pack(args.out)
+    print(f"submission: {count} tracked files and report.pdf")
+    _done(path)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -82,6 +110,14 @@ def build_parser() -> OneLineParser:
     p.add_argument("--seed", type=int, default=0, help="Monte-Carlo seed")
     _add_out(p)
     p.set_defaults(func=cmd_ball_volume)
+
+    p = sub.add_parser("report", help="the LaTeX writeup from the results in --out (report.pdf)")
+    _add_out(p)
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("submission", help="zip of the tracked code and report.pdf")
+    _add_out(p)
+    p.set_defaults(func=cmd_submission)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)
