@@ -79,6 +79,96 @@ def cmd_submission(args) -> int:
     return 0
 
 
+def cmd_prm(args) -> int:
+    """PRM on the planar arm between the map's start and goal; PNG and GIF of the path."""
+    from outputs import atomic_path, write_json
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+    from twoD.prm import PRMController, resolve_k
+
+    env = MapEnvironment(args.map)
+    if env.start is None or env.goal is None:
+        raise ValueError(f"{args.map}: the map needs START and GOAL for the PRM")
+    bb = BuildingBlocks2D(env)
+    k = resolve_k(args.k, args.n, bb.dof)
+    print(f"prm: n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...", flush=True)
+    prm = PRMController(env.start, env.goal, bb, seed=args.seed)
+    path = prm.run_PRM(args.n, k)
+    print(f"prm: {prm.nodes} nodes, {prm.edges} edges, {prm.time:.2f} s")
+    result = {
+        "map": str(args.map),
+        "n": args.n,
+        "k_rule": str(args.k),
+        "k": k,
+        "seed": args.seed,
+        "success": path is not None,
+        "cost": prm.cost,
+        "nodes": prm.nodes,
+        "edges": prm.edges,
+        "runtime_s": prm.time,
+        "path": None if path is None else path.tolist(),
+    }
+    json_path = write_json(args.out / "prm.json", result)
+    if path is None:
+        _done(json_path)
+        print("prm: no path found; try a larger --n or --k", file=sys.stderr)
+        return 1
+    print(f"prm: path cost {prm.cost:.4f} rad through {len(path)} configurations")
+    from twoD import visualizer
+
+    png, gif = args.out / "prm_path.png", args.out / "prm_path.gif"
+    with atomic_path(png) as tmp:
+        visualizer.plot_path(env, bb, path, tmp)
+    print("prm: animating the path ...", flush=True)
+    with atomic_path(gif) as tmp:
+        visualizer.animate_path(env, bb, path, tmp)
+    _done(json_path, png, gif)
+    return 0
+
+
+def cmd_prm_study(args) -> int:
+    """P1/P2: PRM path cost against n and against runtime, every k rule, several seeds."""
+    from exercises import prm_study
+    from outputs import write_json
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+
+    if args.seeds <= 0:
+        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
+    bb = BuildingBlocks2D(MapEnvironment(args.map))
+    print(
+        f"prm-study: n = {prm_study.NS[0]}..{prm_study.NS[-1]}, k rules "
+        f"{', '.join(prm_study.RULES)}, seeds 0..{args.seeds - 1} ...",
+        flush=True,
+    )
+    runs = prm_study.run_study(
+        bb,
+        seeds=range(args.seeds),
+        progress=lambda line: print(f"prm-study: {line}", flush=True),
+    )
+    data = prm_study.study_json(runs, dof=bb.dof)
+    json_path = write_json(args.out / "prm_study.json", data)
+    pngs = prm_study.plot_study(data["summary"], args.out)
+    median = prm_study.median_cost(data["summary"])
+    shown = "no path" if median is None else f"{median:.3f} rad"
+    print(f"prm-study: median cost at n = 700, k = ceil(10 ln n): {shown}")
+    _done(json_path, *pngs)
+    return 0
+
+
+def cmd_sphere_cover(args) -> int:
+    """Optimal covers of a cylindrical link by k = 1, 2, 5, 10 equal spheres, verified."""
+    from exercises import sphere_cover
+
+    print(f"sphere cover: k = 1, 2, 5, 10, {args.samples} check points each ...", flush=True)
+    results = sphere_cover.compute(n_points=args.samples, seed=args.seed)
+    figure, data = args.out / "sphere_cover.png", args.out / "sphere_cover.json"
+    sphere_cover.draw(results, figure)
+    sphere_cover.write(results, data, seed=args.seed)
+    _done(figure, data)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -118,6 +208,31 @@ def build_parser() -> OneLineParser:
     p = sub.add_parser("submission", help="zip of the tracked code and report.pdf")
     _add_out(p)
     p.set_defaults(func=cmd_submission)
+
+    p = sub.add_parser("prm", help="PRM path of the planar arm, with PNG and GIF (section 4.3)")
+    p.add_argument("--n", type=int, default=700, help="number of milestones (default 700)")
+    p.add_argument(
+        "--k",
+        default="10logn",
+        help="neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default 10logn; "
+        "logarithms natural, rounded up)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the milestones (default 0)")
+    p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
+    _add_out(p)
+    p.set_defaults(func=cmd_prm)
+
+    p = sub.add_parser("prm-study", help="P1/P2: PRM cost vs n and vs runtime (section 4.3)")
+    p.add_argument("--seeds", type=int, default=5, help="number of seeds, 0.. (default 5)")
+    p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
+    _add_out(p)
+    p.set_defaults(func=cmd_prm_study)
+
+    p = sub.add_parser("sphere-cover", help="cover a cylindrical link with k spheres (5.2.2)")
+    p.add_argument("--samples", type=int, default=100_000, help="random check points per k")
+    p.add_argument("--seed", type=int, default=0, help="seed of the checks")
+    _add_out(p)
+    p.set_defaults(func=cmd_sphere_cover)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)
