@@ -10,6 +10,14 @@ from __future__ import annotations
 import numpy as np
 
 from twoD.environment import MapEnvironment
+from twoD.segments import (
+    EdgeSet,
+    cross2,
+    dot2,
+    points_in_polygon,
+    segment_distance,
+    segments_intersect,
+)
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
 EE_FOV = np.pi / 3  # end-effector field of view, radians (+-pi/6 around the last link)
@@ -18,64 +26,10 @@ VIS_DIST = 60.0  # end-effector visibility distance, map units
 # Non-adjacent link pairs (0-based link indices): these may never touch.
 SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 
-# Batches are processed in chunks so that the (N, links, edges) work arrays stay small.
-CHUNK = 16384
-
-
-def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """z component of the 2-D cross product over the last axis (size 2)."""
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-
-def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
-
-
-def segments_intersect(a, b, c, d, tol: float) -> np.ndarray:
-    """True where closed segments ab and cd share a point, touching included (broadcasts).
-
-    Parameters
-    ----------
-    a, b, c, d : arrays (..., 2), segment end points in map units; they broadcast together.
-    tol : distance in map units under which a point counts as lying on a line. It only turns
-        near-touching into touching (a false positive of at most ``tol``), never the reverse.
-
-    Notes
-    -----
-    With orientations o1 = (b - a) x (c - a), o2 = (b - a) x (d - a), o3 = (d - c) x (a - c),
-    o4 = (d - c) x (b - c): segments that meet cannot have c and d strictly on one side of line
-    ab, nor a and b strictly on one side of line cd. "Strictly" means beyond ``tol`` (|o| is the
-    segment length times the distance to the line), so rounding errors, which are far below
-    ``tol``, can only add hits. When all four points are within ``tol`` of the other segment's
-    line the segments are collinear: that side test says nothing, and the segments meet exactly
-    when their projections onto ab overlap. This is what keeps the spec's start configuration,
-    whose links 2, 3 and 4 are collinear, free of self-collision.
-    """
-    ab = b - a
-    cd = d - c
-    o1 = _cross(ab, c - a)
-    o2 = _cross(ab, d - a)
-    o3 = _cross(cd, a - c)
-    o4 = _cross(cd, b - c)
-    len_ab = np.hypot(ab[..., 0], ab[..., 1])
-    e1 = tol * len_ab
-    e2 = tol * np.hypot(cd[..., 0], cd[..., 1])
-    apart = ((o1 > e1) & (o2 > e1)) | ((o1 < -e1) & (o2 < -e1))
-    apart |= ((o3 > e2) & (o4 > e2)) | ((o3 < -e2) & (o4 < -e2))
-    collinear = (np.abs(o1) <= e1) & (np.abs(o2) <= e1) & (np.abs(o3) <= e2) & (np.abs(o4) <= e2)
-    tc = _dot(c - a, ab)
-    td = _dot(d - a, ab)
-    overlap = (np.maximum(tc, td) >= -e1) & (np.minimum(tc, td) <= len_ab**2 + e1)
-    return np.where(collinear, overlap, ~apart)
-
-
-def point_segment_distance(p, a, b) -> np.ndarray:
-    """Euclidean distance from points p to closed segments ab, arrays (..., 2) that broadcast."""
-    ab = b - a
-    ap = p - a
-    t = np.clip(_dot(ap, ab) / np.maximum(_dot(ab, ab), 1e-300), 0.0, 1.0)
-    diff = ap - t[..., None] * ab
-    return np.hypot(diff[..., 0], diff[..., 1])
+# Batches are processed in chunks so that the work arrays stay in cache: FK and bounds over
+# FK_CHUNK configurations at a time, the (N, links, edges) obstacle tests over CHUNK.
+FK_CHUNK = 8192
+CHUNK = 1024
 
 
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
@@ -119,17 +73,12 @@ class BuildingBlocks2D:
         scale = max(env.xlimit[1], env.ylimit[1], self.links.sum())
         self.tol = 1e-9 * scale  # map units; see segments_intersect
 
-        # Obstacle boundary edges (M, 2) -> (M, 2) and vertices (V, 2), all polygons together.
-        starts = [p for p in env.obstacles]
-        ends = [np.roll(p, -1, axis=0) for p in env.obstacles]
-        self._edge_a = np.concatenate(starts) if starts else np.zeros((0, 2))
-        self._edge_b = np.concatenate(ends) if ends else np.zeros((0, 2))
-        self._vertices = self._edge_a
+        self.edges = EdgeSet(env.obstacles, self.tol)
         # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
         # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
         # done here once, replaces a per-configuration test.
         base = np.zeros((1, 2))
-        self._base_in_obstacle = bool(any(_points_in_polygon(base, p)[0] for p in env.obstacles))
+        self._base_in_obstacle = any(points_in_polygon(base, p)[0] for p in env.obstacles)
 
         # reach[i, j]: largest distance from joint i (the pivot of link i) to a point of link j,
         # sum of link lengths i..j (0 when i > j). See edge_validity_checker.
@@ -146,7 +95,7 @@ class BuildingBlocks2D:
     # --- distance ------------------------------------------------------------------------------
 
     def compute_distance(self, a, b):
-        """Euclidean joint-space distance, radians: (4,), (4,) -> float; (N, 4) -> (N,) (broadcasts)."""
+        """Joint-space Euclidean distance, radians: (4,), (4,) -> float; (N, 4) -> (N,)."""
         a = np.asarray(a, dtype=float)
         b = np.asarray(b, dtype=float)
         d = np.sqrt(np.sum(self.metric_weights * (a - b) ** 2, axis=-1))
@@ -168,16 +117,17 @@ class BuildingBlocks2D:
         angle t_k = q_1 + ... + q_k; the last row is the end effector.
         """
         batch, single = _as_batch(q, self.dof)
-        pos = self._joints(batch)[:, 1:]
+        pos = self._joints(batch)[0][:, 1:]
         return pos[0] if single else pos
 
-    def _joints(self, q: np.ndarray) -> np.ndarray:
-        """(N, 4) configurations -> (N, 5, 2) joint positions, base (origin) first."""
+    def _joints(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(N, 4) configurations -> joint positions (N, 5, 2), base (origin) first, and unit
+        direction of each link (N, 4, 2)."""
         theta = np.cumsum(q, axis=1)
-        steps = np.stack([np.cos(theta), np.sin(theta)], axis=-1) * self.links[:, None]
-        out = np.zeros((len(q), self.dof + 1, 2))
-        np.cumsum(steps, axis=1, out=out[:, 1:])
-        return out
+        unit = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+        pos = np.zeros((len(q), self.dof + 1, 2))
+        np.cumsum(unit * self.links[:, None], axis=1, out=pos[:, 1:])
+        return pos, unit
 
     # --- validity of configurations ------------------------------------------------------------
 
@@ -207,7 +157,7 @@ class BuildingBlocks2D:
         prev = pos[:, 1:-1] - pos[:, :-2]  # link i, i = 0..2
         nxt = pos[:, 2:] - pos[:, 1:-1]  # link i + 1
         len_prev = np.hypot(prev[..., 0], prev[..., 1])
-        folded = (np.abs(_cross(prev, nxt)) <= self.tol * len_prev) & (_dot(prev, nxt) < 0)
+        folded = (np.abs(cross2(prev, nxt)) <= self.tol * len_prev) & (dot2(prev, nxt) < 0)
         hit = folded.any(axis=1)
         a_idx = [a for a, _ in SELF_PAIRS]
         c_idx = [c for _, c in SELF_PAIRS]
@@ -218,34 +168,54 @@ class BuildingBlocks2D:
         )  # fmt: skip
         return hit | cross.any(axis=1)
 
-    def _hits_obstacles(self, pos: np.ndarray) -> np.ndarray:
-        """(N, 5, 2) joint positions -> (N,) True where a link touches or crosses an obstacle."""
-        if self._base_in_obstacle:
-            return np.ones(len(pos), dtype=bool)
-        if len(self._edge_a) == 0:
-            return np.zeros(len(pos), dtype=bool)
-        a = pos[:, :-1, None, :]
-        b = pos[:, 1:, None, :]
-        hit = segments_intersect(a, b, self._edge_a, self._edge_b, self.tol)
-        return hit.any(axis=(1, 2))
-
     def _within_limits(self, q: np.ndarray) -> np.ndarray:
         return np.all((q >= self.limits[:, 0]) & (q <= self.limits[:, 1]), axis=1)
 
-    def _valid_mask(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(N, 4) -> (valid (N,), joint positions (N, 5, 2)); cheap tests first, in chunks."""
+    def _evaluate(self, q: np.ndarray, clearance: bool = False):
+        """Validity of (N, 4) configurations, cheapest tests first, in chunks.
+
+        Returns valid (N,) and, if asked, clearances (N, 11) in map units, filled for valid rows
+        only: columns 0-3 distance of each link to the obstacles, 4-7 distance of each moving
+        joint to the map border, 8-10 distance between the links of each non-adjacent pair.
+        """
         valid = self._within_limits(q)
-        pos = self._joints(q)
-        valid &= np.all(self.env.contains_points(pos[:, 1:]), axis=1)
-        for lo in range(0, len(q), CHUNK):
-            idx = lo + np.flatnonzero(valid[lo : lo + CHUNK])
-            if len(idx):
-                bad = self._hits_obstacles(pos[idx])
-                valid[idx[bad]] = False
-                idx = idx[~bad]
-            if len(idx):
-                valid[idx[self._self_collides(pos[idx])]] = False
-        return valid, pos
+        clear = np.full((len(q), 2 * self.dof + len(SELF_PAIRS)), np.nan) if clearance else None
+        for lo in range(0, len(q), FK_CHUNK):
+            pos, unit = self._joints(q[lo : lo + FK_CHUNK])
+            ok = valid[lo : lo + FK_CHUNK]  # a view: updated in place
+            ok &= np.all(self.env.contains_points(pos[:, 1:]), axis=1)
+            if self._base_in_obstacle:
+                ok[:] = False
+            inside = np.flatnonzero(ok)
+            for start in range(0, len(inside), CHUNK):
+                idx = inside[start : start + CHUNK]
+                if len(self.edges):
+                    hits, obs = self.edges.chain_tests(pos[idx], unit[idx], self.links, clearance)
+                else:
+                    hits = np.zeros(len(idx), dtype=bool)
+                    obs = np.full((len(idx), self.dof), np.inf)
+                bad = hits | self._self_collides(pos[idx])
+                ok[idx[bad]] = False
+                if clearance:
+                    good = idx[~bad]
+                    clear[lo + good, : self.dof] = obs[~bad]
+                    clear[lo + good, self.dof :] = self._free_clearances(pos[good])
+        return (valid, clear) if clearance else valid
+
+    def _free_clearances(self, pos: np.ndarray) -> np.ndarray:
+        """(N, 5, 2) valid joint positions -> (N, 4 + 3) distances of the moving joints to the
+        map border and between the links of each non-adjacent pair (they do not intersect, so
+        ``segment_distance`` applies)."""
+        x, y = pos[:, 1:, 0], pos[:, 1:, 1]
+        xl, yl = self.env.xlimit, self.env.ylimit
+        border = np.minimum(np.minimum(x - xl[0], xl[1] - x), np.minimum(y - yl[0], yl[1] - y))
+        a_idx = [a for a, _ in SELF_PAIRS]
+        c_idx = [c for _, c in SELF_PAIRS]
+        pair = segment_distance(
+            pos[:, a_idx], pos[:, [i + 1 for i in a_idx]],
+            pos[:, c_idx], pos[:, [i + 1 for i in c_idx]],
+        )  # fmt: skip
+        return np.concatenate([border, pair], axis=1)
 
     def config_validity_checker(self, q):
         """True where a configuration is valid: (4,) -> bool; (N, 4) -> (N,) bool.
@@ -255,59 +225,29 @@ class BuildingBlocks2D:
         too); no link touching or crossing an obstacle; no self-collision (``validate_robot``).
         """
         batch, single = _as_batch(q, self.dof)
-        valid, _ = self._valid_mask(batch)
+        valid = self._evaluate(batch)
         return bool(valid[0]) if single else valid
 
     def invalidity_reasons(self, q) -> list[str]:
         """Why one (4,) configuration is invalid: a list drawn from 'joint limits',
         'out of bounds', 'obstacle', 'self-collision' (empty when valid)."""
         batch, _ = _as_batch(q, self.dof)
-        pos = self._joints(batch[:1])
+        q1 = batch[:1]
+        pos, unit = self._joints(q1)
         reasons = []
-        if not self._within_limits(batch[:1])[0]:
+        if not self._within_limits(q1)[0]:
             reasons.append("joint limits")
         if not np.all(self.env.contains_points(pos[0, 1:])):
             reasons.append("out of bounds")
-        if self._hits_obstacles(pos)[0]:
+        if self._base_in_obstacle or (
+            len(self.edges) and self.edges.chain_tests(pos, unit, self.links, False)[0][0]
+        ):
             reasons.append("obstacle")
         if self._self_collides(pos)[0]:
             reasons.append("self-collision")
         return reasons
 
     # --- validity of edges ---------------------------------------------------------------------
-
-    def _clearances(self, pos: np.ndarray) -> np.ndarray:
-        """Clearances of valid configurations, map units: (N, 5, 2) -> (N, 4 + 4 + 3).
-
-        Columns: distance of each link to the obstacles; distance of each moving joint to the
-        map border; distance between the links of each non-adjacent pair. Computed as minima of
-        point-to-segment distances, which equal segment distances because, at a valid
-        configuration, no two of these segments intersect.
-        """
-        n = len(pos)
-        links_a, links_b = pos[:, :-1], pos[:, 1:]
-        if len(self._edge_a):
-            joint_edge = point_segment_distance(pos[:, :, None], self._edge_a, self._edge_b)
-            jd = joint_edge.min(axis=2)  # (N, 5)
-            vert_link = point_segment_distance(
-                self._vertices, links_a[:, :, None], links_b[:, :, None]
-            ).min(axis=2)  # (N, 4)
-            obs = np.minimum(np.minimum(jd[:, :-1], jd[:, 1:]), vert_link)
-        else:
-            obs = np.full((n, self.dof), np.inf)
-        x, y = pos[:, 1:, 0], pos[:, 1:, 1]
-        xl, yl = self.env.xlimit, self.env.ylimit
-        border = np.minimum(np.minimum(x - xl[0], xl[1] - x), np.minimum(y - yl[0], yl[1] - y))
-        pair = []
-        for a, c in SELF_PAIRS:
-            pa, pb, pc, pd = pos[:, a], pos[:, a + 1], pos[:, c], pos[:, c + 1]
-            pair.append(
-                np.minimum(
-                    np.minimum(point_segment_distance(pa, pc, pd), point_segment_distance(pb, pc, pd)),
-                    np.minimum(point_segment_distance(pc, pa, pb), point_segment_distance(pd, pa, pb)),
-                )
-            )  # fmt: skip
-        return np.concatenate([obs, border, np.stack(pair, axis=1)], axis=1)
 
     def _motion_bounds(self, dq: np.ndarray) -> np.ndarray:
         """Motion bounds for joint steps dq (N, 4): (N, 4 + 4 + 3), matching ``_clearances``.
@@ -359,45 +299,31 @@ class BuildingBlocks2D:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
         ok = np.zeros(len(a), dtype=bool)
         for lo in range(0, len(a), CHUNK):
-            sl = slice(lo, lo + CHUNK)
+            sl = slice(lo, lo + CHUNK)  # bisection work grows with the number of edges
             ok[sl] = self._edges_valid(a[sl], b[sl])
         return bool(ok[0]) if single and single_b else ok
 
     def _edges_valid(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        va, pa = self._valid_mask(a)
-        vb, pb = self._valid_mask(b)
+        va, ca = self._evaluate(a, clearance=True)
+        vb, cb = self._evaluate(b, clearance=True)
         ok = va & vb
         eid = np.flatnonzero(ok)
-        qa, qb = a[eid], b[eid]
-        ca, cb = self._clearances(pa[eid]), self._clearances(pb[eid])
-        for _ in range(self.max_depth + 1):
-            if len(eid) == 0:
-                break
-            open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa))
+        qa, qb, ca, cb = a[eid], b[eid], ca[eid], cb[eid]
+        for _ in range(self.max_depth):
+            open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa)) & ok[eid]
             eid, qa, qb, ca, cb = eid[open_], qa[open_], qb[open_], ca[open_], cb[open_]
-            live = ok[eid]  # drop steps of edges already rejected
-            eid, qa, qb, ca, cb = eid[live], qa[live], qb[live], ca[live], cb[live]
             if len(eid) == 0:
                 break
             qm = 0.5 * (qa + qb)
-            vm, pm = self._valid_mask(qm)
+            vm, cm = self._evaluate(qm, clearance=True)
             ok[eid[~vm]] = False
-            keep = ok[eid]
-            eid, qa, qb, ca, cb, qm = eid[keep], qa[keep], qb[keep], ca[keep], cb[keep], qm[keep]
-            cm = self._clearances(pm[keep])
+            keep = ok[eid]  # drop every step of an edge just rejected
+            eid, qa, qb, ca, cb = eid[keep], qa[keep], qb[keep], ca[keep], cb[keep]
+            qm, cm = qm[keep], cm[keep]
             eid = np.concatenate([eid, eid])
             qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
             ca, cb = np.concatenate([ca, cm]), np.concatenate([cm, cb])
-        ok[eid] = False  # steps still open after max_depth halvings: not certified
+        else:
+            open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa))
+            ok[eid[open_]] = False  # still not certified after max_depth halvings
         return ok
-
-
-def _points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Even-odd rule: (P, 2) points, (V, 2) polygon -> (P,) True strictly inside (boundary: any)."""
-    x, y = points[:, 0:1], points[:, 1:2]
-    xa, ya = poly[:, 0], poly[:, 1]
-    xb, yb = np.roll(xa, -1), np.roll(ya, -1)
-    crosses = (ya > y) != (yb > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x_at = xa + (y - ya) * (xb - xa) / (yb - ya)
-    return np.count_nonzero(crosses & (x < x_at), axis=1) % 2 == 1

@@ -1,0 +1,198 @@
+"""Batched planar segment geometry: intersection, distances, and links against polygon edges."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def cross2(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """z component of the 2-D cross product over the last axis (size 2)."""
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def dot2(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Dot product over the last axis (size 2)."""
+    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
+
+
+def segments_intersect(a, b, c, d, tol: float) -> np.ndarray:
+    """True where closed segments ab and cd share a point, touching included (broadcasts).
+
+    Parameters
+    ----------
+    a, b, c, d : arrays (..., 2), segment end points in map units; they broadcast together.
+    tol : distance in map units under which a point counts as lying on a line. It only turns
+        near-touching into touching (a false positive closer than about ``tol``), never the
+        reverse.
+
+    Notes
+    -----
+    With orientations o1 = (b - a) x (c - a), o2 = (b - a) x (d - a), o3 = (d - c) x (a - c),
+    o4 = (d - c) x (b - c): segments that meet cannot have c and d strictly on one side of line
+    ab, nor a and b strictly on one side of line cd. "Strictly" means beyond ``tol`` (|o| is the
+    segment length times the distance to the line), so rounding errors, which are far below
+    ``tol``, can only add hits. When all four points are within ``tol`` of the other segment's
+    line the segments are collinear: the side test says nothing, and the segments meet exactly
+    when their projections onto ab overlap. This keeps collinear links that do not overlap (the
+    spec's start configuration has links 2, 3 and 4 on one line) free of collision.
+    """
+    ab = b - a
+    cd = d - c
+    o1 = cross2(ab, c - a)
+    o2 = cross2(ab, d - a)
+    o3 = cross2(cd, a - c)
+    o4 = cross2(cd, b - c)
+    len_ab = np.hypot(ab[..., 0], ab[..., 1])
+    e1 = tol * len_ab
+    e2 = tol * np.hypot(cd[..., 0], cd[..., 1])
+    apart = ((o1 > e1) & (o2 > e1)) | ((o1 < -e1) & (o2 < -e1))
+    apart |= ((o3 > e2) & (o4 > e2)) | ((o3 < -e2) & (o4 < -e2))
+    collinear = (np.abs(o1) <= e1) & (np.abs(o2) <= e1) & (np.abs(o3) <= e2) & (np.abs(o4) <= e2)
+    tc = dot2(c - a, ab)
+    td = dot2(d - a, ab)
+    overlap = (np.maximum(tc, td) >= -e1) & (np.minimum(tc, td) <= len_ab**2 + e1)
+    return np.where(collinear, overlap, ~apart)
+
+
+def point_segment_distance(p, a, b) -> np.ndarray:
+    """Euclidean distance from points p to closed segments ab; arrays (..., 2) that broadcast."""
+    ab = b - a
+    ap = p - a
+    t = np.clip(dot2(ap, ab) / np.maximum(dot2(ab, ab), 1e-300), 0.0, 1.0)
+    diff = ap - t[..., None] * ab
+    return np.hypot(diff[..., 0], diff[..., 1])
+
+
+def segment_distance(a, b, c, d) -> np.ndarray:
+    """Distance between segments ab and cd that do not intersect (arrays (..., 2), broadcast).
+
+    For disjoint segments in the plane the closest pair of points includes an end point, so the
+    distance is the least of the four end-point-to-segment distances.
+    """
+    return np.minimum(
+        np.minimum(point_segment_distance(a, c, d), point_segment_distance(b, c, d)),
+        np.minimum(point_segment_distance(c, a, b), point_segment_distance(d, a, b)),
+    )
+
+
+def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd rule: (P, 2) points, (V, 2) polygon vertices -> (P,) True inside.
+
+    Points on the boundary may go either way; callers test boundary contact separately.
+    """
+    x, y = points[:, 0:1], points[:, 1:2]
+    xa, ya = poly[:, 0], poly[:, 1]
+    xb, yb = np.roll(xa, -1), np.roll(ya, -1)
+    crosses = (ya > y) != (yb > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_at = xa + (y - ya) * (xb - xa) / (yb - ya)
+    return np.count_nonzero(crosses & (x < x_at), axis=1) % 2 == 1
+
+
+class EdgeSet:
+    """The boundary edges of polygons, prepared for batched tests against chains of segments.
+
+    Each edge m runs from vertex C_m to vertex D_m = C_{next[m]}, with unit direction d_m and
+    unit normal n_m = (-d_y, d_x). For a point p, n_m . (p - C_m) is its signed distance to the
+    edge's line and d_m . (p - C_m) its position along the edge; both come from one matrix
+    product for all points and edges, which is what makes the tests fast.
+
+    Parameters
+    ----------
+    polygons : list of (V_i, 2) vertex arrays (not repeated at the end), map units.
+    tol : distance in map units within which a point counts as on a line (see
+        ``segments_intersect``).
+    """
+
+    def __init__(self, polygons: list[np.ndarray], tol: float) -> None:
+        self.tol = float(tol)
+        verts, nxt, base = [], [], 0
+        for poly in polygons:
+            poly = np.asarray(poly, dtype=float)
+            verts.append(poly)
+            nxt.append(base + (np.arange(len(poly)) + 1) % len(poly))
+            base += len(poly)
+        self.vertices = np.concatenate(verts) if verts else np.zeros((0, 2))
+        self.next = np.concatenate(nxt) if nxt else np.zeros(0, dtype=int)
+        vec = self.vertices[self.next] - self.vertices
+        self.length = np.hypot(vec[:, 0], vec[:, 1])
+        unit = vec / self.length[:, None]
+        normal = np.stack([-unit[:, 1], unit[:, 0]], axis=1)
+        self._normal_t = np.ascontiguousarray(normal.T)  # (2, M)
+        self._unit_t = np.ascontiguousarray(unit.T)
+        self._normal_off = np.sum(normal * self.vertices, axis=1)  # (M,)
+        self._unit_off = np.sum(unit * self.vertices, axis=1)
+        self._vert_t = np.ascontiguousarray(self.vertices.T)  # (2, M)
+
+    def __len__(self) -> int:
+        return len(self.vertices)
+
+    def chain_tests(
+        self, joints: np.ndarray, unit: np.ndarray, lengths: np.ndarray, clearance: bool
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """Contact and clearance of chains of segments (arms) against all edges.
+
+        Parameters
+        ----------
+        joints : (N, K + 1, 2) chain points in map units; segment j runs from joint j to j + 1.
+        unit : (N, K, 2) unit direction of each segment.
+        lengths : (K,) segment lengths, map units.
+        clearance : whether to compute distances too.
+
+        Returns
+        -------
+        hits : (N,) True where some segment touches or crosses some edge: the
+            ``segments_intersect`` rule written with signed distances, so ``tol`` is a plain
+            distance here.
+        clear : (N, K) distance of each segment to the nearest edge (exact), or None. Only
+            meaningful where there is no hit: for disjoint segments the distance is reached at an
+            end point of one of them, so it is the least of joint-to-edge and vertex-to-segment
+            distances.
+        """
+        n, k1, _ = joints.shape
+        k, m, tol = k1 - 1, len(self), self.tol
+        flat = joints.reshape(-1, 2)
+        # s[i, j, e]: signed distance of joint j to the line of edge e.
+        s = (flat @ self._normal_t - self._normal_off).reshape(n, k1, m)
+        normal = np.empty_like(unit)
+        normal[..., 0] = -unit[..., 1]
+        normal[..., 1] = unit[..., 0]
+        start = joints[:, :-1]
+        # t[i, j, v]: signed distance of vertex v to the line of segment j.
+        t = normal.reshape(-1, 2) @ self._vert_t
+        t -= dot2(normal, start).reshape(-1, 1)
+        t = t.reshape(n, k, m)
+
+        side_s = (s > tol).view(np.int8) - (s < -tol).view(np.int8)  # -1, 0, +1
+        side_t = (t > tol).view(np.int8) - (t < -tol).view(np.int8)
+        apart = side_s[:, :-1] * side_s[:, 1:] > 0  # both ends of segment j on one side of e
+        apart |= side_t * side_t[..., self.next] > 0  # both ends of edge e on one side of j
+        hit = ~apart
+        if (side_s == 0).any():  # some joint on an edge's line: resolve collinear pairs
+            u = unit.reshape(-1, 2) @ self._vert_t
+            u -= dot2(unit, start).reshape(-1, 1)
+            u = u.reshape(n, k, m)
+            collinear = (
+                hit
+                & (side_s[:, :-1] == 0)
+                & (side_s[:, 1:] == 0)
+                & (side_t == 0)
+                & (side_t[..., self.next] == 0)
+            )
+            ni, ji, ei = np.nonzero(collinear)
+            uc, ud = u[ni, ji, ei], u[ni, ji, self.next[ei]]
+            overlap = (np.maximum(uc, ud) >= -tol) & (np.minimum(uc, ud) <= lengths[ji] + tol)
+            hit[ni[~overlap], ji[~overlap], ei[~overlap]] = False
+        hits = hit.reshape(n, -1).any(axis=1)
+        if not clearance:
+            return hits, None
+        p = (flat @ self._unit_t - self._unit_off).reshape(n, k1, m)
+        out = np.maximum(np.maximum(-p, p - self.length), 0.0)
+        joint2 = np.min(s * s + out * out, axis=2)  # (N, K + 1) squared joint-to-edge distance
+        u = unit.reshape(-1, 2) @ self._vert_t
+        u -= dot2(unit, start).reshape(-1, 1)
+        u = u.reshape(n, k, m)
+        out = np.maximum(np.maximum(-u, u - lengths[:, None]), 0.0)
+        vert2 = np.min(t * t + out * out, axis=2)  # (N, K) squared vertex-to-segment distance
+        clear = np.sqrt(np.minimum(np.minimum(joint2[:, :-1], joint2[:, 1:]), vert2))
+        return hits, clear
