@@ -169,6 +169,45 @@ def cmd_sphere_cover(args) -> int:
     return 0
 
 
+def cmd_tether(args) -> int:
+    """Tethered robot: G_h and a query on a map (PNG, GIF), sizes and times on a second map."""
+    from outputs import write_json
+    from twoD import tether, tether_visualizer
+
+    summaries, shown = {}, None
+    for name, map_path, L in (("example", args.map, args.L), ("many", args.many, None)):
+        tmap = tether.load_tether_map(map_path)
+        print(f"tether: {map_path.name}: building G_h, L = {L or tmap.L:g} ...", flush=True)
+        planner, result, summary = tether.solve_map(tmap, L)
+        summaries[name] = summary
+        print(
+            f"tether: {map_path.name}: visibility graph {planner.n_visibility_vertices} vertices, "
+            f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
+            f"{planner.build_seconds:.3f} s; query {result.seconds * 1e3:.1f} ms"
+        )
+        print(f"tether: {map_path.name}: {summary['classes_at_target']} classes at the target")
+        if result.reachable:
+            print(
+                f"tether: {map_path.name}: answer {result.length:.3f} through "
+                f"{len(result.path)} points, target word {list(result.target_word)}, "
+                f"cable {result.target.length:.3f}, retracting {result.retract} cable segments"
+            )
+        else:
+            print(f"tether: {map_path.name}: {result.reason}")
+        if shown is None:
+            shown = (tmap, planner, result)
+    tmap, planner, result = shown
+    bounds = (tmap.env.xlimit, tmap.env.ylimit)
+    written = [tether_visualizer.draw_tether_query(planner, result, args.out / "tether.png", bounds)]
+    if result.reachable:
+        print("tether: animating the motion ...", flush=True)
+        gif = args.out / "tether.gif"
+        written.append(tether_visualizer.animate_tether_query(planner, result, gif, bounds=bounds))
+    written.append(write_json(args.out / "tether.json", summaries))
+    _done(*written)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -233,6 +272,20 @@ def build_parser() -> OneLineParser:
     p.add_argument("--seed", type=int, default=0, help="seed of the checks")
     _add_out(p)
     p.set_defaults(func=cmd_sphere_cover)
+
+    p = sub.add_parser("tether", help="tethered robot: G_h, shortest tethered path (section 3)")
+    p.add_argument(
+        "--map", type=Path, default=ROOT / "twoD" / "map_tether.json", help="tether map JSON"
+    )
+    p.add_argument("--L", type=float, default=None, help="cable length (default: the map's L)")
+    p.add_argument(
+        "--many",
+        type=Path,
+        default=ROOT / "twoD" / "map_tether_many.json",
+        help="second map, for sizes and times (default: 12 obstacles)",
+    )
+    _add_out(p)
+    p.set_defaults(func=cmd_tether)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)

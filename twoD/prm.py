@@ -186,11 +186,9 @@ class PRMController:
         self.graph.add_node(START, config=self.start)
         self.graph.add_node(GOAL, config=self.goal)
         self._tree = cKDTree(self._configs * self._scale)
-        # Every unordered pair ever checked, as sorted codes lo * 2**32 + hi, with its validity;
-        # later calls of add_to_graph never check a pair twice.
-        self._checked = np.zeros(0, dtype=np.int64)
-        self._checked_valid = np.zeros(0, dtype=bool)
-        self._edges = np.zeros(0, dtype=np.int64)  # sorted codes of the graph's edges
+        # Nodes with ids below this are connected; start and goal wait for the first batch of
+        # milestones and are then connected like them.
+        self._connected = 0
 
     @property
     def nodes(self) -> int:
@@ -274,14 +272,17 @@ class PRMController:
         return out[0] if single else out
 
     def add_to_graph(self, configs, k) -> None:
-        """Add milestones and connect every node to its k nearest neighbours.
+        """Add milestones and join each to its k nearest nodes by the valid edges among them.
 
-        After the call the edges are exactly the valid pairs {i, j} of nodes (start and goal
-        included) with j among the k nearest of i or i among the k nearest of j, taken over all the
-        nodes so far. Adding milestones in several calls therefore gives the same roadmap as adding
-        them in one: pairs checked by an earlier call are not checked again, and edges whose end
-        points are no longer among each other's k nearest are dropped. New pairs are checked in
-        batches with ``bb.edge_validity_checker``; weights are ``bb.compute_distance``.
+        Each new node (and, in the first call after ``reset``, the start and the goal) is joined
+        to its k nearest nodes among all the nodes present after the addition, old and new,
+        whenever the straight segment between them is valid. Nodes added by earlier calls keep
+        their edges and are not rewired: adding milestones 100 at a time, as the spec's TIP
+        suggests, grows an incremental roadmap in which every milestone found its neighbours when
+        it arrived. A single call with all milestones gives the symmetric k-nearest-neighbour
+        graph (i and j joined when either is among the k nearest of the other). Each unordered
+        pair is checked once, in batches, with ``bb.edge_validity_checker``; edge weights are
+        ``bb.compute_distance``.
 
         Parameters
         ----------
@@ -297,36 +298,26 @@ class PRMController:
         self._configs = np.vstack([self._configs, configs])
         self._tree = cKDTree(self._configs * self._scale)
 
-        nbr = self.find_nearest_neighbour(self._configs, k)
-        rows = np.repeat(np.arange(self.nodes, dtype=np.int64), nbr.shape[1])
+        new = np.arange(self._connected, self.nodes, dtype=np.int64)
+        self._connected = self.nodes
+        nbr = self.find_nearest_neighbour(self._configs[new], k)
+        rows = np.repeat(new, nbr.shape[1])
         cols = nbr.ravel().astype(np.int64)
         pairs = rows != cols
         lo = np.minimum(rows, cols)[pairs]
         hi = np.maximum(rows, cols)[pairs]
-        wanted = np.unique((lo << 32) | hi)
-
-        new = np.setdiff1d(wanted, self._checked, assume_unique=True)
-        if len(new):
-            valid = self._check_edges(new >> 32, new & 0xFFFFFFFF)
-            codes = np.concatenate([self._checked, new])
-            order = np.argsort(codes, kind="stable")
-            self._checked = codes[order]
-            self._checked_valid = np.concatenate([self._checked_valid, valid])[order]
-        where = np.searchsorted(self._checked, wanted)
-        edges = wanted[self._checked_valid[where]]
-
-        gone = np.setdiff1d(self._edges, edges, assume_unique=True)
-        a, b = gone >> 32, gone & 0xFFFFFFFF
-        self.graph.remove_edges_from(zip(a.tolist(), b.tolist(), strict=True))
-        added = np.setdiff1d(edges, self._edges, assume_unique=True)
-        a, b = added >> 32, added & 0xFFFFFFFF
+        # Old nodes are never paired with each other here, so no pair was checked before; the
+        # unique codes merge the two directions of a pair of new nodes.
+        codes = np.unique((lo << 32) | hi)
+        a, b = codes >> 32, codes & 0xFFFFFFFF
+        ok = self._check_edges(a, b)
+        a, b = a[ok], b[ok]
         weights = np.asarray(
             self.bb.compute_distance(self._configs[a], self._configs[b]), dtype=float
-        ).reshape(len(added))
+        ).reshape(len(a))
         self.graph.add_weighted_edges_from(
             zip(a.tolist(), b.tolist(), weights.tolist(), strict=True)
         )
-        self._edges = edges
 
     def _check_edges(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Validity of the segments between nodes a[i] and b[i], checked in batches."""

@@ -181,19 +181,26 @@ def test_find_nearest_neighbour_matches_brute_force():
         np.testing.assert_array_equal(prm.find_nearest_neighbour(q, 7), got[i])
 
 
-def reference_edges(bb, nodes, k):
-    """Valid pairs of the symmetric k-nearest-neighbour graph, by loops over all pairs."""
-    n = len(nodes)
-    near = []
-    for i in range(n):
-        d = [(float(bb.compute_distance(nodes[i], nodes[j])), j) for j in range(n) if j != i]
-        near.append({j for _, j in sorted(d)[:k]})
-    edges = {}
-    for i in range(n):
-        for j in range(i + 1, n):
-            if (j in near[i] or i in near[j]) and bb.edge_validity_checker(nodes[i], nodes[j]):
-                edges[(i, j)] = float(bb.compute_distance(nodes[i], nodes[j]))
-    return edges
+def reference_edges(bb, nodes, stages):
+    """Valid edges of an incremental k-nearest roadmap, by loops over all pairs.
+
+    ``stages`` lists (node count after the stage, k): the nodes that arrive in a stage (in the
+    first, start and goal too) are each joined to their k nearest among the nodes present then.
+    """
+    near = set()
+    done = 0
+    for count, k in stages:
+        for i in range(done, count):
+            d = [
+                (float(bb.compute_distance(nodes[i], nodes[j])), j) for j in range(count) if j != i
+            ]
+            near |= {(min(i, j), max(i, j)) for _, j in sorted(d)[:k]}
+        done = count
+    return {
+        (i, j): float(bb.compute_distance(nodes[i], nodes[j]))
+        for i, j in near
+        if bb.edge_validity_checker(nodes[i], nodes[j])
+    }
 
 
 def graph_edges(prm):
@@ -207,7 +214,7 @@ def test_add_to_graph_is_the_symmetric_knn_graph_of_valid_edges(make, start, goa
     bb = make()
     prm = PRMController(start, goal, bb, seed=2)
     prm.add_to_graph(prm.gen_coords(150), 6)
-    expected = reference_edges(bb, prm._configs, 6)
+    expected = reference_edges(bb, prm._configs, [(152, 6)])
     got = graph_edges(prm)
     assert got.keys() == expected.keys()
     for key, w in expected.items():
@@ -216,16 +223,24 @@ def test_add_to_graph_is_the_symmetric_knn_graph_of_valid_edges(make, start, goa
         np.testing.assert_array_equal(prm.graph.nodes[i]["config"], prm._configs[i])
 
 
-def test_add_to_graph_in_chunks_equals_one_call_even_when_k_grows():
+def test_add_to_graph_in_chunks_joins_each_new_node_to_its_k_nearest_then():
     bb = plane_world()
-    milestones = PRMController(START2, GOAL2, bb, seed=7).gen_coords(400)
-    one = PRMController(START2, GOAL2, bb)
-    one.add_to_graph(milestones, resolve_k("10logn", 400, 2))
-    chunked = PRMController(START2, GOAL2, bb)
+    prm = PRMController(START2, GOAL2, bb, seed=7)
+    stages = []
     for n in range(100, 401, 100):
-        chunked.add_to_graph(milestones[n - 100 : n], resolve_k("10logn", n, 2))
-    assert graph_edges(chunked) == graph_edges(one)
-    assert chunked.nodes == one.nodes == 402
+        k = resolve_k("10logn", n, 2)
+        prm.add_to_graph(prm.gen_coords(100), k)
+        stages.append((n + 2, k))
+    expected = reference_edges(bb, prm._configs, stages)
+    got = graph_edges(prm)
+    assert got.keys() == expected.keys()
+    for key, w in expected.items():
+        assert got[key] == pytest.approx(w, rel=1e-12)
+    assert prm.nodes == 402
+    # Old nodes are not rewired: fewer pairs than one call with the final k would join.
+    one = PRMController(START2, GOAL2, bb)
+    one.add_to_graph(prm._configs[2:], resolve_k("10logn", 400, 2))
+    assert graph_edges(one).keys() != got.keys()
 
 
 def test_add_to_graph_never_checks_a_pair_twice():

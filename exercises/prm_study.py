@@ -1,0 +1,249 @@
+"""P1/P2 of spec 4.3: PRM path cost against the number of milestones n and against runtime.
+
+For every seed, rule for k and n = 100, 200, ..., 700 one PRM run is made between the spec's
+start and goal. Following the spec's TIP, a run grows its roadmap 100 milestones at a time: the
+milestones of a seed are sampled once, in timed chunks of 100, and the roadmap of (n, rule) is the
+one of (n - 100, rule) plus the next chunk, each new milestone joined to its k(n) nearest nodes
+(``PRMController.add_to_graph``). The roadmap at n is thus an incremental PRM with n milestones, in
+which every milestone found its neighbours when it arrived; one roadmap per (seed, rule) serves all
+seven n.
+
+Timing (``runtime_s``) is the full cost of the run that produced the roadmap at n, nothing shared
+left out: the time to sample its n milestones (the sum of the timed chunks it uses, so every rule
+pays for the sampling, although the samples are drawn once per seed), plus the time of every
+``add_to_graph`` call that grew its roadmap from the first chunk up to n (the controller's
+construction included), plus its query at n. Only the queries at smaller n are not counted: they
+are not part of the run at n.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from outputs import atomic_path  # noqa: E402
+from twoD.prm import K_RULE_DOC, K_RULES, PRMController, resolve_k  # noqa: E402
+
+NS = tuple(range(100, 701, 100))
+RULES = K_RULES
+START = (0.78, -0.78, 0.0, 0.0)
+GOAL = (0.8, 0.8, 0.3, 0.5)
+RULE_LABELS = {
+    "5": "k = 5",
+    "10": "k = 10",
+    "logn": "k = ⌈ln n⌉",
+    "10logn": "k = ⌈10 ln n⌉",
+    "n/10": "k = n/10",
+    "kprm": "k-PRM*: ⌈e(1+1/d) ln n⌉ (addition)",
+}
+TIMING_DOC = (
+    "runtime_s of (n, k_rule, seed) = time to sample its n milestones (sum of the timed chunks of "
+    "100 it uses) + time of every add_to_graph call that grew its roadmap up to n (construction "
+    "included) + time of its query at n; the roadmap at n is incremental: milestones arrive 100 at "
+    "a time and each is joined to its k(n) nearest nodes present after its chunk"
+)
+
+
+def _check_ns(ns: Sequence[int]) -> list[int]:
+    ns = [int(n) for n in ns]
+    if not ns or ns[0] <= 0 or any(b <= a for a, b in itertools.pairwise(ns)):
+        raise ValueError(f"ns must be increasing positive integers, got {ns}")
+    return ns
+
+
+def run_study(
+    bb,
+    start=START,
+    goal=GOAL,
+    ns: Sequence[int] = NS,
+    rules: Sequence[str] = RULES,
+    seeds: Sequence[int] = range(5),
+    progress: Callable[[str], None] | None = None,
+) -> list[dict]:
+    """Run the PRM for every seed, k rule and n; see the module docstring for the timing.
+
+    Parameters
+    ----------
+    bb : building blocks (the planner interface of ``twoD.prm``)
+    start, goal : (dof,) array_like, query configurations (radians)
+    ns : increasing positive ints, the milestone counts; a run at ns[i] extends the one at ns[i-1]
+    rules : k rules understood by ``twoD.prm.resolve_k``
+    seeds : seeds of the milestone samples, one independent repetition each
+    progress : called with one line of text per (seed, rule)
+
+    Returns
+    -------
+    list of dict
+        One per run: n, k_rule, k, seed, cost (None when no path), runtime_s, success, edges.
+    """
+    ns = _check_ns(ns)
+    for rule in rules:
+        resolve_k(rule, ns[0], bb.dof)  # reject an unknown rule before any work
+    runs = []
+    for seed in seeds:
+        sampler = PRMController(start, goal, bb, seed=seed)
+        chunks, sample_s = [], []
+        for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
+            t0 = time.perf_counter()
+            chunks.append(sampler.gen_coords(hi - lo))
+            sample_s.append(time.perf_counter() - t0)
+        for rule in rules:
+            t0 = time.perf_counter()
+            prm = PRMController(start, goal, bb)
+            build_s = time.perf_counter() - t0
+            found = 0
+            for i, n in enumerate(ns):
+                k = resolve_k(rule, n, bb.dof)
+                t0 = time.perf_counter()
+                prm.add_to_graph(chunks[i], k)
+                t1 = time.perf_counter()
+                path = prm.shortest_path()
+                t2 = time.perf_counter()
+                build_s += t1 - t0
+                found += path is not None
+                runs.append(
+                    {
+                        "n": n,
+                        "k_rule": rule,
+                        "k": k,
+                        "seed": int(seed),
+                        "cost": prm.cost,
+                        "runtime_s": sum(sample_s[: i + 1]) + build_s + (t2 - t1),
+                        "success": path is not None,
+                        "edges": prm.edges,
+                    }
+                )
+            if progress:
+                progress(
+                    f"seed {seed} k {rule:>6}: {found}/{len(ns)} paths, "
+                    f"n = {ns[-1]} run {runs[-1]['runtime_s']:.2f} s"
+                )
+    return runs
+
+
+def summarise(runs: list[dict]) -> list[dict]:
+    """Per (k_rule, n): success count and the mean, std, median, min, max of cost and runtime.
+
+    Cost statistics are over the runs that found a path (None when none did); runtime statistics
+    over all runs.
+    """
+    groups: dict[tuple, list[dict]] = {}
+    for run in runs:
+        groups.setdefault((run["k_rule"], run["n"]), []).append(run)
+    out = []
+    for (rule, n), group in groups.items():
+        costs = np.array([r["cost"] for r in group if r["success"]], dtype=float)
+        times = np.array([r["runtime_s"] for r in group])
+        row = {"k_rule": rule, "n": n, "k": group[0]["k"], "runs": len(group)}
+        row["successes"] = len(costs)
+        row["success_rate"] = len(costs) / len(group)
+        for name, fn in (
+            ("mean", np.mean),
+            ("std", np.std),
+            ("median", np.median),
+            ("min", np.min),
+            ("max", np.max),
+        ):
+            row[f"cost_{name}"] = float(fn(costs)) if len(costs) else None
+            row[f"runtime_{name}"] = float(fn(times))
+        out.append(row)
+    return out
+
+
+def study_json(runs: list[dict], start=START, goal=GOAL, dof: int = 4) -> dict:
+    """Content of ``prm_study.json``: settings, k rules with their rounding, runs, summary."""
+    rules = list(dict.fromkeys(r["k_rule"] for r in runs))
+    return {
+        "start": list(map(float, start)),
+        "goal": list(map(float, goal)),
+        "dof": dof,
+        "ns": sorted({r["n"] for r in runs}),
+        "seeds": sorted({r["seed"] for r in runs}),
+        "k_rules": {rule: K_RULE_DOC[rule] for rule in rules if rule in K_RULE_DOC},
+        "timing": TIMING_DOC,
+        "runs": runs,
+        "summary": summarise(runs),
+    }
+
+
+def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Path) -> Path:
+    fig, (top, bottom) = plt.subplots(
+        2, 1, figsize=(8, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+    )
+    rules = list(dict.fromkeys(row["k_rule"] for row in summary))
+    for i, rule in enumerate(rules):
+        rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
+        colour = f"C{i}"
+        x = np.array([r[x_key] for r in rows], dtype=float)
+        ok = [r for r in rows if r["successes"]]
+        xo = np.array([r[x_key] for r in ok], dtype=float)
+        mean = np.array([r["cost_mean"] for r in ok], dtype=float)
+        # The spread is the range over the seeds that found a path, shown as asymmetric bars.
+        yerr = np.array(
+            [[r["cost_mean"] - r["cost_min"], r["cost_max"] - r["cost_mean"]] for r in ok]
+        )
+        kwargs = {
+            "color": colour,
+            "marker": "o",
+            "capsize": 3,
+            "label": RULE_LABELS.get(rule, rule),
+        }
+        if x_key == "runtime_mean":
+            kwargs["xerr"] = np.array([r["runtime_std"] for r in ok])
+        top.errorbar(xo, mean, yerr=yerr.T if len(ok) else None, **kwargs)
+        bottom.plot(x, [100 * r["success_rate"] for r in rows], "o-", color=colour, ms=4)
+    runs = max((r["runs"] for r in summary), default=0)
+    top.set_ylabel("path cost (joint-space length, rad)")
+    top.set_title(title)
+    top.grid(alpha=0.3)
+    top.legend(fontsize=8)
+    top.text(
+        0.01,
+        0.01,
+        f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds",
+        transform=top.transAxes,
+        fontsize=7,
+    )
+    bottom.set_ylabel("success (%)")
+    bottom.set_ylim(-5, 105)
+    bottom.set_xlabel(xlabel)
+    bottom.grid(alpha=0.3)
+    if x_key == "runtime_mean":
+        bottom.set_xscale("log")
+    fig.tight_layout()
+    with atomic_path(out_png) as tmp:
+        fig.savefig(tmp, dpi=130)
+    plt.close(fig)
+    return Path(out_png)
+
+
+def plot_study(summary: list[dict], out_dir: str | Path) -> list[Path]:
+    """Draw P1 (cost vs n) and P2 (cost vs runtime) from ``summarise`` rows; return the PNGs."""
+    out_dir = Path(out_dir)
+    p1 = _draw(
+        summary, "n", "number of milestones n", "P1: PRM path cost vs n", out_dir / "prm_p1.png"
+    )
+    p2 = _draw(
+        summary,
+        "runtime_mean",
+        "runtime of the run (s, mean over seeds, bars: std; log scale)",
+        "P2: PRM path cost vs runtime",
+        out_dir / "prm_p2.png",
+    )
+    return [p1, p2]
+
+
+def median_cost(summary: list[dict], rule: str = "10logn", n: int = 700) -> float | None:
+    """The median path cost over seeds at (rule, n), as quoted in the writeup."""
+    for row in summary:
+        if row["k_rule"] == rule and row["n"] == n:
+            return row["cost_median"]
+    return None
