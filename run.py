@@ -198,7 +198,8 @@ def cmd_tether(args) -> int:
             shown = (tmap, planner, result)
     tmap, planner, result = shown
     bounds = (tmap.env.xlimit, tmap.env.ylimit)
-    written = [tether_visualizer.draw_tether_query(planner, result, args.out / "tether.png", bounds)]
+    png = args.out / "tether.png"
+    written = [tether_visualizer.draw_tether_query(planner, result, png, bounds)]
     if result.reachable:
         print("tether: animating the motion ...", flush=True)
         gif = args.out / "tether.gif"

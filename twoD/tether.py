@@ -201,7 +201,7 @@ def segment_free(a, b, polygons) -> bool:
 
 @dataclass(frozen=True)
 class TetherClass:
-    """A placement's cable: its reduced ``word``, ``length`` and polyline ``cable`` (K, 2), base first."""
+    """A placement's cable: reduced ``word``, ``length``, polyline ``cable`` (K, 2) from p_b."""
 
     word: Word
     length: float
@@ -425,7 +425,7 @@ class TetherPlanner:
     def _search(self, result: TetherQuery, targets: dict[Word, TetherClass]) -> None:
         """Dijkstra over placements from (p_s, w_s), cost = robot travel, until p_t pops."""
         S, T = -1, -2  # vertex ids of p_s and p_t, outside the graph's range
-        from_s = list(zip(*self._sight(result.p_s), strict=True))
+        from_s = [(u, d, invert(c)) for u, d, c in zip(*self._sight(result.p_s), strict=True)]
         if segment_free(result.p_s, result.p_t, self.polygons):
             from_s.append(
                 (T, float(np.linalg.norm(result.p_t - result.p_s)),
@@ -547,3 +547,37 @@ def load_tether_map(path: str | Path = HERE / "map_tether.json") -> TetherMap:
 def planner_for(tmap: TetherMap, L: float | None = None) -> TetherPlanner:
     """The planner of a loaded map, with its own L unless ``L`` is given."""
     return TetherPlanner(tmap.env.obstacles, tmap.base, tmap.L if L is None else L)
+
+
+def solve_map(tmap: TetherMap, L: float | None = None):
+    """Build the planner of ``tmap``, answer its query; return (planner, result, summary dict).
+
+    The summary holds what a writeup quotes: graph sizes, build and query times in seconds, the
+    query and its answer (lengths in map units, words as lists).
+    """
+    planner = planner_for(tmap, L)
+    result = planner.query(tmap.p_s, tmap.p_t, tmap.w_s)
+    classes = planner.classes_at(tmap.p_t)
+    summary = {
+        "map": tmap.path.name,
+        "obstacles": len(planner.obstacles),
+        "L": planner.L,
+        "visibility_vertices": planner.n_visibility_vertices,
+        "visibility_edges": planner.n_visibility_edges,
+        "gh_nodes": planner.n_gh_nodes,
+        "visibility_time_s": planner.visibility_seconds,
+        "build_time_s": planner.build_seconds,
+        "query_time_s": result.seconds,
+        "query": {"p_s": tmap.p_s.tolist(), "p_t": tmap.p_t.tolist(), "w_s": list(tmap.w_s)},
+        "start_cable_length": result.start.length,
+        "classes_at_target": len(classes),
+        "target_class_lengths": [k.length for k in classes],
+        "reachable": result.reachable,
+        "reason": result.reason,
+        "answer_length": result.length if result.reachable else None,
+        "target_word": None if result.target is None else list(result.target.word),
+        "target_cable_length": None if result.target is None else result.target.length,
+        "retract_vertices": result.retract,
+        "path": None if result.path is None else result.path.tolist(),
+    }
+    return planner, result, summary
