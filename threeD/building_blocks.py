@@ -1,0 +1,375 @@
+"""BuildingBlocks3D: sampling, sphere collision checking, local planner and distance for the UR5e.
+
+Every geometric routine takes one configuration (6,) or a batch (N, 6) of joint angles in radians
+and answers in kind; the single-configuration call is the batch call on one row.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from threeD.environment import Environment
+from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
+
+
+def spheres_overlap(a, radius_a, b, radius_b) -> np.ndarray:
+    """Whether spheres intersect: centre distance strictly below the sum of the radii.
+
+    Parameters
+    ----------
+    a, b : array_like, shape (..., 3)
+        Sphere centres, metres; broadcast against each other.
+    radius_a, radius_b : array_like
+        Radii, metres; broadcast against the centres' leading shape.
+
+    Returns
+    -------
+    ndarray of bool, the broadcast leading shape
+        True where the spheres intersect. Spheres that only touch (distance equal to the sum of
+        radii) do not intersect. Squared distances are compared, so no square root is taken.
+    """
+    diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    reach = np.asarray(radius_a, dtype=float) + np.asarray(radius_b, dtype=float)
+    return squared_norm(diff, axis=-1) < reach * reach
+
+
+def squared_norm(v: np.ndarray, axis: int) -> np.ndarray:
+    """x^2 + y^2 + z^2 of 3-vectors along ``axis``, summed in that order everywhere."""
+    x, y, z = np.moveaxis(v, axis, 0)
+    return x * x + y * y + z * z
+
+
+def dot3(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Dot product of 3-vectors on the last axis, summed x, y, z in that order."""
+    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1] + u[..., 2] * v[..., 2]
+
+
+def segment_distance2(p1, d1, p2, d2) -> np.ndarray:
+    """Squared distance between segments p1 + s d1 and p2 + t d2, s, t in [0, 1].
+
+    Closest points of two segments after Ericson, *Real-Time Collision Detection* (2005),
+    section 5.1.9, vectorised; both segments must have positive length.
+
+    Parameters
+    ----------
+    p1, d1, p2, d2 : ndarray, shape (..., 3)
+        Start points and direction vectors (end - start), metres.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Squared distance, square metres.
+    """
+    r = p1 - p2
+    a, e, b = dot3(d1, d1), dot3(d2, d2), dot3(d1, d2)
+    c, f = dot3(d1, r), dot3(d2, r)
+    denom = a * e - b * b
+    # Parallel segments (denom ~ 0): every s has a closest t on the lines; start from s = 0.
+    parallel = denom <= 1e-12 * a * e
+    s = np.where(parallel, 0.0, np.clip((b * f - c * e) / np.where(parallel, 1.0, denom), 0, 1))
+    t = (b * s + f) / e
+    below, above = t < 0.0, t > 1.0
+    s = np.where(below, np.clip(-c / a, 0.0, 1.0), s)
+    s = np.where(above, np.clip((b - c) / a, 0.0, 1.0), s)
+    t = np.clip(t, 0.0, 1.0)
+    gap = r + s[..., None] * d1 - t[..., None] * d2
+    return dot3(gap, gap)
+
+
+class BuildingBlocks3D:
+    """Sampling, collision checking, local planning and distances for the UR5e.
+
+    Parameters
+    ----------
+    transform : Transform
+        Link transforms and sphere centres of the arm.
+    ur_params : UR5e_PARAMS
+        Geometry: sphere radii, link pairs that can collide, limits, metric weights.
+    env : Environment
+        Obstacle spheres.
+    resolution : float
+        Largest joint-space step of the local planner, radians (positive, default 0.1).
+    p_bias : float
+        Goal-bias probability of ``sample``, in [0, 1] (default 0.05).
+    seed : int or numpy.random.Generator, optional
+        Source of the object's own random numbers.
+    min_configs : int
+        Least number of configurations the local planner checks, at least 2 (default 3: the two
+        end points and the midpoint).
+    chunk_size : int
+        Configurations processed at once by the batch collision checker; bounds memory.
+
+    Attributes
+    ----------
+    dof : int
+        6 joints.
+    limits : ndarray, shape (6, 2)
+        Mechanical limits [low, high] per joint, radians.
+    metric_weights : ndarray, shape (6,)
+        w of ``compute_distance``.
+    """
+
+    dof = 6
+
+    def __init__(
+        self,
+        transform: Transform,
+        ur_params: UR5e_PARAMS,
+        env: Environment,
+        resolution: float = 0.1,
+        p_bias: float = 0.05,
+        seed=None,
+        min_configs: int = 3,
+        chunk_size: int = 16384,
+    ):
+        self.transform = transform
+        self.ur_params = ur_params
+        self.env = env
+        self.resolution = resolution
+        self.p_bias = p_bias
+        self.min_configs = min_configs
+        if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+            raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
+        self.chunk_size = chunk_size
+        self.rng = np.random.default_rng(seed)
+        self.limits = np.asarray(ur_params.mechanical_limits, dtype=float)
+        self.metric_weights = np.asarray(ur_params.metric_weights, dtype=float)
+        self._prepare_collision_model()
+
+    # --- parameters -----------------------------------------------------------------------------
+
+    @property
+    def resolution(self) -> float:
+        """Largest joint-space step (Euclidean norm, radians) between checked configurations."""
+        return self._resolution
+
+    @resolution.setter
+    def resolution(self, value: float) -> None:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"resolution must be a positive number of radians, got {value!r}")
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"resolution must be a positive number of radians, got {value!r}")
+        self._resolution = float(value)
+
+    @property
+    def p_bias(self) -> float:
+        """Probability that ``sample`` returns the goal configuration."""
+        return self._p_bias
+
+    @p_bias.setter
+    def p_bias(self, value: float) -> None:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"p_bias must be a probability in [0, 1], got {value!r}")
+        if not 0.0 <= value <= 1.0:
+            raise ValueError(f"p_bias must be a probability in [0, 1], got {value!r}")
+        self._p_bias = float(value)
+
+    @property
+    def min_configs(self) -> int:
+        """Least number of configurations the local planner checks (2: only the end points)."""
+        return self._min_configs
+
+    @min_configs.setter
+    def min_configs(self, value: int) -> None:
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 2:
+            raise ValueError(f"min_configs must be an integer >= 2, got {value!r}")
+        self._min_configs = int(value)
+
+    # --- sampling and distance ------------------------------------------------------------------
+
+    def sample(self, goal_conf) -> np.ndarray:
+        """A random configuration: ``goal_conf`` with probability p_bias, else uniform in limits.
+
+        Parameters
+        ----------
+        goal_conf : array_like, shape (6,)
+            Goal joint angles, radians.
+
+        Returns
+        -------
+        ndarray, shape (6,)
+            A copy of the goal, or a uniform sample within the mechanical limits, radians.
+        """
+        goal, single = as_conf_batch(goal_conf, name="goal_conf")
+        if not single:
+            raise ValueError(f"goal_conf must have shape (6,), got {np.shape(goal_conf)}")
+        if self.rng.random() < self.p_bias:
+            return goal[0].copy()
+        return self.rng.uniform(self.limits[:, 0], self.limits[:, 1])
+
+    def compute_distance(self, conf1, conf2):
+        """Weighted joint-space distance sqrt(sum_i w_i (conf1_i - conf2_i)^2).
+
+        Parameters
+        ----------
+        conf1, conf2 : array_like, shape (6,) or (N, 6)
+            Joint angles, radians; broadcast against each other.
+
+        Returns
+        -------
+        float or ndarray, shape (N,)
+            Distance in weighted radians.
+        """
+        a, single_a = as_conf_batch(conf1, name="conf1")
+        b, single_b = as_conf_batch(conf2, name="conf2")
+        d = np.sqrt(((a - b) ** 2) @ self.metric_weights)
+        return float(d[0]) if single_a and single_b else d
+
+    def compute_path_cost(self, path) -> float:
+        """Sum of ``compute_distance`` over consecutive rows of ``path`` (m, 6), radians."""
+        q, _ = as_conf_batch(path, name="path")
+        if len(q) < 2:
+            return 0.0
+        return float(np.sum(self.compute_distance(q[:-1], q[1:])))
+
+    # --- collision checking ---------------------------------------------------------------------
+
+    def _prepare_collision_model(self) -> None:
+        """Index arrays of the segments and sphere pairs to test, built once per robot and env."""
+        t, p = self.transform, self.ur_params
+        shoulder = p.ur_links.index("shoulder_link")
+        # The shoulder stands on the floor; every other link's spheres must stay above it.
+        self._floor_segments = np.flatnonzero(t.segment_link != shoulder)
+        self._floor_radius = t.segment_radius[self._floor_segments][:, None]
+        link_of = {link: i for i, link in enumerate(p.ur_links)}
+        pairs = [
+            (ga, gb)
+            for link_a, link_b in p.self_collision_pairs
+            for ga in np.flatnonzero(t.segment_link == link_of[link_a])
+            for gb in np.flatnonzero(t.segment_link == link_of[link_b])
+        ]
+        self._pair_a = np.array([ga for ga, _ in pairs])
+        self._pair_b = np.array([gb for _, gb in pairs])
+        reach = t.segment_radius[self._pair_a] + t.segment_radius[self._pair_b]
+        self._pair_reach2 = reach * reach
+        # A segment's spheres lie within half its length plus their radius of its midpoint.
+        length = (t.segment_count - 1) * np.linalg.norm(t.segment_step_local, axis=1)
+        bound = 0.5 * length + t.segment_radius
+        self._pair_bound2 = (bound[self._pair_a] + bound[self._pair_b]) ** 2
+        self._obstacles = np.asarray(self.env.obstacles, dtype=float).reshape(-1, 3)
+        self._obstacle_radius = float(self.env.radius)
+        if len(self._obstacles):
+            self._obstacle_tree = cKDTree(self._obstacles)
+            self._obstacle_lo = self._obstacles.min(axis=0)[:, None] - self._obstacle_radius
+            self._obstacle_hi = self._obstacles.max(axis=0)[:, None] + self._obstacle_radius
+        else:
+            self._obstacle_tree = None
+
+    def _segment_centres(self, start, step, g: int, cols) -> np.ndarray:
+        """Centres (n_g, 3, c) of segment g's spheres in the configurations ``cols``."""
+        k = np.arange(self.transform.segment_count[g])[:, None, None]
+        return start[g][None, :, cols] + k * step[g][None, :, cols]
+
+    def _self_collision(self, start, step, end) -> np.ndarray:
+        """Self-collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
+
+        Three exact filters, each on what the previous one kept: the bounding spheres of two
+        segments (midpoint, half length + radius) overlap; the segments themselves come closer
+        than the sum of radii; some pair of their spheres does. A small relative margin keeps
+        rounding in the two bounds from ruling out a pair that collides.
+        """
+        pa, pb = self._pair_a, self._pair_b
+        mid = 0.5 * (start + end)
+        gap = mid[pa] - mid[pb]  # (P, 3, n)
+        pair, col = np.nonzero(squared_norm(gap, axis=1) < self._pair_bound2[:, None] * (1 + 1e-9))
+        hit = np.zeros(start.shape[2], dtype=bool)
+        if not len(pair):
+            return hit
+        ga, gb = pa[pair], pb[pair]
+        p1, p2 = start[ga, :, col], start[gb, :, col]  # (K, 3)
+        bound = segment_distance2(p1, end[ga, :, col] - p1, p2, end[gb, :, col] - p2)
+        keep = bound < self._pair_reach2[pair] * (1 + 1e-9) + 1e-12
+        pair, col = pair[keep], col[keep]
+        for i in np.unique(pair):
+            cols = col[pair == i]
+            cols = cols[~hit[cols]]
+            if not len(cols):
+                continue
+            ca = self._segment_centres(start, step, pa[i], cols)[:, None]
+            cb = self._segment_centres(start, step, pb[i], cols)[None, :]
+            d2 = squared_norm(ca - cb, axis=2)  # (n_a, n_b, c)
+            hit[cols[np.any(d2 < self._pair_reach2[i], axis=(0, 1))]] = True
+        return hit
+
+    def _collide_chunk(self, q: np.ndarray) -> np.ndarray:
+        """Collision verdicts of a batch (n, 6) of configurations; True = colliding.
+
+        Cheap exact bounds decide most configurations; sphere pairs are compared one by one only
+        where a bound cannot rule a collision out: a segment's spheres all lie on the segment,
+        so they stay apart from another segment's spheres when the segments are further apart
+        than the sum of radii, and from the obstacles when the segment's box, grown by its
+        radius, misses the obstacles' box. Configurations already found colliding are skipped.
+        """
+        t = self.transform
+        start, step = t.segment_points(q)  # (G, 3, n)
+        end = start + (t.segment_count - 1)[:, None, None] * step
+        fl = self._floor_segments
+        # Centre heights along a segment are linear in k: the lowest is at one of its ends.
+        low = np.minimum(start[fl, 2], end[fl, 2])
+        hit = np.any(low < self._floor_radius, axis=0)
+
+        for check in (self._self_collision, self._obstacle_collision):
+            alive = np.flatnonzero(~hit)
+            if len(alive):
+                hit[alive[check(start[:, :, alive], step[:, :, alive], end[:, :, alive])]] = True
+        return hit
+
+    def _obstacle_collision(self, start, step, end) -> np.ndarray:
+        """Obstacle collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
+
+        A segment's spheres can reach an obstacle only if the segment's box, grown by its radius,
+        meets the obstacles' box grown by theirs; for those, each sphere's nearest obstacle
+        (KD-tree) decides with the same squared-distance rule as everywhere else.
+        """
+        t = self.transform
+        hit = np.zeros(start.shape[2], dtype=bool)
+        if self._obstacle_tree is None:
+            return hit
+        r = t.segment_radius[:, None, None]
+        lo, hi = np.minimum(start, end) - r, np.maximum(start, end) + r
+        near = np.all((lo < self._obstacle_hi) & (hi > self._obstacle_lo), axis=1)  # (G, n)
+        for g in np.flatnonzero(near.any(axis=1)):
+            cols = np.flatnonzero(near[g] & ~hit)
+            if not len(cols):
+                continue
+            centres = self._segment_centres(start, step, g, cols)  # (n_g, 3, c)
+            flat = centres.transpose(0, 2, 1).reshape(-1, 3)  # row k c + j: sphere k, cols[j]
+            reach = t.segment_radius[g] + self._obstacle_radius
+            # Widened a little so that rounding in the tree cannot drop a colliding obstacle.
+            dist, idx = self._obstacle_tree.query(flat, distance_upper_bound=reach * (1 + 1e-9))
+            found = np.flatnonzero(np.isfinite(dist))
+            d2 = squared_norm(flat[found] - self._obstacles[idx[found]], axis=-1)
+            hit[cols[found[d2 < reach * reach] % len(cols)]] = True
+        return hit
+
+    def is_in_collision(self, conf):
+        """Whether configurations collide with the arm itself, the floor or an obstacle.
+
+        The arm is its spheres (``Transform``); two spheres collide when their centres are
+        closer than the sum of their radii. Checked: the nine link pairs that can touch, every
+        link but the shoulder against the floor z = 0, and every link against every obstacle.
+
+        Parameters
+        ----------
+        conf : array_like, shape (6,) or (N, 6)
+            Joint angles, radians.
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (N,)
+            True where the configuration is in collision.
+        """
+        q, single = as_conf_batch(conf)
+        out = np.empty(len(q), dtype=bool)
+        for start in range(0, len(q), self.chunk_size):
+            stop = start + self.chunk_size
+            out[start:stop] = self._collide_chunk(q[start:stop])
+        return bool(out[0]) if single else out
+
+    def config_validity_checker(self, conf):
+        """``~is_in_collision(conf)``: True where a configuration (6,) or (N, 6) is valid."""
+        hit = self.is_in_collision(conf)
+        return not hit if isinstance(hit, bool) else ~hit
