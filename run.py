@@ -209,6 +209,21 @@ def cmd_tether(args) -> int:
     return 0
 
 
+def cmd_inflation_study(args) -> int:
+    """Time, false negatives and false positives of the UR5e sphere model per inflation factor."""
+    from exercises import inflation_study
+
+    samples = inflation_study.random_samples(args.samples)
+    print(f"inflation study: {len(samples)} samples, envs {args.envs}, 9 factors ...", flush=True)
+    study = inflation_study.compute(samples, envs=args.envs, progress=print)
+    print(f"checked everything in {study.total_time_s:.1f} s", flush=True)
+    figure, data = args.out / "inflation_study.png", args.out / "inflation_study.json"
+    inflation_study.draw(study, figure)
+    inflation_study.write(study, data)
+    _done(figure, data)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -287,6 +302,14 @@ def build_parser() -> OneLineParser:
     )
     _add_out(p)
     p.set_defaults(func=cmd_tether)
+
+    p = sub.add_parser("inflation-study", help="inflation factor vs time and errors (5.2.5)")
+    p.add_argument(
+        "--samples", type=int, default=100_000, help="first N of the 100k samples (default all)"
+    )
+    p.add_argument("--envs", type=int, nargs="+", default=[0, 1], help="environments (0 1)")
+    _add_out(p)
+    p.set_defaults(func=cmd_inflation_study)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)

@@ -1,0 +1,243 @@
+"""Inflation factor study (spec 5.2.5): checking time, false negatives and false positives.
+
+The 100,000 random configurations are ``numpy.random.default_rng(0).uniform(-pi, pi,
+size=(100000, 6))`` (radians), generated on demand and cached outside version control. For each
+inflation factor 1.0, 1.1, ..., 1.8 every sample is checked with the batch collision checker
+``BuildingBlocks3D.is_in_collision``; the model at factor 1.0 is the ground truth, so a false
+negative is a sample that collides at 1.0 but not at the factor, a false positive one that is free
+at 1.0 but collides at the factor. Times cover the checking call only, not building the model.
+
+Why an inflated model can miss collisions the finer one finds. Inflating does not simply grow
+each sphere of the factor-1.0 model. A segment of length L covered by spheres of radius f r gets
+max(ceil(L / (f r)) + 1, 3) of them, evenly spaced from one end to the other, so a larger radius
+means fewer spheres whose centres sit at different places. Between two neighbouring centres a
+distance h apart the union of the spheres is only sqrt((f r)^2 - (h / 2)^2) thick, which can be
+less than r, while a sphere of the finer model may be centred exactly there and reach r from the
+axis. Example: the upper arm's x segment (L = 0.425 m, r = 0.05 m) has 10 spheres at factor 1.0
+and 9 at factor 1.1 (spacing 0.0531 m); the fine sphere centred 0.1889 m along the segment lies
+0.0236 m from the nearest coarse centre, where the coarse union is
+sqrt(0.055^2 - 0.0236^2) = 0.0497 m thick, less than the fine sphere's 0.05 m. An obstacle or
+another link touching that part of the fine sphere collides in the fine model and not in the
+inflated one. Hence false negatives need not be zero, nor fall monotonically with the factor,
+even though inflation mostly adds false positives. Only an inflated model whose union contains the
+finer one's would be free of them.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+from outputs import atomic_path, write_json  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+CACHE = ROOT / ".cache" / "random_samples_100k.npy"
+N_SAMPLES = 100_000
+SAMPLE_SEED = 0
+FACTORS = tuple(round(1.0 + 0.1 * i, 1) for i in range(9))
+ENVS = (0, 1)
+TOOL_LENGTH = 0.135  # metres, the gripper
+
+
+def generate_samples(n: int = N_SAMPLES) -> np.ndarray:
+    """The homework's random configurations ``default_rng(0).uniform(-pi, pi, (n, 6))``, radians."""
+    return np.random.default_rng(SAMPLE_SEED).uniform(-np.pi, np.pi, size=(n, 6))
+
+
+def random_samples(n: int = N_SAMPLES, cache: str | Path | None = CACHE) -> np.ndarray:
+    """The first ``n`` of the 100,000 random samples, shape (n, 6), radians.
+
+    The full set is read from ``cache`` (a .npy file) when it holds it, otherwise generated and
+    written there atomically. A cache of the wrong shape, or whose first row differs from the
+    generator's first six numbers, is replaced. ``cache=None`` generates without caching.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= N_SAMPLES:
+        raise ValueError(f"number of samples must be an integer in [1, {N_SAMPLES}], got {n!r}")
+    if cache is None:
+        return generate_samples()[:n]
+    cache = Path(cache)
+    samples = None
+    if cache.is_file():
+        try:
+            samples = np.load(cache, allow_pickle=False)
+        except (OSError, ValueError):
+            samples = None
+        # The generator fills rows in order, so its first 6 draws are the first row.
+        if (
+            samples is None
+            or samples.shape != (N_SAMPLES, 6)
+            or not np.array_equal(samples[0], generate_samples(1)[0])
+        ):
+            samples = None
+    if samples is None:
+        samples = generate_samples()
+        with atomic_path(cache) as tmp:
+            np.save(tmp, samples)
+    return samples[:n]
+
+
+def make_checker(env_idx: int, factor: float):
+    """The UR5e's ``BuildingBlocks3D``, spheres inflated by ``factor``, in env ``env_idx``."""
+    from threeD.building_blocks import BuildingBlocks3D
+    from threeD.environment import Environment
+    from threeD.kinematics import Transform, UR5e_PARAMS
+
+    params = UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH)
+    return BuildingBlocks3D(Transform(params), params, Environment(env_idx))
+
+
+def spheres_per_link(factor: float) -> dict[str, int]:
+    """Number of spheres of each link at ``factor``: the model changes shape, not only size."""
+    from threeD.kinematics import UR5e_PARAMS
+
+    params = UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH)
+    return {link: len(params.local_sphere_coords(link)) for link in params.ur_links}
+
+
+@dataclass
+class EnvStudy:
+    """Results for one environment; arrays are indexed like ``factor``."""
+
+    env_idx: int
+    factor: np.ndarray
+    time_s: np.ndarray
+    in_collision: np.ndarray
+    false_negatives: np.ndarray
+    false_positives: np.ndarray
+
+
+@dataclass
+class InflationStudy:
+    """The whole study: one :class:`EnvStudy` per environment, the sample count, total time."""
+
+    envs: list[EnvStudy]
+    n_samples: int
+    total_time_s: float
+    spheres: dict = field(default_factory=dict)
+
+
+def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
+    """False negatives (truth and not hit) and false positives (hit and not truth), as counts."""
+    return int(np.count_nonzero(truth & ~hit)), int(np.count_nonzero(hit & ~truth))
+
+
+def study_env(
+    env_idx: int,
+    samples: np.ndarray,
+    factors=FACTORS,
+    progress: Callable[[str], None] | None = None,
+) -> EnvStudy:
+    """Check ``samples`` (N, 6) [rad] at every factor in ``env_idx``; factor 1.0 is the truth."""
+    factors = np.asarray(factors, dtype=float)
+    if factors.size == 0 or not np.isclose(factors[0], 1.0):
+        raise ValueError(f"factors must start with the ground truth 1.0, got {factors.tolist()}")
+    if np.any(factors <= 0):
+        raise ValueError(f"inflation factors must be positive, got {factors.tolist()}")
+    times, counts, fns, fps = [], [], [], []
+    truth = None
+    for f in factors:
+        checker = make_checker(env_idx, float(f))
+        checker.is_in_collision(samples[:8])  # first call: allocations outside the timing
+        start = time.perf_counter()
+        hit = checker.is_in_collision(samples)
+        times.append(time.perf_counter() - start)
+        if truth is None:
+            truth = hit
+        fn, fp = compare(truth, hit)
+        counts.append(int(np.count_nonzero(hit)))
+        fns.append(fn)
+        fps.append(fp)
+        if progress:
+            progress(
+                f"env {env_idx}, factor {f:.1f}: {times[-1]:.2f} s, {counts[-1]} in collision, "
+                f"{fn} false negatives, {fp} false positives"
+            )
+    return EnvStudy(
+        env_idx=int(env_idx),
+        factor=factors,
+        time_s=np.array(times),
+        in_collision=np.array(counts),
+        false_negatives=np.array(fns),
+        false_positives=np.array(fps),
+    )
+
+
+def compute(
+    samples: np.ndarray,
+    envs=ENVS,
+    factors=FACTORS,
+    progress: Callable[[str], None] | None = None,
+) -> InflationStudy:
+    """Run :func:`study_env` for each environment on the same samples (N, 6), radians."""
+    samples = np.asarray(samples, dtype=float)
+    if samples.ndim != 2 or samples.shape[1] != 6 or len(samples) == 0:
+        raise ValueError(f"samples must have shape (N, 6) with N >= 1, got {samples.shape}")
+    start = time.perf_counter()
+    results = [study_env(e, samples, factors, progress) for e in envs]
+    return InflationStudy(
+        envs=results,
+        n_samples=len(samples),
+        total_time_s=time.perf_counter() - start,
+        spheres={f"{f:.1f}": spheres_per_link(float(f)) for f in factors},
+    )
+
+
+def draw(study: InflationStudy, path) -> None:
+    """Per environment: checking time (left axis), false negatives and false positives (right)."""
+    fig, axes = plt.subplots(1, len(study.envs), figsize=(6.2 * len(study.envs), 4.4))
+    for ax, env in zip(np.atleast_1d(axes), study.envs, strict=True):
+        ax.plot(env.factor, env.time_s, "o-", color="tab:blue", label="time")
+        ax.set_xlabel("inflation factor (sphere radius / minimum radius)")
+        ax.set_ylabel(f"time to check {study.n_samples} samples (s)", color="tab:blue")
+        ax.set_ylim(0, 1.15 * env.time_s.max())
+        fn_ax = ax.twinx()
+        fn_ax.plot(env.factor, env.false_negatives, "s-", color="tab:red", label="false negatives")
+        fn_ax.set_ylabel("false negatives", color="tab:red")
+        fn_ax.set_ylim(0, max(1, env.false_negatives.max()) * 1.15)
+        fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+        fp_ax = ax.twinx()
+        fp_ax.spines["right"].set_position(("outward", 55))
+        fp_ax.plot(
+            env.factor, env.false_positives, "^--", color="tab:green", label="false positives"
+        )
+        fp_ax.set_ylabel("false positives", color="tab:green")
+        fp_ax.set_ylim(0, max(1, env.false_positives.max()) * 1.15)
+        handles = [a.get_lines()[0] for a in (ax, fn_ax, fp_ax)]
+        ax.legend(handles, [h.get_label() for h in handles], loc="upper left", fontsize=8)
+        ax.set_title(f"environment {env.env_idx}: factor 1.0 is the ground truth")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=150)
+    plt.close(fig)
+
+
+def to_json(study: InflationStudy) -> dict:
+    """The study as the JSON object the writeup quotes, keyed by environment index."""
+    out = {}
+    for env in study.envs:
+        out[str(env.env_idx)] = {
+            "factor": [round(float(f), 10) for f in env.factor],
+            "time_s": env.time_s.tolist(),
+            "in_collision": env.in_collision.tolist(),
+            "false_negatives": env.false_negatives.tolist(),
+            "false_positives": env.false_positives.tolist(),
+            "n_samples": study.n_samples,
+            "spheres_per_link": study.spheres,
+            "total_time_s": study.total_time_s,
+        }
+    return out
+
+
+def write(study: InflationStudy, path) -> None:
+    """Write :func:`to_json` of the study to ``path`` atomically."""
+    write_json(path, to_json(study))
