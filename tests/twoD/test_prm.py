@@ -323,3 +323,60 @@ def test_run_prm_rejects_non_positive_n_or_k(n, k):
     prm = PRMController(START2, GOAL2, plane_world(), seed=0)
     with pytest.raises(ValueError, match="must be a positive integer"):
         prm.run_PRM(n, k)
+
+
+# --- the planar arm ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def arm():
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+
+    env = MapEnvironment()
+    return env, BuildingBlocks2D(env)
+
+
+# Re-check step along each path segment, radians of joint-space distance: five times finer than
+# a 0.01 rad fixed-step local planner.
+RECHECK_STEP = 0.002
+
+
+def dense(path, step):
+    """Configurations every ``step`` (or closer) along the polyline ``path`` (m, dof)."""
+    pieces = []
+    for a, b in itertools.pairwise(path):
+        m = max(2, math.ceil(np.linalg.norm(b - a) / step) + 1)
+        pieces.append(a + np.linspace(0, 1, m)[:, None] * (b - a))
+    return np.vstack(pieces)
+
+
+def test_arm_paths_are_collision_free_along_their_length(arm):
+    env, bb = arm
+    found = 0
+    for seed in range(20):
+        prm = PRMController(env.start, env.goal, bb, seed=seed)
+        path = prm.run_PRM(300, 10)
+        if path is None:
+            continue
+        found += 1
+        np.testing.assert_array_equal(path[0], env.start)
+        np.testing.assert_array_equal(path[-1], env.goal)
+        assert bb.config_validity_checker(dense(path, RECHECK_STEP)).all(), seed
+        assert prm.cost == pytest.approx(bb.compute_path_cost(path), rel=1e-12)
+    assert found >= 15
+
+
+def test_arm_same_seed_same_path(arm):
+    env, bb = arm
+    a = PRMController(env.start, env.goal, bb, seed=5)
+    b = PRMController(env.start, env.goal, bb, seed=5)
+    pa, pb = a.run_PRM(200, 10), b.run_PRM(200, 10)
+    np.testing.assert_array_equal(pa, pb)
+    assert a.cost == b.cost and a.edges == b.edges
+
+
+def test_arm_invalid_goal_is_named(arm):
+    env, bb = arm
+    with pytest.raises(ValueError, match="goal configuration"):
+        PRMController(env.start, [np.pi, 0, 0, 0], bb)  # the arm points out of the map
