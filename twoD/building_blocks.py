@@ -293,27 +293,40 @@ class BuildingBlocks2D:
         checks: a True answer is a proof, a False answer may be a false positive only for edges
         that pass within about D / 2**max_depth of a collision.
         """
-        a, single = _as_batch(q1, self.dof, "q1")
-        b, single_b = _as_batch(q2, self.dof, "q2")
+        valid, _ = self.edge_check_steps(q1, q2)
+        return bool(valid[0]) if np.ndim(q1) == 1 and np.ndim(q2) == 1 else valid
+
+    def edge_check_steps(self, q1, q2) -> tuple[np.ndarray, np.ndarray]:
+        """``edge_validity_checker`` on (E, 4) batches, with the resolution it reached.
+
+        Returns valid (E,) bool and steps (E,) int: 2**d for the deepest bisection level d used
+        on each edge, so 1 / steps is the finest fraction of the edge between two checked
+        configurations.
+        """
+        a, _ = _as_batch(q1, self.dof, "q1")
+        b, _ = _as_batch(q2, self.dof, "q2")
         if a.shape != b.shape:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
         ok = np.zeros(len(a), dtype=bool)
+        steps = np.ones(len(a), dtype=np.int64)
         for lo in range(0, len(a), CHUNK):
             sl = slice(lo, lo + CHUNK)  # bisection work grows with the number of edges
-            ok[sl] = self._edges_valid(a[sl], b[sl])
-        return bool(ok[0]) if single and single_b else ok
+            ok[sl], steps[sl] = self._edges_valid(a[sl], b[sl])
+        return ok, steps
 
-    def _edges_valid(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    def _edges_valid(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         va, ca = self._evaluate(a, clearance=True)
         vb, cb = self._evaluate(b, clearance=True)
         ok = va & vb
+        depth = np.zeros(len(a), dtype=np.int64)
         eid = np.flatnonzero(ok)
         qa, qb, ca, cb = a[eid], b[eid], ca[eid], cb[eid]
-        for _ in range(self.max_depth):
+        for level in range(1, self.max_depth + 1):
             open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa)) & ok[eid]
             eid, qa, qb, ca, cb = eid[open_], qa[open_], qb[open_], ca[open_], cb[open_]
             if len(eid) == 0:
                 break
+            depth[eid] = level
             qm = 0.5 * (qa + qb)
             vm, cm = self._evaluate(qm, clearance=True)
             ok[eid[~vm]] = False
@@ -326,4 +339,4 @@ class BuildingBlocks2D:
         else:
             open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa))
             ok[eid[open_]] = False  # still not certified after max_depth halvings
-        return ok
+        return ok, 2**depth

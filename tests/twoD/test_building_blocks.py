@@ -1,0 +1,350 @@
+"""BuildingBlocks2D: known answers, batch == single, and a slow exact shapely reference."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
+from twoD.environment import MapEnvironment
+from twoD.segments import EdgeSet, segments_intersect
+
+PI = math.pi
+
+
+@pytest.fixture(scope="module")
+def env():
+    return MapEnvironment()
+
+
+@pytest.fixture(scope="module")
+def bb(env):
+    return BuildingBlocks2D(env)
+
+
+# --- slow exact reference: one configuration at a time, shapely objects ----------------------
+
+
+def reference_joints(q):
+    """Joint positions, base first, by an explicit loop over the links."""
+    pts = [(0.0, 0.0)]
+    theta = 0.0
+    for qi, length in zip(q, LINK_LENGTHS, strict=True):
+        theta += qi
+        x, y = pts[-1]
+        pts.append((x + length * math.cos(theta), y + length * math.sin(theta)))
+    return pts
+
+
+def reference_reasons(env, q):
+    """The set of reasons why q is invalid, from shapely predicates (empty when valid)."""
+    reasons = set()
+    if any(abs(qi) > PI for qi in q):
+        reasons.add("joint limits")
+    pts = reference_joints(q)
+    if not all(0 <= x <= env.xlimit[1] and 0 <= y <= env.ylimit[1] for x, y in pts):
+        reasons.add("out of bounds")
+    links = [shapely.LineString(pts[i : i + 2]) for i in range(4)]
+    if any(link.intersects(poly) for link in links for poly in env.obstacle_polygons):
+        reasons.add("obstacle")
+    folded = any(abs(abs(qi) - PI) < 1e-12 for qi in q[1:])
+    if folded or any(links[a].intersects(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)]):
+        reasons.add("self-collision")
+    return reasons
+
+
+def mixed_configurations(rng, n):
+    """A third uniform in the joint box; a third with the first link pointing into the map and
+    the others bent little (arms in bounds that reach the ring); a third pointing into the map
+    and bent anyhow (arms in bounds that fold onto themselves)."""
+    m = n // 3
+    uniform = rng.uniform(-PI, PI, (m, 4))
+    reach = np.column_stack([rng.uniform(0, PI / 2, m), rng.normal(0, 1.2, (m, 3))])
+    bent = np.column_stack([rng.uniform(0.3, 1.3, n - 2 * m), rng.uniform(-PI, PI, (n - 2 * m, 3))])
+    return np.clip(np.vstack([uniform, reach, bent]), -PI, PI)
+
+
+# --- distance ------------------------------------------------------------------------------
+
+
+def test_distance_and_path_cost_known_answers(bb):
+    assert bb.compute_distance([0, 0, 0, 0], [1, 2, 2, 0]) == pytest.approx(3.0)
+    path = np.array([[0, 0, 0, 0], [1, 2, 2, 0], [1, 2, 2, 4]], dtype=float)
+    assert bb.compute_path_cost(path) == pytest.approx(7.0)
+    assert bb.compute_path_cost(path[:1]) == 0.0
+    d = bb.compute_distance(path, np.zeros(4))
+    assert d.shape == (3,)
+    np.testing.assert_allclose(d, [0.0, 3.0, 5.0])
+
+
+# --- forward kinematics --------------------------------------------------------------------
+
+
+def test_fk_straight_arm(bb):
+    np.testing.assert_allclose(
+        bb.compute_forward_kinematics([0, 0, 0, 0]), [[80, 0], [150, 0], [190, 0], [230, 0]]
+    )
+
+
+def test_fk_spec_start(bb, env):
+    # q = [0.78, -0.78, 0, 0]: link 1 at 0.78 rad, links 2-4 horizontal (absolute angle 0).
+    c, s = 80 * math.cos(0.78), 80 * math.sin(0.78)
+    expected = [[c, s], [c + 70, s], [c + 110, s], [c + 150, s]]
+    np.testing.assert_allclose(bb.compute_forward_kinematics(env.start), expected, atol=1e-12)
+
+
+def test_fk_right_angles(bb):
+    # Up 80, right 70, up 40, right 40.
+    q = [PI / 2, -PI / 2, PI / 2, -PI / 2]
+    expected = [[0, 80], [70, 80], [70, 120], [110, 120]]
+    np.testing.assert_allclose(bb.compute_forward_kinematics(q), expected, atol=1e-12)
+
+
+def test_fk_batch_equals_single_and_reference(bb):
+    q = np.random.default_rng(1).uniform(-PI, PI, (200, 4))
+    batch = bb.compute_forward_kinematics(q)
+    assert batch.shape == (200, 4, 2)
+    for i in range(len(q)):
+        np.testing.assert_array_equal(batch[i], bb.compute_forward_kinematics(q[i]))
+        np.testing.assert_allclose(batch[i], reference_joints(q[i])[1:], atol=1e-9)
+
+
+@pytest.mark.parametrize("bad", [np.zeros(3), np.zeros((2, 5)), np.zeros((2, 2, 4))])
+def test_fk_rejects_bad_shapes(bb, bad):
+    with pytest.raises(ValueError, match="shape"):
+        bb.compute_forward_kinematics(bad)
+
+
+# --- self-collision ------------------------------------------------------------------------
+
+
+def with_base(bb, q):
+    return np.vstack([[0.0, 0.0], bb.compute_forward_kinematics(q)])
+
+
+def test_straight_and_start_arms_are_free(bb, env):
+    assert bb.validate_robot(with_base(bb, [0, 0, 0, 0]))
+    # Links 2, 3 and 4 exactly collinear, not overlapping: not a collision.
+    assert bb.validate_robot(with_base(bb, env.start))
+
+
+@pytest.mark.parametrize("q", [[0.5, PI, 0, 0], [0.5, 0, -PI, 0], [0.3, 0.2, 0.1, PI]])
+def test_folded_joint_collides(bb, q):
+    assert not bb.validate_robot(with_base(bb, q))
+
+
+def test_crossing_links_collide(bb):
+    # q = [0, 2.5, 2.5, 0]: J1 = (80, 0), J2 = (80 + 70 cos 2.5, 70 sin 2.5) ~ (23.9, 41.9),
+    # J3 = J2 + 40 (cos 5, sin 5) ~ (35.2, 3.5), J4 ~ (46.6, -34.9): link 4 crosses y = 0 at
+    # x ~ 36, inside link 1.
+    assert not bb.validate_robot(with_base(bb, [0, 2.5, 2.5, 0]))
+    # Hand-made positions: link 3 from (80, 70) to (40, -10) crosses link 1 at x = 45.
+    assert not bb.validate_robot([[0, 0], [80, 0], [80, 70], [40, -10], [0, -10]])
+
+
+def test_link_end_touching_another_link_collides(bb):
+    # The end effector (40, 0) lies on link 1; one unit higher it is free.
+    assert not bb.validate_robot([[0, 0], [80, 0], [80, 60], [40, 60], [40, 0]])
+    assert bb.validate_robot([[0, 0], [80, 0], [80, 60], [40, 60], [40, 1]])
+    # The end effector (80, 30) ends on the middle of link 2 (a T-junction).
+    assert not bb.validate_robot([[0, 0], [80, 0], [80, 60], [40, 30], [80, 30]])
+
+
+def test_collinear_links_overlap_or_not(bb):
+    # Link 4 on the line of link 1: disjoint (gap from x = 10 to 12) is free, overlapping is not.
+    assert bb.validate_robot([[0, 0], [10, 0], [11, 5], [12, 0], [20, 0]])
+    assert not bb.validate_robot([[0, 0], [10, 0], [11, 5], [12, 0], [9, 0]])
+
+
+def test_validate_robot_batch_equals_single(bb):
+    q = mixed_configurations(np.random.default_rng(2), 400)
+    pos = np.concatenate([np.zeros((len(q), 1, 2)), bb.compute_forward_kinematics(q)], axis=1)
+    batch = bb.validate_robot(pos)
+    assert batch.shape == (len(q),) and (~batch).sum() > 20 and batch.sum() > 20
+    assert all(batch[i] == bb.validate_robot(pos[i]) for i in range(len(q)))
+
+
+def test_validate_robot_rejects_bad_shape(bb):
+    with pytest.raises(ValueError, match="positions must have shape"):
+        bb.validate_robot(np.zeros((4, 2)))
+
+
+# --- segment primitives against shapely (exact on small integer coordinates) ----------------
+
+coords = st.integers(0, 6)
+point = st.tuples(coords, coords)
+
+
+@settings(max_examples=400, deadline=None)
+@given(point, point, point, point)
+def test_segments_intersect_matches_shapely(a, b, c, d):
+    if a == b or c == d:
+        return
+    expected = shapely.LineString([a, b]).intersects(shapely.LineString([c, d]))
+    got = segments_intersect(*(np.array(p, dtype=float) for p in (a, b, c, d)), 1e-9)
+    assert bool(got) == expected
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(point, min_size=3, max_size=3), st.lists(point, min_size=2, max_size=2))
+def test_chain_against_polygon_edges_matches_shapely(chain_pts, tri):
+    # A 2-link chain against the boundary of a triangle with vertices tri[0], tri[1], (6, 0)...
+    tri = [tri[0], tri[1], (6, 6)]
+    poly = shapely.Polygon(tri)
+    if not poly.is_valid or poly.area == 0 or len(set(chain_pts)) < 3:
+        return
+    pts = np.array(chain_pts, dtype=float)
+    vec = np.diff(pts, axis=0)
+    lengths = np.hypot(vec[:, 0], vec[:, 1])
+    if np.any(lengths == 0):
+        return
+    edges = EdgeSet([np.array(tri, dtype=float)], 1e-9)
+    hits, clear = edges.chain_tests(pts[None], (vec / lengths[:, None])[None], lengths, True)
+    boundary = poly.exterior
+    links = [shapely.LineString(pts[i : i + 2]) for i in range(2)]
+    assert bool(hits[0]) == any(link.intersects(boundary) for link in links)
+    if not hits[0]:
+        np.testing.assert_allclose(clear[0], [link.distance(boundary) for link in links])
+
+
+# --- validity of configurations ------------------------------------------------------------
+
+
+def test_config_validity_matches_shapely_reference(bb, env):
+    rng = np.random.default_rng(3)
+    q = mixed_configurations(rng, 24000)
+    got = bb.config_validity_checker(q)
+    reasons = [reference_reasons(env, qi) for qi in q]
+    expected = np.array([not r for r in reasons])
+    mismatch = np.flatnonzero(got != expected)
+    assert mismatch.size == 0, f"disagrees at {q[mismatch[:5]].tolist()}"
+    # The sample exercises every case, in bounds.
+    in_bounds = [r for r in reasons if "out of bounds" not in r]
+    assert len(in_bounds) > 8000
+    assert sum("obstacle" in r for r in in_bounds) > 2000
+    assert sum("self-collision" in r for r in in_bounds) > 600
+    assert expected.sum() > 2000
+
+
+def test_invalidity_reasons_match_reference(bb, env):
+    q = mixed_configurations(np.random.default_rng(4), 2000)
+    for qi in q:
+        assert set(bb.invalidity_reasons(qi)) == reference_reasons(env, qi)
+
+
+def test_config_validity_batch_equals_single(bb):
+    q = mixed_configurations(np.random.default_rng(5), 1500)
+    batch = bb.config_validity_checker(q)
+    assert batch.dtype == bool and batch.shape == (len(q),)
+    assert all(batch[i] == bb.config_validity_checker(q[i]) for i in range(len(q)))
+
+
+def test_known_configurations(bb, env):
+    assert bb.config_validity_checker(env.start)
+    assert bb.config_validity_checker(env.goal)
+    assert bb.invalidity_reasons([0.78, 0, 0, 0]) == ["obstacle"]  # straight into the ring
+    assert bb.invalidity_reasons([-0.5, 0, 0, 0]) == ["out of bounds"]
+    assert "joint limits" in bb.invalidity_reasons([0.5, 0, 0, 4.0])
+    assert "self-collision" in bb.invalidity_reasons([0.5, 0.5, PI, 0])
+
+
+def test_base_inside_an_obstacle_makes_everything_invalid(tmp_path):
+    path = tmp_path / "m.json"
+    path.write_text('{"WIDTH": 50, "HEIGHT": 50, "OBSTACLES": [[[0, 0], [30, 0], [0, 30]]]}')
+    bb = BuildingBlocks2D(MapEnvironment(path))
+    assert not bb.config_validity_checker([0.5, 0, 0, 0])
+    path.write_text('{"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": []}')
+    free = BuildingBlocks2D(MapEnvironment(path))
+    assert free.config_validity_checker([0.7, 0, 0, 0])
+    assert free.edge_validity_checker([0.2, 0, 0, 0], [1.3, 0, 0, 0])
+
+
+# --- validity of edges ---------------------------------------------------------------------
+
+
+def test_motion_bound_holds(bb):
+    """Points of link j travel at most D_j (path length) along a straight joint-space step."""
+    rng = np.random.default_rng(6)
+    q = rng.uniform(-PI, PI, (300, 4))
+    dq = rng.normal(0, 0.3, (300, 4))
+    bound = bb._motion_bounds(dq)[:, :4]
+    t = np.linspace(0, 1, 401)
+    qt = (q[:, None] + t[None, :, None] * dq[:, None]).reshape(-1, 4)
+    traj = bb.compute_forward_kinematics(qt).reshape(300, len(t), 4, 2)
+    joints = np.concatenate([np.zeros((300, len(t), 1, 2)), traj], axis=2)  # (300, T, 5, 2)
+    for frac in (0.0, 0.3, 1.0):  # a point that far along each link
+        pts = joints[:, :, :-1] + frac * (joints[:, :, 1:] - joints[:, :, :-1])
+        travelled = np.linalg.norm(np.diff(pts, axis=1), axis=3).sum(axis=1)  # (300, 4)
+        assert np.all(travelled <= bound + 1e-9)
+        assert np.any(travelled > 0.5 * bound)  # the bound is not vacuous
+
+
+def test_edge_through_the_ring_is_rejected(bb):
+    qa, qb = np.array([0.2, 0, 0, 0]), np.array([1.4, 0, 0, 0])
+    assert bb.config_validity_checker(qa) and bb.config_validity_checker(qb)
+    assert not bb.config_validity_checker(0.5 * (qa + qb))  # the straight arm hits the ring
+    assert not bb.edge_validity_checker(qa, qb)
+
+
+def test_start_goal_edge_is_rejected(bb, env):
+    ts = np.linspace(0, 1, 201)[:, None]
+    middle = bb.config_validity_checker(env.start + ts * (env.goal - env.start))
+    assert middle[0] and middle[-1] and not middle.all()
+    assert not bb.edge_validity_checker(env.start, env.goal)
+
+
+def random_edges(bb, rng, n):
+    """Pairs of valid configurations at joint-space distances from 0.05 to 1.5 rad."""
+    qa = np.empty((0, 4))
+    while len(qa) < n:
+        q = mixed_configurations(rng, 20 * n)
+        qa = np.vstack([qa, q[bb.config_validity_checker(q)]])
+    qa = qa[:n]
+    qb = np.empty_like(qa)
+    todo = np.arange(n)
+    while len(todo):
+        step = rng.normal(size=(len(todo), 4))
+        step *= rng.uniform(0.05, 1.5, (len(todo), 1)) / np.linalg.norm(step, axis=1, keepdims=True)
+        cand = qa[todo] + step
+        ok = bb.config_validity_checker(cand)
+        qb[todo[ok]] = cand[ok]
+        todo = todo[~ok]
+    return qa, qb
+
+
+def test_accepted_edges_survive_a_five_times_finer_recheck(bb):
+    rng = np.random.default_rng(7)
+    qa, qb = random_edges(bb, rng, 2000)
+    ok, steps = bb.edge_check_steps(qa, qb)
+    np.testing.assert_array_equal(ok, bb.edge_validity_checker(qa, qb))
+    assert 0.3 < ok.mean() < 0.95  # both answers well represented
+    # Re-check every accepted edge at 5 times the number of its finest certified steps (at
+    # least 100 samples), and every edge on a fixed fine grid.
+    fine = 5 * np.maximum(steps, 20)
+    for i in np.flatnonzero(ok):
+        t = np.linspace(0, 1, min(int(fine[i]), 20000) + 1)[:, None]
+        assert bb.config_validity_checker(qa[i] + t * (qb[i] - qa[i])).all(), i
+    t = np.linspace(0, 1, 201)
+    grid = qa[:, None] + t[None, :, None] * (qb - qa)[:, None]
+    dense_ok = bb.config_validity_checker(grid.reshape(-1, 4)).reshape(len(qa), -1).all(axis=1)
+    assert not np.any(ok & ~dense_ok)
+    # Edges with valid end points whose middle collides: there are many, all rejected.
+    assert (~dense_ok).sum() > 200
+
+
+def test_edge_validity_batch_equals_single(bb):
+    qa, qb = random_edges(bb, np.random.default_rng(8), 150)
+    batch = bb.edge_validity_checker(qa, qb)
+    assert batch.dtype == bool and 0 < batch.sum() < len(batch)
+    assert all(batch[i] == bb.edge_validity_checker(qa[i], qb[i]) for i in range(len(qa)))
+
+
+def test_edge_special_cases(bb, env):
+    assert bb.edge_validity_checker(env.start, env.start)
+    assert not bb.edge_validity_checker([0.78, 0, 0, 0], [0.78, 0, 0, 0])
+    assert not bb.edge_validity_checker(env.start, [0.78, -0.78, 0, 4.0])  # beyond the limits
+    with pytest.raises(ValueError, match="same shape"):
+        bb.edge_validity_checker(np.zeros((3, 4)), np.zeros((2, 4)))
