@@ -79,12 +79,18 @@ def as_points(value, name: str) -> np.ndarray:
 def as_polygon(value, name: str) -> np.ndarray:
     """``value`` as a simple polygon: (V, 2) vertices, V >= 3, closing vertex dropped.
 
-    Raises ValueError naming ``name`` when there are fewer than 3 distinct vertices or the boundary
-    intersects itself.
+    Repeated consecutive vertices are dropped. Raises ValueError naming ``name`` when fewer than 3
+    vertices remain or the boundary intersects itself.
     """
     pts = as_points(value, name)
-    if len(pts) >= 2 and np.array_equal(pts[0], pts[-1]):
-        pts = pts[:-1]
+    # Repeated consecutive vertices (the closing one included) add nothing but zero-length
+    # edges, which have no direction; drop them.
+    if len(pts) >= 2:
+        keep = np.any(pts != np.roll(pts, 1, axis=0), axis=1)
+        keep[0] = True
+        pts = pts[keep]
+        if len(pts) >= 2 and np.array_equal(pts[0], pts[-1]):
+            pts = pts[:-1]
     if len(pts) < 3:
         raise ValueError(f"{name} has {len(pts)} vertices; a polygon needs at least 3")
     poly = shapely.Polygon(pts)
