@@ -21,9 +21,9 @@ ball is proportional to r^d, so shrinking the radius by a factor (1 - eps) loses
 eta_d(eps) of the neighbours: in d = 9 a 10 % smaller radius keeps only about 39 % of them, which
 is why the radius cannot be cut much below its asymptotic value without losing the connectivity
 the optimality proof relies on. Conversely, for a free space the size of the unit ball, r_n stays
-comparable with the whole space for any practical n once d is large; it only drops below the
-thickness of the shell holding half of the volume for astronomically many samples. The study
-computes these figures (``connection`` in the JSON).
+comparable with the whole space for any practical n once d is large: it drops below the
+thickness of the shell holding half of the volume at about 400 samples in d = 2 but only at about
+2e16 in d = 10. The study computes these figures (``connection`` in the JSON).
 """
 
 from __future__ import annotations

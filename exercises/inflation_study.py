@@ -19,8 +19,9 @@ and 9 at factor 1.1 (spacing 0.0531 m); the fine sphere centred 0.1889 m along t
 sqrt(0.055^2 - 0.0236^2) = 0.0497 m thick, less than the fine sphere's 0.05 m. An obstacle or
 another link touching that part of the fine sphere collides in the fine model and not in the
 inflated one. Hence false negatives need not be zero, nor fall monotonically with the factor,
-even though inflation mostly adds false positives. Only an inflated model whose union contains the
-finer one's would be free of them.
+even though inflation mostly adds false positives; they are rare, because such a contact needs an
+obstacle or link within a fraction of a millimetre of a thin spot (the JSON holds the counts).
+Only an inflated model whose union contains the finer one's would be free of them.
 """
 
 from __future__ import annotations

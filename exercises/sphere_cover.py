@@ -51,6 +51,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import quad  # noqa: E402
+from scipy.spatial import cKDTree  # noqa: E402
 
 from outputs import atomic_path, write_json  # noqa: E402
 
@@ -104,8 +105,8 @@ def covered(points: np.ndarray, centres: np.ndarray, radius: float, rtol: float 
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 3:
         raise ValueError(f"points must have shape (N, 3), got {points.shape}")
-    d2 = ((points[:, None, :] - np.asarray(centres)[None, :, :]) ** 2).sum(axis=2)
-    return d2.min(axis=1) <= (radius * (1.0 + rtol)) ** 2
+    nearest, _ = cKDTree(np.asarray(centres, dtype=float)).query(points)
+    return nearest <= radius * (1.0 + rtol)
 
 
 def sample_cylinder(n: int, rng: np.random.Generator) -> np.ndarray:
