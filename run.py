@@ -37,6 +37,41 @@ def _done(*paths) -> None:
 # Each handler takes the parsed arguments and returns an exit status (None means 0).
 
 
+def cmd_arm(args) -> int:
+    """Validity of one planar-arm configuration and why not; PNG of the arm on the map."""
+    import math
+
+    from outputs import atomic_path, write_json
+    from twoD import visualizer
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+
+    q = [args.q1, args.q2, args.q3, args.q4]
+    if not all(math.isfinite(v) for v in q):
+        raise ValueError(f"joint angles must be finite numbers in radians, got {q}")
+    env = MapEnvironment(args.map)
+    bb = BuildingBlocks2D(env)
+    reasons = bb.invalidity_reasons(q)
+    joints = bb.compute_forward_kinematics(q)
+    verdict = "valid" if not reasons else "invalid: " + ", ".join(reasons)
+    print(f"arm: q = {q} rad on {args.map}: {verdict}")
+    x, y = joints[-1]
+    print(f"arm: end effector at ({x:.2f}, {y:.2f})")
+    png = args.out / "arm.png"
+    with atomic_path(png) as tmp:
+        visualizer.plot_arm(env, bb, q, tmp, title=f"q = {q}: {verdict}")
+    data = {
+        "map": str(args.map),
+        "q_rad": q,
+        "valid": not reasons,
+        "reasons": reasons,
+        "joints": joints.tolist(),
+        "file": png.name,
+    }
+    _done(png, write_json(args.out / "arm.json", data))
+    return 0
+
+
 def cmd_ball_volume(args) -> int:
     """eta_d(eps) near the unit ball's surface, Monte-Carlo check, PRM* radius material."""
     from exercises import ball_volume
@@ -224,6 +259,156 @@ def cmd_inflation_study(args) -> int:
     return 0
 
 
+def _ur5e_blocks(env_idx: int, inflation: float = 1.0, **kwargs):
+    """Building blocks of the UR5e in environment ``env_idx`` at ``inflation``."""
+    from threeD.building_blocks import BuildingBlocks3D
+    from threeD.environment import Environment
+    from threeD.kinematics import Transform, UR5e_PARAMS
+
+    params = UR5e_PARAMS(inflation_factor=inflation)
+    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
+
+
+def _describe_collisions(report: dict) -> list[str]:
+    """One line per kind of contact in a ``BuildingBlocks3D.collision_report``."""
+    lines = [f"self: {a} - {b}" for a, b in report["self"]]
+    lines += [f"floor: {link}" for link in report["floor"]]
+    by_link: dict[str, list[int]] = {}
+    for hit in report["obstacles"]:
+        by_link.setdefault(hit["link"], []).append(hit["obstacle"])
+    lines += [f"obstacles: {link} - spheres {ids}" for link, ids in by_link.items()]
+    return lines
+
+
+def cmd_ur5e(args) -> int:
+    """Collision verdict of one UR5e configuration, what collides, and a snapshot."""
+    import numpy as np
+
+    from outputs import write_json
+    from threeD import visualizer
+
+    conf = np.deg2rad(args.q) if args.deg else np.asarray(args.q, dtype=float)
+    bb = _ur5e_blocks(args.env, args.inflation)
+    colliding = bb.is_in_collision(conf)
+    report = bb.collision_report(conf)
+    verdict = "in collision" if colliding else "collision free"
+    print(f"ur5e: {np.round(conf, 4).tolist()} rad, env {args.env}, inflation {args.inflation:g}:")
+    print(f"ur5e: {verdict}")
+    for line in _describe_collisions(report):
+        print(f"ur5e:   {line}")
+    title = f"env {args.env}, inflation {args.inflation:g}: {verdict}"
+    png = visualizer.save_snapshot(args.out / "ur5e.png", bb.transform, bb.env, conf, title)
+    data = {
+        "configuration_rad": conf.tolist(),
+        "env": args.env,
+        "inflation": args.inflation,
+        "in_collision": colliding,
+        "collisions": report,
+        "file": png.name,
+    }
+    _done(png, write_json(args.out / "ur5e.json", data))
+    return 0
+
+
+# Snapshots of sections 5.2.2c, 5.2.3a and 5.2.3b: name, configuration [rad], env, inflation.
+COLLISION_DEMO = [
+    ("inflation_1", [-0.694, -1.376, -2.212, -1.122, 1.570, -2.26], 0, 1.0),
+    ("inflation_3", [-0.694, -1.376, -2.212, -1.122, 1.570, -2.26], 0, 3.0),
+    ("self_free", [0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0], 0, 1.0),
+    ("self_collision", [0.0, -1.5708, 2.9, 0.6, 0.0, 0.0], 0, 1.0),
+    # conf2 of section 5.2.4, and the midpoint of conf1 -> conf2, which crosses the wall.
+    ("env1_free", [0.349066, -1.570796, 1.570796, -1.570796, -1.570796, -0.174533], 1, 1.0),
+    ("env1_wall", [0.872665, -1.413717, 1.666789, -1.832596, -1.570796, -0.174533], 1, 1.0),
+]
+
+
+def cmd_collision_demo(args) -> int:
+    """Snapshots of the spec's collision examples, with their verdicts in collision_demo.json."""
+    from outputs import write_json
+    from threeD import visualizer
+
+    rows, written = [], []
+    for name, conf, env_idx, inflation in COLLISION_DEMO:
+        bb = _ur5e_blocks(env_idx, inflation)
+        colliding = bb.is_in_collision(conf)
+        report = bb.collision_report(conf)
+        verdict = "in collision" if colliding else "collision free"
+        print(f"collision-demo: {name}: env {env_idx}, inflation {inflation:g}: {verdict}")
+        for line in _describe_collisions(report):
+            print(f"collision-demo:   {line}")
+        title = f"{name}: env {env_idx}, inflation {inflation:g}, {verdict}"
+        png = args.out / f"collision_{name}.png"
+        visualizer.save_snapshot(png, bb.transform, bb.env, conf, title)
+        written.append(png)
+        rows.append(
+            {
+                "name": name,
+                "configuration_rad": conf,
+                "env": env_idx,
+                "inflation": inflation,
+                "in_collision": colliding,
+                "collisions": report,
+                "file": png.name,
+            }
+        )
+    written.append(write_json(args.out / "collision_demo.json", {"snapshots": rows}))
+    _done(*written)
+    return 0
+
+
+def cmd_local_planner(args) -> int:
+    """The local planner on section 5.2.4's conf1 -> conf2 in env 1, over resolutions."""
+    import numpy as np
+
+    from outputs import write_json
+
+    conf1_deg, conf2_deg = [80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]
+    conf1, conf2 = np.deg2rad(conf1_deg), np.deg2rad(conf2_deg)
+    bb = _ur5e_blocks(1)
+    distance = float(np.linalg.norm(conf2 - conf1))
+    print(f"local-planner: conf1 -> conf2 in env 1, joint-space distance {distance:.4f} rad")
+    rows = []
+    for min_configs in (2, 3):
+        bb.min_configs = min_configs
+        for resolution in args.resolutions:
+            bb.resolution = resolution
+            configs = bb.local_planner_configs(conf1, conf2)
+            valid = bb.local_planner(conf1, conf2)
+            colliding = np.flatnonzero(bb.is_in_collision(configs)).tolist()
+            rows.append(
+                {
+                    "min_configs": min_configs,
+                    "resolution": resolution,
+                    "configs_checked": len(configs),
+                    "valid": valid,
+                    "colliding_indices": colliding,
+                }
+            )
+            print(
+                f"local-planner: minimum {min_configs}, resolution {resolution:g} rad: "
+                f"{len(configs)} configurations checked, "
+                f"{'valid (True)' if valid else f'invalid (False), colliding {colliding}'}"
+            )
+    data = {
+        "conf1_deg": conf1_deg,
+        "conf2_deg": conf2_deg,
+        "env": 1,
+        "joint_distance_rad": distance,
+        "rule": "m = max(min_configs, ceil(||conf2 - conf1|| / resolution) + 1) evenly spaced "
+        "configurations, both ends included (Euclidean joint-space norm, radians)",
+        "rows": rows,
+    }
+    written = [write_json(args.out / "local_planner.json", data)]
+    if args.gif:
+        from threeD import visualizer
+
+        print("local-planner: animating conf1 -> conf2 ...", flush=True)
+        gif, path = args.out / "local_planner.gif", np.stack([conf1, conf2])
+        written.append(visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=0.15))
+    _done(*written)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -310,6 +495,37 @@ def build_parser() -> OneLineParser:
     p.add_argument("--envs", type=int, nargs="+", default=[0, 1], help="environments (0 1)")
     _add_out(p)
     p.set_defaults(func=cmd_inflation_study)
+
+    p = sub.add_parser("ur5e", help="UR5e collision verdict and snapshot of one configuration")
+    p.add_argument("q", type=float, nargs=6, metavar="Q", help="six joint angles (radians)")
+    p.add_argument("--deg", action="store_true", help="the angles are in degrees")
+    p.add_argument("--env", type=int, default=0, help="environment 0..3 (default 0)")
+    p.add_argument("--inflation", type=float, default=1.0, help="sphere inflation (default 1)")
+    _add_out(p)
+    p.set_defaults(func=cmd_ur5e)
+
+    p = sub.add_parser("collision-demo", help="UR5e collision snapshots (5.2.2c, 5.2.3)")
+    _add_out(p)
+    p.set_defaults(func=cmd_collision_demo)
+
+    p = sub.add_parser("local-planner", help="UR5e local planner over resolutions (5.2.4)")
+    p.add_argument(
+        "--resolutions",
+        type=float,
+        nargs="+",
+        default=[0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.3, 2.0],
+        help="resolutions to try, radians",
+    )
+    p.add_argument("--gif", action="store_true", help="also animate conf1 -> conf2")
+    _add_out(p)
+    p.set_defaults(func=cmd_local_planner)
+
+    p = sub.add_parser("arm", help="is a planar-arm configuration valid, and why not; PNG (4.2)")
+    for i in range(1, 5):
+        p.add_argument(f"q{i}", type=float, metavar=f"Q{i}", help=f"joint {i} angle, radians")
+    p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
+    _add_out(p)
+    p.set_defaults(func=cmd_arm)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)

@@ -373,3 +373,128 @@ class BuildingBlocks3D:
         """``~is_in_collision(conf)``: True where a configuration (6,) or (N, 6) is valid."""
         hit = self.is_in_collision(conf)
         return not hit if isinstance(hit, bool) else ~hit
+
+    def collision_report(self, conf) -> dict:
+        """What one configuration collides with: link pairs, links on the floor, obstacles.
+
+        Every sphere pair is compared (no pruning), so this is also an independent statement of
+        the rules that ``is_in_collision`` applies.
+
+        Parameters
+        ----------
+        conf : array_like, shape (6,)
+            Joint angles, radians.
+
+        Returns
+        -------
+        dict
+            ``self``: list of [link_a, link_b] that intersect; ``floor``: links below z = 0 by
+            less than their radius; ``obstacles``: list of {"link", "obstacle"} (index into
+            ``env.obstacles``), one entry per link and obstacle that intersect.
+        """
+        q, single = as_conf_batch(conf)
+        if not single:
+            raise ValueError(f"conf must have shape (6,), got {np.shape(conf)}")
+        t, p = self.transform, self.ur_params
+        centres = t.sphere_centres(q[0])
+        radius = t.sphere_radius
+        report = {"self": [], "floor": [], "obstacles": []}
+        for link_a, link_b in p.self_collision_pairs:
+            sa, sb = t.link_slices[link_a], t.link_slices[link_b]
+            hits = spheres_overlap(
+                centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
+            )
+            if hits.any():
+                report["self"].append([link_a, link_b])
+        for link in p.ur_links:
+            sl = t.link_slices[link]
+            if link != "shoulder_link" and np.any(centres[sl, 2] < radius[sl]):
+                report["floor"].append(link)
+            if len(self._obstacles):
+                obstacles, obstacle_radius = self._obstacles[None], self._obstacle_radius
+                hits = spheres_overlap(
+                    centres[sl, None], radius[sl, None], obstacles, obstacle_radius
+                )
+                for obstacle in np.flatnonzero(hits.any(axis=0)):
+                    report["obstacles"].append({"link": link, "obstacle": int(obstacle)})
+        return report
+
+    # --- local planner --------------------------------------------------------------------------
+
+    def _edge_configs(self, q1: np.ndarray, q2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Configurations the local planner checks on edges q1[e] -> q2[e], both (E, 6).
+
+        Edge e gets m_e = max(min_configs, ceil(||q2[e] - q1[e]|| / resolution) + 1) evenly
+        spaced configurations including both ends (Euclidean norm in joint space, radians), so
+        neighbouring checked configurations are at most ``resolution`` apart.
+
+        Returns
+        -------
+        configs : ndarray, shape (sum m_e, 6)
+            Edge by edge, from q1[e] to q2[e].
+        edge : ndarray of int, shape (sum m_e,)
+            The edge of each row.
+        """
+        length = np.linalg.norm(q2 - q1, axis=1)
+        # Rounding keeps an exact multiple of the resolution from gaining a configuration.
+        steps = np.ceil(np.round(length / self.resolution, 9)).astype(int)
+        m = np.maximum(self.min_configs, steps + 1)
+        edge = np.repeat(np.arange(len(q1)), m)
+        first = np.cumsum(m) - m
+        frac = (np.arange(len(edge)) - first[edge]) / (m[edge] - 1)
+        # (1 - f) q1 + f q2 gives both end points exactly.
+        configs = (1 - frac)[:, None] * q1[edge] + frac[:, None] * q2[edge]
+        return configs, edge
+
+    def local_planner_configs(self, prev_conf, current_conf) -> np.ndarray:
+        """The (m, 6) configurations ``local_planner`` checks from prev_conf to current_conf.
+
+        m = max(min_configs, ceil(||current_conf - prev_conf|| / resolution) + 1), evenly spaced,
+        both ends included; radians.
+        """
+        q1, single1 = as_conf_batch(prev_conf, name="prev_conf")
+        q2, single2 = as_conf_batch(current_conf, name="current_conf")
+        if not (single1 and single2):
+            raise ValueError("prev_conf and current_conf must each have shape (6,)")
+        return self._edge_configs(q1, q2)[0]
+
+    def edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
+        """Whether straight joint-space edges are collision free at the planner's resolution.
+
+        Parameters
+        ----------
+        q1, q2 : array_like, shape (6,) or (E, 6)
+            Edge end points, radians. Angles are not wrapped: the edge is the straight segment.
+        max_configs : int
+            Configurations checked at once; edges are taken in groups to bound memory.
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (E,)
+            True where every configuration of ``local_planner_configs`` on the edge is valid.
+        """
+        a, single_a = as_conf_batch(q1, name="q1")
+        b, single_b = as_conf_batch(q2, name="q2")
+        if a.shape != b.shape:
+            raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
+        valid = np.empty(len(a), dtype=bool)
+        length = np.linalg.norm(b - a, axis=1)
+        per_edge = np.maximum(self.min_configs, np.ceil(length / self.resolution) + 2)
+        start = 0
+        while start < len(a):
+            # Take edges while their configurations fit in max_configs (at least one edge).
+            stop = start + max(1, int(np.searchsorted(np.cumsum(per_edge[start:]), max_configs)))
+            configs, edge = self._edge_configs(a[start:stop], b[start:stop])
+            hit = self.is_in_collision(configs)
+            valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+            start = stop
+        return bool(valid[0]) if single_a and single_b else valid
+
+    def local_planner(self, prev_conf, current_conf) -> bool:
+        """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.
+
+        Checks the configurations of ``local_planner_configs``: with min_configs = 2 and a coarse
+        resolution only the two given configurations, else evenly spaced intermediate ones too.
+        """
+        configs = self.local_planner_configs(prev_conf, current_conf)
+        return not bool(np.any(self.is_in_collision(configs)))
