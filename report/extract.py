@@ -28,6 +28,7 @@ from report.values import (
     need,
     percent,
     read_sources,
+    sci,
     seconds,
     sig,
     word,
@@ -57,7 +58,7 @@ def figure(values: Values, key: str, name: str, src: Source) -> None:
 
 def vector(q, digits: int = 3) -> str:
     """A configuration as ``[a, b, ...]`` for the text."""
-    return "$[" + ",\\ ".join(fixed(x, digits).replace("$", "") for x in q) + "]$"
+    return r"\ensuremath{[" + ",\\ ".join(f"{x:.{digits}f}" for x in q) + "]}"
 
 
 # --- section 2 -----------------------------------------------------------------------------------
@@ -80,10 +81,14 @@ def _ball_volume(data, src: Source, v: Values) -> None:
             table[dim].append(percent(value))
         v[f"ball.eta.{label}.dmax"] = percent(values[np.argmax(d)])
         v[f"ball.keep.{label}.dmax"] = percent(1.0 - values[np.argmax(d)])
-        if math.isclose(eps, 0.1):
-            for dim in (2, 9):
-                if dim in d:
-                    v[f"ball.warmup.d{dim}.option"] = _warmup_option(values[list(d).index(dim)])
+    for dim, answer in need(data, "warmup", src).items():
+        v[f"ball.warmup.d{dim}.eta"] = percent(need(answer, "eta", src))
+        v[f"ball.warmup.d{dim}.option"] = _warmup_option(need(answer, "option", src))
+    mc = need(data, "monte_carlo", src)
+    v["ball.mc.samples"] = integer(need(mc, "n_samples_per_d", src))
+    v["ball.mc.maxz"] = fixed(need(mc, "max_abs_z", src), 1)
+    v["ball.mc.count"] = str(len(d) * len(eps_list))
+    _connection(need(data, "connection", src), d, src, v)
     v["ball.dmin"], v["ball.dmax"] = str(d.min()), str(d.max())
     v["ball.eps.list"] = ", ".join(f"{e:g}" for e in eps_list)
     v["ball.table.head"] = " & ".join(rf"$\eta_d({e:g})$" for e in eps_list)
@@ -94,11 +99,37 @@ def _ball_volume(data, src: Source, v: Values) -> None:
     figure(v, "ball", "ball_volume.png", src)
 
 
-def _warmup_option(fraction: float) -> str:
-    """The warm-up's answer nearest to ``fraction``: (a) 1%, (b) 10%, (c) 20% or (d) 60%."""
-    options = {"a": 0.01, "b": 0.10, "c": 0.20, "d": 0.60}
-    letter = min(options, key=lambda o: abs(math.log(options[o] / fraction)))
-    return f"({letter}), roughly {percent(options[letter], 0)}"
+WARMUP_OPTIONS = {"a": r"1\%", "b": r"10\%", "c": r"20\%", "d": r"60\%"}
+
+
+def _warmup_option(letter: str) -> str:
+    """The warm-up's multiple-choice answer, e.g. ``(c), roughly 20%``."""
+    return f"({letter}), roughly {WARMUP_OPTIONS[letter]}"
+
+
+def _connection(c: dict, d: np.ndarray, src: Source, v: Values) -> None:
+    """PRM* radii and neighbour counts against the shells that hold most of a ball's volume."""
+    dims = [int(x) for x in d]
+    counts = [int(n) for n in need(c, "n", src)]
+    v["ball.conn.nmax"] = sci(max(counts))
+    v["ball.conn.nmin"] = sci(min(counts))
+    per_d = {
+        "gamma": need(c, "gamma_star", src),
+        "shell50": need(c, "shell_thickness_50", src),
+        "shell90": need(c, "shell_thickness_90", src),
+        "nshell": need(c, "n_for_radius_below_shell_50", src),
+    }
+    for dim_i, dim in enumerate(dims):
+        for name in ("gamma", "shell50", "shell90"):
+            v[f"ball.conn.{name}.d{dim}"] = fixed(per_d[name][dim_i], 3)
+        v[f"ball.conn.nshell.d{dim}"] = sci(per_d["nshell"][dim_i])
+        for n in counts:
+            radius = need(need(c, "prm_star_radius", src), str(n), src)[dim_i]
+            near = need(need(c, "expected_neighbours_at_centre", src), str(n), src)[dim_i]
+            tag = "nmax" if n == max(counts) else f"n{n}"
+            v[f"ball.conn.radius.{tag}.d{dim}"] = fixed(radius, 3)
+            v[f"ball.conn.neigh.{tag}.d{dim}"] = integer(near)
+    figure(v, "ballconn", "ball_volume_connection.png", src)
 
 
 def _eps_key(eps: float, eta: dict, src: Source) -> str:
@@ -107,6 +138,182 @@ def _eps_key(eps: float, eta: dict, src: Source) -> str:
         if math.isclose(float(key), eps):
             return key
     raise Malformed(f"{src.file}: eta has no entry for eps = {eps:g}")
+
+
+# --- section 3 -----------------------------------------------------------------------------------
+
+
+@extractor("tether.json", "tether", "tether")
+def _tether(data, src: Source, v: Values) -> None:
+    for name, tag in (("example", "ex"), ("many", "many")):
+        run = need(data, name, src)
+        p = f"tether.{tag}"
+        v[f"{p}.map"] = str(need(run, "map", src)).replace("_", r"\_")
+        for key in ("obstacles", "visibility_vertices", "visibility_edges", "gh_nodes"):
+            v[f"{p}.{key.replace('_', '')}"] = integer(need(run, key, src))
+        v[f"{p}.classes"] = integer(need(run, "classes_at_target", src))
+        v[f"{p}.L"] = sig(need(run, "L", src), 3)
+        for key in ("visibility_time_s", "build_time_s", "query_time_s"):
+            v[f"{p}.{key.split('_')[0]}time"] = seconds(need(run, key, src))
+        query = need(run, "query", src)
+        v[f"{p}.ps"] = _point(need(query, "p_s", src))
+        v[f"{p}.pt"] = _point(need(query, "p_t", src))
+        v[f"{p}.ws"] = word(need(query, "w_s", src))
+        v[f"{p}.wsplain"] = _plain_word(need(query, "w_s", src))
+        v[f"{p}.startcable"] = fixed(need(run, "start_cable_length", src), 1)
+        lengths = floats(run, "target_class_lengths", src)
+        shown = ", ".join(fixed(x, 1) for x in lengths[:5])
+        v[f"{p}.lengths"] = shown + (r", \dots" if len(lengths) > 5 else "")
+        v[f"{p}.shortestclass"] = fixed(lengths.min(), 1) if len(lengths) else "--"
+        v[f"{p}.longestclass"] = fixed(lengths.max(), 1) if len(lengths) else "--"
+        if not need(run, "reachable", src):
+            raise Malformed(f"{src.file}: the {name} query is unreachable: {run.get('reason')}")
+        v[f"{p}.answer"] = fixed(need(run, "answer_length", src), 1)
+        v[f"{p}.wt"] = word(need(run, "target_word", src))
+        v[f"{p}.wtplain"] = _plain_word(need(run, "target_word", src))
+        v[f"{p}.targetcable"] = fixed(need(run, "target_cable_length", src), 1)
+        v[f"{p}.retract"] = integer(need(run, "retract_vertices", src))
+        v[f"{p}.bends"] = integer(max(len(need(run, "path", src)) - 2, 0))
+    figure(v, "tether", "tether.png", src)
+
+
+def _point(p) -> str:
+    return f"\\ensuremath{{({float(p[0]):g}, {float(p[1]):g})}}"
+
+
+def _plain_word(w) -> str:
+    """A word as the figures print it, e.g. ``(+4, +1)``."""
+    return "(" + ", ".join(f"{int(x):+d}" for x in w) + ")"
+
+
+# --- section 4.3 ---------------------------------------------------------------------------------
+
+PRM_RULES = {
+    # rule as the study names it: (key part, label in the text)
+    "5": ("k5", r"$k=5$"),
+    "10": ("k10", r"$k=10$"),
+    "logn": ("logn", r"$k=\lceil\ln n\rceil$"),
+    "10logn": ("tenlogn", r"$k=\lceil 10\ln n\rceil$"),
+    "n/10": ("ntenth", r"$k=\lceil n/10\rceil$"),
+    "kprm": ("kprm", r"$k$-PRM$^*$"),
+}
+
+
+def _rule_key(rule: str) -> str:
+    return PRM_RULES[rule][0] if rule in PRM_RULES else "".join(c for c in rule if c.isalnum())
+
+
+def _rule_label(rule: str) -> str:
+    return PRM_RULES[rule][1] if rule in PRM_RULES else rf"\texttt{{{_rule_key(rule)}}}"
+
+
+@extractor("prm.json", "prm", "path")
+def _prm_path(data, src: Source, v: Values) -> None:
+    if not need(data, "success", src):
+        raise Malformed(f"{src.file}: the example run found no path; rerun `python run.py prm`")
+    v["path.n"] = integer(need(data, "n", src))
+    v["path.k"] = integer(need(data, "k", src))
+    v["path.rule"] = _rule_label(str(need(data, "k_rule", src)))
+    v["path.seed"] = str(need(data, "seed", src))
+    v["path.cost"] = fixed(need(data, "cost", src), 2)
+    v["path.nodes"] = integer(need(data, "nodes", src))
+    v["path.edges"] = integer(need(data, "edges", src))
+    v["path.time"] = seconds(need(data, "runtime_s", src))
+    path = np.asarray(need(data, "path", src), dtype=float)
+    v["path.waypoints"] = str(len(path))
+    v["path.start"] = vector(path[0], 2)
+    v["path.goal"] = vector(path[-1], 2)
+    figure(v, "path", "prm_path.png", src)
+
+
+@extractor("prm_study.json", "prm-study", "prm")
+def _prm_study(data, src: Source, v: Values) -> None:
+    runs = need(data, "runs", src)
+    if not runs:
+        raise Malformed(f"{src.file}: no runs")
+    rules = list(dict.fromkeys(need(r, "k_rule", src) for r in runs))
+    ns = sorted({int(need(r, "n", src)) for r in runs})
+    seeds = sorted({int(need(r, "seed", src)) for r in runs})
+    v["prm.seeds"] = str(len(seeds))
+    v["prm.runs"] = integer(len(runs))
+    v["prm.rules"] = str(len(rules))
+    v["prm.nmin"], v["prm.nmax"] = str(ns[0]), str(ns[-1])
+    v["prm.nsteps"] = str(len(ns) - 1)
+    failed = [r for r in runs if not need(r, "success", src)]
+    v["prm.fail"] = integer(len(failed))
+    v["prm.fail.pct"] = percent(len(failed) / len(runs))
+    where = sorted({int(r["n"]) for r in failed})
+    v["prm.fail.where"] = ", ".join(f"$n={n}$" for n in where) if where else "no $n$"
+    cost_rows, time_rows, at_max, points = [], [], {}, []
+    for rule in rules:
+        key = _rule_key(rule)
+        means, cells, tcells = [], [], []
+        for n in ns:
+            group = [r for r in runs if r["k_rule"] == rule and int(r["n"]) == n]
+            costs = np.array([r["cost"] for r in group if r["success"]], dtype=float)
+            times = np.array([float(need(r, "runtime_s", src)) for r in group])
+            p = f"prm.{key}.n{n}"
+            v[f"{p}.k"] = str(int(need(group[0], "k", src)))
+            v[f"{p}.succ"] = f"{len(costs)}/{len(group)}"
+            v[f"{p}.time"] = seconds(times.mean())
+            v[f"{p}.timeval"] = sig(times.mean(), 2)
+            if all("edges" in r for r in group):
+                v[f"{p}.edges"] = integer(np.mean([r["edges"] for r in group]))
+            if len(costs) == len(group):  # the front compares runs that all found a path
+                points.append((times.mean(), costs.mean(), rule, n))
+            mean = costs.mean() if len(costs) else math.nan
+            means.append(mean)
+            if len(costs):
+                v[f"{p}.cost"] = fixed(mean, 2)
+                v[f"{p}.median"] = fixed(np.median(costs), 2)
+                v[f"{p}.min"] = fixed(costs.min(), 2)
+                v[f"{p}.max"] = fixed(costs.max(), 2)
+            mark = "" if len(costs) == len(group) else f"$^{{{len(costs)}/{len(group)}}}$"
+            cells.append((fixed(mean, 2) if len(costs) else "--") + mark)
+            tcells.append(sig(times.mean(), 2))
+            if n == ns[-1]:
+                at_max[rule] = (mean, times.mean())
+        means = np.array(means)
+        ok = means[~np.isnan(means)]
+        rises = int(np.sum(np.diff(ok) > 0))
+        v[f"prm.{key}.rises"] = str(rises)
+        v[f"prm.{key}.label"] = _rule_label(rule)
+        if len(ok) >= 2:
+            v[f"prm.{key}.gain"] = percent(1 - ok[-1] / ok[0], 0)
+            v[f"prm.{key}.spread"] = fixed(ok.max() - ok.min(), 2)
+        cost_rows.append(f"{_rule_label(rule)} & " + " & ".join(cells) + r" \\")
+        time_rows.append(f"{_rule_label(rule)} & " + " & ".join(tcells) + r" \\")
+    v["prm.table.cols"] = "r" * len(ns)
+    v["prm.table.head"] = " & ".join(f"$n={n}$" for n in ns)
+    v["prm.table.cost.body"] = " ".join(cost_rows)
+    v["prm.table.time.body"] = " ".join(time_rows)
+    done = {r: c for r, c in at_max.items() if not math.isnan(c[0])}
+    if done:
+        best = min(done, key=lambda r: done[r][0])
+        worst = max(done, key=lambda r: done[r][0])
+        fastest = min(done, key=lambda r: done[r][1])
+        slowest = max(done, key=lambda r: done[r][1])
+        for name, rule in (
+            ("best", best),
+            ("worst", worst),
+            ("fastest", fastest),
+            ("slowest", slowest),
+        ):
+            v[f"prm.{name}.label"] = _rule_label(rule)
+            v[f"prm.{name}.cost"] = fixed(done[rule][0], 2)
+            v[f"prm.{name}.time"] = seconds(done[rule][1])
+        v["prm.timeratio"] = sig(done[slowest][1] / done[fastest][1], 2)
+        v["prm.costratio"] = percent(1 - done[best][0] / done[worst][0], 0)
+    # Pareto front of P2: the (rule, n) whose mean cost no faster run matches.
+    front, best_cost = [], math.inf
+    for t, c, rule, n in sorted(points):
+        if c < best_cost:
+            front.append(f"{_rule_label(rule)} at $n={n}$ ({fixed(c, 2)} in {seconds(t)})")
+            best_cost = c
+    v["prm.pareto"] = "; ".join(front)
+    v["prm.pareto.count"] = str(len(front))
+    figure(v, "prmpone", "prm_p1.png", src)
+    figure(v, "prmptwo", "prm_p2.png", src)
 
 
 # --- section 5.2.2 (a) ---------------------------------------------------------------------------
@@ -124,11 +331,18 @@ def _sphere_cover(data, src: Source, v: Values) -> None:
             raise Malformed(f"{src.file}: cover {k} must hold {k} centres [x, y, z]")
         xs = ", ".join(_times_r(x) for x in centres[:, 0])
         v[f"cover.{k}.radius"] = sig(radius, 4)
-        v[f"cover.{k}.centres"] = f"$x \\in \\{{{xs}\\}}$"
+        v[f"cover.{k}.centres"] = f"\\ensuremath{{x \\in \\{{{xs}\\}}}}"
         v[f"cover.{k}.excess"] = sig(excess, 3)
+        v[f"cover.{k}.excess.exact"] = sig(need(cover, "excess_volume_ratio_exact", src), 3)
+        v[f"cover.{k}.piece"] = sig(need(cover, "sub_cylinder_length", src), 3)
+        v[f"cover.{k}.points"] = integer(need(cover, "n_points_checked", src))
+        v[f"cover.{k}.covered"] = "all" if need(cover, "all_covered", src) else "not all"
+        v[f"cover.{k}.shrunk"] = integer(need(cover, "shrunk_1pct_uncovered_random_points", src))
+        v[f"cover.{k}.lateral"] = fixed(need(cover, "max_lateral_area_ratio", src), 3)
         rows.append(
             rf"{k} & {v.text[f'cover.{k}.centres']} & ${sig(radius, 4)}\,r$ & "
-            rf"{sig(excess, 3)} \\"
+            rf"{sig(excess, 3)} & {v.text[f'cover.{k}.lateral']} & "
+            rf"{v.text[f'cover.{k}.shrunk']} \\"
         )
     v["cover.table.body"] = " ".join(rows)
     figure(v, "cover", "sphere_cover.png", src)
@@ -136,7 +350,9 @@ def _sphere_cover(data, src: Source, v: Values) -> None:
 
 def _times_r(x: float) -> str:
     """A length in units of r, e.g. ``0.5r``; ``0`` stays ``0``."""
-    return "0" if abs(x) < 1e-12 else f"{x:g}r".replace("-", "-")
+    if abs(x) < 1e-12:
+        return "0"
+    return "r" if abs(x - 1) < 1e-12 else f"{x:g}r"
 
 
 # --- section 5.2.5 -------------------------------------------------------------------------------
@@ -163,13 +379,55 @@ def _inflation(data, src: Source, v: Values) -> None:
             v[f"{p}.f{f:.1f}.fn"] = integer(fn[i])
             v[f"{p}.f{f:.1f}.fp"] = integer(fp[i])
         v[f"{p}.table.body"] = " ".join(rows)
+        v[f"{p}.fn.total"] = integer(fn.sum())
         v[f"{p}.fn.max"] = integer(fn.max())
         v[f"{p}.fp.max"] = integer(fp.max())
         v[f"{p}.time.min"] = seconds(time_s.min())
         v[f"{p}.time.max"] = seconds(time_s.max())
         v[f"{p}.time.ratio"] = sig(time_s.max() / time_s.min(), 2)
+        v[f"{p}.time.first"] = seconds(time_s[0])
+        v[f"{p}.time.last"] = seconds(time_s[-1])
+        v[f"{p}.time.trend"] = "falls" if time_s[-1] < time_s[0] else "rises"
+        n = int(need(study, "n_samples", src))
+        v["inflation.samples"] = integer(n)
         v[f"{p}.hits.base"] = integer(hits[0])
-        v[f"{p}.hits.base.pct"] = percent(hits[0] / 100_000, 1)
+        v[f"{p}.hits.base.pct"] = percent(hits[0] / n, 1)
+        v[f"{p}.hits.last.pct"] = percent(hits[-1] / n, 1)
+        v[f"{p}.fp.last.pct"] = percent(fp[-1] / n, 1)
+        v[f"{p}.fp.last.rel"] = percent(fp[-1] / max(n - hits[0], 1), 0)
+        v[f"{p}.total"] = seconds(need(study, "total_time_s", src))
+        every = [f for f, h in zip(factor, hits, strict=True) if h == n]
+        v[f"{p}.allfrom"] = f"{every[0]:.1f}" if every else "none"
+        v[f"{p}.fmin"], v[f"{p}.fmax"] = f"{factor[0]:.1f}", f"{factor[-1]:.1f}"
+        spheres = need(study, "spheres_per_link", src)
+        for f in factor:
+            counts = need(spheres, f"{f:.1f}", src)
+            v[f"{p}.f{f:.1f}.spheres"] = integer(sum(counts.values()))
+        first = need(spheres, f"{factor[0]:.1f}", src)
+        v["inflation.links.head"] = " & ".join(
+            link.removesuffix("_link").replace("_", r"\_") for link in first
+        )
+        v["inflation.links.cols"] = "r" * len(first)
+        v["inflation.links.body"] = " ".join(
+            f"{f:.1f} & "
+            + " & ".join(str(c) for c in need(spheres, f"{f:.1f}", src).values())
+            + r" \\"
+            for f in factor
+        )
+    envs = sorted(data, key=int)
+    factors = [f"{f:.1f}" for f in floats(need(data, envs[0], src), "factor", src)]
+    rows = []
+    for f in factors:
+        cells = [f]
+        for env in envs:
+            p = f"inflation.env{env}.f{f}"
+            if f"{p}.time" not in v.text:
+                raise Malformed(f"{src.file}: env {env} lacks inflation factor {f}")
+            cells += [v.text[f"{p}.{c}"] for c in ("time", "hits", "fn", "fp")]
+        rows.append(" & ".join(cells) + r" \\")
+    v["inflation.table.both"] = " ".join(rows)
+    v["inflation.table.cols"] = "r" + "rrrr" * len(envs)
+    figure(v, "inflation", "inflation_study.png", src)
 
 
 def generate(out_dir: Path, files: list[str] | None = None) -> Values:

@@ -45,9 +45,9 @@ class Malformed(ValueError):
 
 
 def fixed(x: float, digits: int = 2) -> str:
-    """``x`` with ``digits`` decimals; a minus sign in math mode so it typesets as one."""
+    """``x`` with ``digits`` decimals; a minus sign that works in text and math."""
     text = f"{float(x):.{digits}f}"
-    return text.replace("-", "$-$", 1) if text.startswith("-") else text
+    return text.replace("-", r"\ensuremath{-}", 1) if text.startswith("-") else text
 
 
 def sig(x: float, digits: int = 3) -> str:
@@ -57,6 +57,21 @@ def sig(x: float, digits: int = 3) -> str:
         return fixed(x, digits - 1)
     decimals = max(digits - 1 - math.floor(math.log10(abs(x))), 0)
     return fixed(round(x, decimals), decimals)
+
+
+def sci(x: float, digits: int = 2) -> str:
+    """``x`` in math mode as ``a\\times 10^{b}`` with ``digits`` significant figures; plain
+    below 10^4."""
+    x = float(x)
+    if abs(x) < 1e4:
+        return sig(x, digits)
+    exponent = math.floor(math.log10(abs(x)))
+    mantissa = round(x / 10**exponent, digits - 1)
+    if abs(mantissa) >= 10:
+        mantissa, exponent = mantissa / 10, exponent + 1
+    if mantissa == 1:
+        return f"\\ensuremath{{10^{{{exponent}}}}}"
+    return f"\\ensuremath{{{mantissa:.{digits - 1}f}\\times 10^{{{exponent}}}}}"
 
 
 def integer(n: float) -> str:
@@ -84,9 +99,9 @@ def word(letters: Iterable[int]) -> str:
     """An h-signature word (signed obstacle indices) in math mode, e.g. ``$o_1 o_2^{-1}$``."""
     letters = list(letters)
     if not letters:
-        return r"$\varepsilon$"
+        return r"\ensuremath{\varepsilon}"
     parts = [f"o_{{{abs(a)}}}" + ("^{-1}" if a < 0 else "") for a in letters]
-    return "$" + r"\,".join(parts) + "$"
+    return r"\ensuremath{" + r"\,".join(parts) + "}"
 
 
 # --- reading result files ------------------------------------------------------------------------
