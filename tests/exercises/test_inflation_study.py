@@ -97,3 +97,11 @@ def test_json_keys_and_figure(small_study, tmp_path):
         assert entry["n_samples"] == 1500
     inf.draw(small_study, tmp_path / "inflation_study.png")
     assert (tmp_path / "inflation_study.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_command_line_rejects_bad_sample_count(tmp_path, capsys):
+    import run
+
+    assert run.main(["inflation-study", "--samples", "0", "--out", str(tmp_path)]) == 2
+    assert "number of samples" in capsys.readouterr().err
+    assert not tmp_path.exists() or not any(tmp_path.iterdir())

@@ -103,3 +103,12 @@ def test_json_keys_and_figure(tmp_path):
         assert entry["all_covered"] and entry["shrunk_1pct_rim_point_uncovered"]
     sc.draw(results, tmp_path / "sphere_cover.png")
     assert (tmp_path / "sphere_cover.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_command_line_writes_files(tmp_path, capsys):
+    import run
+
+    assert run.main(["sphere-cover", "--samples", "500", "--out", str(tmp_path)]) == 0
+    assert {p.name for p in tmp_path.iterdir()} == {"sphere_cover.png", "sphere_cover.json"}
+    assert f"wrote {tmp_path / 'sphere_cover.json'}" in capsys.readouterr().out
+    assert run.main(["sphere-cover", "--samples", "0", "--out", str(tmp_path)]) == 2
