@@ -258,7 +258,7 @@ def draw(results: list[CoverResult], path) -> None:
         for c in res.centres:
             ax.add_patch(plt.Circle((c[0], c[2]), res.radius, fill=False, color="tab:blue"))
             ax.plot(c[0], c[2], "+", color="tab:blue")
-        ax.set_xlim(-0.6, LENGTH + 0.6)
+        ax.set_xlim(-0.8, LENGTH + 0.8)
         ax.set_ylim(-res.radius - 0.3, res.radius + 0.3)
         ax.set_aspect("equal")
         ax.set_title(
