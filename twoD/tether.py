@@ -59,7 +59,14 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from twoD.environment import HERE, MapEnvironment, as_number, as_points, as_vector
+from twoD.environment import (
+    HERE,
+    MapEnvironment,
+    as_number,
+    as_points,
+    as_polygon,
+    as_vector,
+)
 
 Word = tuple[int, ...]
 
@@ -251,11 +258,16 @@ class TetherPlanner:
     obstacles : list of (V_i, 2) arrays, pairwise disjoint simple polygons, map units.
     base : (2,) the base point p_b, outside every obstacle interior.
     L : positive cable length, map units.
+    refs : optional (n, 2) reference points, one strictly inside each obstacle with distinct x;
+        by default `reference_points`. Any valid choice gives the same classes (other words).
     """
 
-    def __init__(self, obstacles, base, L: float):
+    def __init__(self, obstacles, base, L: float, refs=None):
         started = time.perf_counter()
-        self.obstacles = [np.asarray(p, dtype=float) for p in obstacles]
+        self.obstacles = [
+            as_polygon(np.asarray(p, dtype=float).tolist(), f"obstacle {i}")
+            for i, p in enumerate(obstacles)
+        ]
         self.polygons = np.array([shapely.Polygon(p) for p in self.obstacles], dtype=object)
         self.tree = shapely.STRtree(self.polygons)
         self.L = as_number(L, "L", positive=True)
@@ -264,7 +276,10 @@ class TetherPlanner:
         self._check_free(self.base, "base")
         self.vertices = np.vstack([*self.obstacles, self.base[None]])
         self.base_index = len(self.vertices) - 1
-        self.refs = reference_points(self.obstacles, avoid_x=[self.base[0]])
+        if refs is None:
+            self.refs = reference_points(self.obstacles, avoid_x=[self.base[0]])
+        else:
+            self.refs = self._check_refs(refs)
         self.adjacency = self._visibility_graph()
         self.visibility_seconds = time.perf_counter() - started
         self.g, self.parent = self._build_gh()
@@ -292,6 +307,17 @@ class TetherPlanner:
         if pairs.any():
             i, j = int(left[pairs][0]), int(right[pairs][0])
             raise ValueError(f"obstacles {i} and {j} intersect; expected disjoint obstacles")
+
+    def _check_refs(self, refs) -> np.ndarray:
+        refs = as_points(np.asarray(refs, dtype=float).tolist(), "refs")
+        if len(refs) != len(self.obstacles):
+            raise ValueError(f"refs has {len(refs)} points; expected {len(self.obstacles)}")
+        for i, (poly, ref) in enumerate(zip(self.polygons, refs, strict=True)):
+            if not shapely.contains_xy(poly, *ref):
+                raise ValueError(f"refs[{i}] = {tuple(ref)} is not inside obstacle {i}")
+        if len(np.unique(refs[:, 0])) != len(refs):
+            raise ValueError("refs must have distinct x coordinates (parallel rays)")
+        return refs
 
     def _check_free(self, point: np.ndarray, name: str) -> None:
         inside = np.flatnonzero(shapely.contains_xy(self.polygons, point[0], point[1]))

@@ -1,0 +1,393 @@
+"""Tethered robot: words, crossings, visibility, G_h and queries vs hand values and references."""
+
+import json
+import math
+import re
+
+import networkx as nx
+import numpy as np
+import pytest
+import shapely
+
+from run import main
+from twoD.tether import (
+    HERE,
+    TetherPlanner,
+    concat,
+    invert,
+    load_tether_map,
+    planner_for,
+    polyline_word,
+    reduce_word,
+    reference_points,
+    segment_free,
+    segment_word,
+    segment_words,
+    segments_free,
+)
+
+RECT = np.array([[0, 0], [4, 0], [4, 2], [0, 2]], dtype=float)
+TRIANGLE = np.array([[6, -1], [9, 0], [7, 3]], dtype=float)
+R2, R5 = math.sqrt(2), math.sqrt(5)
+
+
+def random_reduced(rng, n_letters, length):
+    return reduce_word(rng.choice([-1, 1]) * rng.integers(1, n_letters + 1, size=length))
+
+
+# --- words --------------------------------------------------------------------------------------
+
+
+def test_reduction_cancels_inverse_pairs_only():
+    assert reduce_word([1, -1, 2]) == (2,)
+    assert reduce_word([1, 2, -2, -1]) == ()
+    assert reduce_word([1, 1]) == (1, 1)  # circling twice is not circling once
+    assert reduce_word([1, 2, 1, -1, -2, 3]) == (1, 3)
+    assert reduce_word([2, 1, 2]) == (2, 1, 2)  # repeated letters are allowed
+
+
+def test_concat_and_invert_agree_with_full_reduction():
+    rng = np.random.default_rng(0)
+    for _ in range(2000):
+        w, c = random_reduced(rng, 3, 6), random_reduced(rng, 3, 6)
+        assert concat(w, c) == reduce_word(w + c)
+        assert concat(w, invert(w)) == ()
+        assert invert(concat(w, c)) == concat(invert(c), invert(w))
+
+
+# --- crossings ----------------------------------------------------------------------------------
+
+
+def reference_crossings(a, b, refs):
+    """Slow reference: shapely intersection with each ray, ordered by distance from a."""
+    seg = shapely.LineString([a, b])
+    hits = []
+    for i, (x, y) in enumerate(refs):
+        hit = seg.intersection(shapely.LineString([(x, y), (x, 1e6)]))
+        if not hit.is_empty:
+            hits.append((seg.project(hit), (i + 1) * (1 if b[0] > a[0] else -1)))
+    return tuple(letter for _, letter in sorted(hits))
+
+
+def test_segment_words_match_shapely_reference_and_single():
+    rng = np.random.default_rng(1)
+    refs = np.column_stack([rng.permutation(np.linspace(-8, 8, 7)), rng.uniform(-5, 5, 7)])
+    a, b = rng.uniform(-10, 10, (3000, 2)), rng.uniform(-10, 10, (3000, 2))
+    words = segment_words(a, b, refs)
+    assert sum(len(w) > 1 for w in words) > 300  # the ordering along a segment is exercised
+    for k in range(len(a)):
+        assert words[k] == reference_crossings(a[k], b[k], refs)
+    for k in range(0, len(a), 100):
+        assert segment_word(a[k], b[k], refs) == words[k]
+
+
+def test_loop_through_a_point_on_the_ray_crosses_once():
+    # the corner (2, 3) lies exactly on the ray of (2, 1): it counts as left of the ray
+    refs = np.array([[2.0, 1.0]])
+    loop = np.array([[2, 3], [5, 3], [5, -1], [-1, -1], [-1, 3], [2, 3]], dtype=float)
+    assert polyline_word(loop, refs) == (1,)
+    assert polyline_word(loop[::-1], refs) == (-1,)
+    assert polyline_word(np.array([[1, 5], [2, 5], [3, 5]], float), refs) == (1,)
+    assert segment_word((1, 5), (2, 5), refs) == ()  # ends on the line: still left
+    assert segment_word((2, 5), (3, 5), refs) == (1,)
+
+
+def test_reference_points_are_inside_with_distinct_x_off_vertices():
+    tmap = load_tether_map(HERE / "map_tether_many.json")
+    obstacles = [*tmap.env.obstacles, np.array([[20, 90], [30, 90], [30, 92], [22, 92], [22, 99],
+                                                [20, 99]], float)]  # fmt: skip
+    refs = reference_points(obstacles, avoid_x=[tmap.base[0]])
+    vertex_x = np.concatenate([p[:, 0] for p in obstacles] + [[tmap.base[0]]])
+    for pts, ref in zip(obstacles, refs, strict=True):
+        assert shapely.Polygon(pts).contains(shapely.Point(ref))
+    assert len(np.unique(refs[:, 0])) == len(refs)
+    assert not np.isin(refs[:, 0], vertex_x).any()
+
+
+# --- visibility ---------------------------------------------------------------------------------
+
+
+def test_visibility_by_hand():
+    square = [shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])]
+    assert segment_free((0, 0), (2, 0), square)  # along an edge
+    assert segment_free((-1, -1), (1, -1), square)
+    assert segment_free((-1, 1), (1, 3), square)  # through the corner (0, 2) only
+    assert not segment_free((0, 0), (2, 2), square)  # the diagonal
+    assert not segment_free((-1, 1), (3, 1), square)
+    assert not segment_free((1, 1), (1, 1), square)  # a point inside
+    assert segment_free((0, 1), (0, 1), square)  # a point on the boundary
+
+
+def test_visibility_matches_relate_reference():
+    tmap = load_tether_map(HERE / "map_tether_many.json")
+    polygons = [shapely.Polygon(p) for p in tmap.env.obstacles]
+    rng = np.random.default_rng(2)
+    pts = np.vstack([*tmap.env.obstacles, rng.uniform(0, 100, (40, 2))])
+    i, j = np.triu_indices(len(pts), k=1)
+    free = segments_free(pts[i], pts[j], polygons)
+    expected = [
+        not any(
+            shapely.LineString([pts[u], pts[v]]).relate_pattern(p, "T********") for p in polygons
+        )
+        for u, v in zip(i, j, strict=True)
+    ]
+    assert free.tolist() == expected
+    assert 0.1 < free.mean() < 0.9
+
+
+# --- hand-computed single-rectangle cases -------------------------------------------------------
+
+
+def lengths_by_word(planner, point):
+    return {k.word: k.length for k in planner.classes_at(point)}
+
+
+def test_target_behind_rectangle_over_the_top_only_between_the_wrap_lengths():
+    base, target = (-1, 1.5), (5, 1)
+    over = math.sqrt(1.25) + 4 + R2  # (-1, 1.5) -> (0, 2) -> (4, 2) -> (5, 1)
+    under = math.sqrt(3.25) + 4 + R2  # (-1, 1.5) -> (0, 0) -> (4, 0) -> (5, 1)
+    assert lengths_by_word(TetherPlanner([RECT], base, over - 0.05), target) == {}
+    only = lengths_by_word(TetherPlanner([RECT], base, 0.5 * (over + under)), target)
+    assert only.keys() == {(1,)} and only[(1,)] == pytest.approx(over)
+    both = lengths_by_word(TetherPlanner([RECT], base, under + 0.05), target)
+    assert both == pytest.approx({(1,): over, (): under})
+    cable = TetherPlanner([RECT], base, 7.0).classes_at(target)[0].cable
+    np.testing.assert_allclose(cable, [base, (0, 2), (4, 2), target])
+
+
+def test_classes_near_the_base_grow_one_three_five():
+    base, point = (-1, 1), (-2, 1)
+    loop = R2 + 4 + 2 + 4 + R5  # once around, clockwise or counter-clockwise (symmetric)
+    counts = [len(TetherPlanner([RECT], base, L).classes_at(point)) for L in (13, 14, 26)]
+    assert counts == [1, 3, 5]
+    found = lengths_by_word(TetherPlanner([RECT], base, 26), point)
+    assert found == pytest.approx(
+        {(): 1.0, (1,): loop, (-1,): loop, (1, 1): loop + 12, (-1, -1): loop + 12}
+    )
+
+
+def test_query_retracts_the_cable_when_the_short_way_needs_too_much_cable():
+    base, p_s, p_t = (-1, 1), (5, 1), (0.5, -1)
+    planner = TetherPlanner([RECT], base, 10.0)
+    result = planner.query(p_s, p_t, [1])
+    assert result.start.length == pytest.approx(4 + 2 * R2)
+    # back over the top to (0, 2), down the left side, then to p_t
+    assert result.length == pytest.approx(R2 + 4 + 2 + math.sqrt(1.25))
+    np.testing.assert_allclose(result.path, [p_s, (4, 2), (0, 2), (0, 0), p_t])
+    assert result.retract == 2 and result.target_word == ()
+    assert result.target.length == pytest.approx(2.5)
+    # with more cable the robot goes round the bottom-right corner instead, keeping its wrap
+    wide = TetherPlanner([RECT], base, 12.0).query(p_s, p_t, (1,))
+    assert wide.length == pytest.approx(R2 + math.sqrt(13.25))
+    assert wide.target_word == (1,) and wide.retract == 0
+    assert wide.target.length == pytest.approx(R2 + 4 + 2 + math.sqrt(13.25))
+
+
+def test_unreachable_target_is_reported_with_L():
+    result = TetherPlanner([RECT], (-1, 1), 6.0).query((-1, 2), (8, 1), ())
+    assert not result.reachable and result.path is None and math.isinf(result.length)
+    assert "unreachable with L = 6" in result.reason
+
+
+# --- the constraint along motions and collision freedom ----------------------------------------
+
+
+def check_motion(planner, result):
+    for a, b in zip(result.path[:-1], result.path[1:], strict=True):
+        line = shapely.LineString([a, b])
+        assert not any(line.relate_pattern(p, "T********") for p in planner.polygons)
+    samples = planner.cables_along(result.path, result.start.word, samples=150)
+    lengths = [c.length for _, _, c in samples]
+    assert len(lengths) >= 150 and max(lengths) <= planner.L + 1e-9
+    assert samples[-1][1] == result.target_word
+    assert lengths[-1] == pytest.approx(result.target.length)
+
+
+@pytest.mark.parametrize("name", ["map_tether.json", "map_tether_many.json"])
+def test_map_queries_keep_the_cable_within_L(name):
+    tmap = load_tether_map(HERE / name)
+    planner = planner_for(tmap)
+    result = planner.query(tmap.p_s, tmap.p_t, tmap.w_s)
+    assert result.reachable
+    check_motion(planner, result)
+
+
+def test_random_queries_keep_the_cable_within_L():
+    tmap = load_tether_map()
+    planner = planner_for(tmap)
+    rng = np.random.default_rng(3)
+    done = 0
+    while done < 12:
+        p_s, p_t = rng.uniform(0, 100, (2, 2))
+        if any(p.contains(shapely.Point(q)) for p in planner.polygons for q in (p_s, p_t)):
+            continue
+        classes = planner.classes_at(p_s)
+        if not classes:
+            continue
+        result = planner.query(p_s, p_t, classes[rng.integers(len(classes))].word)
+        if result.reachable:
+            check_motion(planner, result)
+            done += 1
+
+
+# --- brute force: Dijkstra on a lifted graph built by networkx ----------------------------------
+
+
+def lifted_graph(planner, max_word, extra=()):
+    """(vertex, word) graph over visibility edges, words up to ``max_word`` letters, by BFS."""
+    pts = [*planner.vertices, *extra]
+    near = {v: [] for v in range(len(pts))}
+    for u in range(len(pts)):
+        for v in range(u + 1, len(pts)):
+            if segment_free(pts[u], pts[v], planner.polygons):
+                d, c = (
+                    float(np.linalg.norm(pts[v] - pts[u])),
+                    segment_word(pts[u], pts[v], planner.refs),
+                )
+                near[u].append((v, d, c))
+                near[v].append((u, d, tuple(-x for x in reversed(c))))
+    graph = nx.Graph()
+    frontier = [(planner.base_index, ())]
+    seen = set(frontier)
+    while frontier:
+        nxt = []
+        for v, w in frontier:
+            for u, d, c in near[v]:
+                word = reduce_word(w + c)
+                if len(word) <= max_word:
+                    graph.add_edge((v, w), (u, word), weight=d)
+                    if (u, word) not in seen:
+                        seen.add((u, word))
+                        nxt.append((u, word))
+        frontier = nxt
+    return graph
+
+
+SMALL = ([RECT, TRIANGLE], (-1.0, 1.0), 30.0)
+
+
+def test_gh_equals_networkx_dijkstra_on_the_lifted_graph():
+    obstacles, base, L = SMALL
+    planner = TetherPlanner(obstacles, base, L)
+    graph = lifted_graph(planner, max_word=6)
+    dist = nx.single_source_dijkstra_path_length(graph, (planner.base_index, ()), cutoff=L)
+    # truncation at 6 letters cannot matter: every node within L has at most 6 - 2 - 1 letters
+    assert max(len(w) for _, w in dist) <= 3
+    assert dist.keys() == planner.g.keys()
+    assert dist == pytest.approx(planner.g)
+    assert len(dist) > 100
+
+
+@pytest.mark.parametrize(
+    "p_s, p_t, refs",
+    [
+        ((10, 1), (3, -2), None),
+        ((5, 4), (-2, -1), None),
+        ((1.5, 3.0), (8.0, 4.0), [(1.5, 1.0), (7.0, 0.5)]),  # p_s on the line of ray 1
+    ],
+)
+def test_query_equals_networkx_over_placements(p_s, p_t, refs):
+    obstacles, base, L = SMALL
+    planner = TetherPlanner(obstacles, base, L, refs=refs)
+    S, T = len(planner.vertices), len(planner.vertices) + 1
+    graph = lifted_graph(planner, max_word=7, extra=[np.array(p_s), np.array(p_t)])
+    to_base = nx.single_source_dijkstra_path_length(graph, (planner.base_index, ()), cutoff=L)
+    assert max(len(w) for _, w in to_base) <= 7 - 2 - 1
+    admissible = graph.subgraph(to_base)  # placements whose cable is <= L
+    for start in planner.classes_at(p_s)[:4]:
+        result = planner.query(p_s, p_t, start.word)
+        assert to_base[(S, start.word)] == pytest.approx(start.length)
+        travel = nx.single_source_dijkstra_path_length(admissible, (S, start.word))
+        targets = {k: d for k, d in travel.items() if k[0] == T}
+        assert result.reachable == bool(targets)
+        best = min(targets, key=targets.get)
+        assert result.length == pytest.approx(targets[best])
+        assert to_base[(T, result.target_word)] <= L
+
+
+def test_classes_do_not_depend_on_the_choice_of_rays():
+    obstacles, base, L = SMALL
+    one = TetherPlanner(obstacles, base, L)
+    other = TetherPlanner(obstacles, base, L, refs=[(0.5, 1.9), (8.0, -0.3)])
+    assert not np.allclose(one.refs, other.refs)
+    for point in [(5, 1), (-2, 3), (10, 4), (2, -3), (7, 5)]:
+        a = sorted(k.length for k in one.classes_at(point))
+        b = sorted(k.length for k in other.classes_at(point))
+        assert len(a) > 2 and a == pytest.approx(b)
+
+
+# --- errors -------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (([RECT], (1, 1), 5.0), "base = (1, 1) lies inside obstacle 0"),
+        (([RECT], (-1, 1), 0.0), "L must be positive"),
+        (([RECT, RECT + 1], (-1, 1), 5.0), "obstacles 0 and 1 intersect"),
+        (([RECT], (-1, 1), 5.0, [(9, 9)]), "refs[0]"),
+    ],
+)
+def test_planner_errors(args, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        TetherPlanner(*args)
+
+
+@pytest.mark.parametrize(
+    "query, message",
+    [
+        (((2, 1), (5, 1), ()), "p_s = (2, 1) lies inside obstacle 0"),
+        (((-1, 2), (3, 1), ()), "p_t = (3, 1) lies inside obstacle 0"),
+        (((-1, 2), (5, 1), (1, 1)), "w_s = [1, 1] is not admissible"),
+        (((-1, 2), (5, 1), (2,)), "letter 2"),
+        (((-1, 2), (5, 1), (0,)), "nonzero integers"),
+    ],
+)
+def test_query_errors(query, message):
+    planner = TetherPlanner([RECT], (-1, 1), 10.0)
+    with pytest.raises(ValueError, match=re.escape(message)):
+        planner.query(*query)
+
+
+def write_map(tmp_path, **changes):
+    data = json.loads((HERE / "map_tether.json").read_text())
+    data.update(changes)
+    for key, value in changes.items():
+        if value is None:
+            del data[key]
+    path = tmp_path / "map.json"
+    path.write_text(json.dumps(data))
+    return path
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"BASE": None}, "missing key BASE"),
+        ({"L": -3}, "L must be positive"),
+        ({"BASE": [200, 5]}, "BASE (200, 5) is outside the map"),
+        ({"QUERY": {"START": [1, 2]}}, "QUERY must be an object"),
+        ({"QUERY": {"START": [1, 2], "TARGET": [3], "START_WORD": []}}, "QUERY.START/TARGET"),
+        ({"QUERY": {"START": [1, 2], "TARGET": [3, 4], "START_WORD": [9]}}, "START_WORD"),
+    ],
+)
+def test_map_errors(tmp_path, changes, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        load_tether_map(write_map(tmp_path, **changes))
+
+
+# --- command line -------------------------------------------------------------------------------
+
+
+def test_tether_subcommand_writes_figure_gif_and_numbers(tmp_path, capsys):
+    assert main(["tether", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for name in ("tether.png", "tether.gif", "tether.json"):
+        assert f"wrote {tmp_path / name}" in out and (tmp_path / name).stat().st_size > 0
+    data = json.loads((tmp_path / "tether.json").read_text())
+    example, many = data["example"], data["many"]
+    assert many["obstacles"] >= 10 and many["gh_nodes"] > example["gh_nodes"]
+    assert example["reachable"] and example["retract_vertices"] > 0
+    assert example["answer_length"] > math.dist(example["query"]["p_s"], example["query"]["p_t"])
+    assert main(["tether", "--L", "-1", "--out", str(tmp_path)]) == 2
+    assert "L must be positive" in capsys.readouterr().err
