@@ -146,6 +146,8 @@ class PRMController:
         The roadmap. Node ids are ints: 0 is the start, 1 the goal, milestones follow in insertion
         order; each node has a ``config`` attribute, a (dof,) array. Edge ``weight`` is
         ``bb.compute_distance`` between the end points.
+    nodes, edges : int
+        Current number of roadmap nodes (milestones plus start and goal) and edges.
     time : float or None
         Wall-clock seconds of the last ``run_PRM`` (sampling, connecting and query).
     cost : float or None
@@ -176,7 +178,10 @@ class PRMController:
         if q.shape != (self.dof,) or not np.all(np.isfinite(q)):
             raise ValueError(f"{name} must be {self.dof} finite joint values, got {q.tolist()}")
         if not bool(self.bb.config_validity_checker(q)):
-            raise ValueError(f"{name} configuration {q.tolist()} is not valid (in collision)")
+            raise ValueError(
+                f"{name} configuration {q.tolist()} is not valid: it collides or leaves the "
+                "robot's workspace or joint limits"
+            )
         return q
 
     def reset(self) -> None:
@@ -220,6 +225,8 @@ class PRMController:
         """
         n = _positive_int(n, "n")
         limits = np.asarray(self.bb.limits, dtype=float)
+        if limits.shape != (self.dof, 2) or not np.all(limits[:, 0] <= limits[:, 1]):
+            raise ValueError(f"limits must be {self.dof} rows [low, high], got {limits.tolist()}")
         low, high = limits[:, 0], limits[:, 1]
         found, have, drawn = [], 0, 0
         max_draws = 1000 * n + 10**6
