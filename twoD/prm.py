@@ -162,6 +162,8 @@ class PRMController:
     def __init__(self, start, goal, bb, seed=None):
         self.bb = bb
         self.dof = int(bb.dof)
+        if isinstance(seed, (int, np.integer)) and seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed}")
         self.rng = np.random.default_rng(seed)
         self.start = self._query_config(start, "start")
         self.goal = self._query_config(goal, "goal")

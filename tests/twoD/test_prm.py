@@ -318,6 +318,11 @@ def test_invalid_query_configuration_names_it(which):
         PRMController(ends["start"], ends["goal"], bb)
 
 
+def test_negative_seed_is_named():
+    with pytest.raises(ValueError, match="seed must be a non-negative integer, got -1"):
+        PRMController(START2, GOAL2, plane_world(), seed=-1)
+
+
 @pytest.mark.parametrize("n,k", [(0, 5), (-1, 5), (10, 0), (10, -2), (2.5, 5), (10, 1.5)])
 def test_run_prm_rejects_non_positive_n_or_k(n, k):
     prm = PRMController(START2, GOAL2, plane_world(), seed=0)
