@@ -355,6 +355,94 @@ def _times_r(x: float) -> str:
     return "r" if abs(x - 1) < 1e-12 else f"{x:g}r"
 
 
+# --- sections 5.2.2 (c), 5.2.3 and 5.2.4 ---------------------------------------------------------
+
+LINK_NAMES = {
+    "shoulder_link": "shoulder",
+    "upper_arm_link": "upper arm",
+    "forearm_link": "forearm",
+    "wrist_1_link": "wrist 1",
+    "wrist_2_link": "wrist 2",
+    "wrist_3_link": "wrist 3",
+}
+
+
+def _link(name: str) -> str:
+    return LINK_NAMES.get(name, str(name).replace("_", r"\_"))
+
+
+@extractor("collision_demo.json", "collision-demo", "demo")
+def _collision_demo(data, src: Source, v: Values) -> None:
+    for snap in need(data, "snapshots", src):
+        name = str(need(snap, "name", src)).replace("_", "-")
+        p = f"demo.{name}"
+        v[f"{p}.conf"] = vector(need(snap, "configuration_rad", src), 3)
+        v[f"{p}.env"] = str(need(snap, "env", src))
+        v[f"{p}.inflation"] = f"{float(need(snap, 'inflation', src)):g}"
+        colliding = bool(need(snap, "in_collision", src))
+        v[f"{p}.verdict"] = "in collision" if colliding else "collision free"
+        report = need(snap, "collisions", src)
+        what = []
+        pairs = [f"{_link(a)}--{_link(b)}" for a, b in need(report, "self", src)]
+        if pairs:
+            what.append("the link pairs " + ", ".join(pairs))
+        floor = [_link(x) for x in need(report, "floor", src)]
+        if floor:
+            what.append("the floor (" + ", ".join(floor) + ")")
+        hits = need(report, "obstacles", src)
+        if hits:
+            links = list(dict.fromkeys(_link(h["link"]) for h in hits))
+            spheres = len({h["obstacle"] for h in hits})
+            what.append(f"{spheres} obstacle spheres (touching the " + ", ".join(links) + ")")
+        v[f"{p}.what"] = "; ".join(what) if what else "nothing"
+        figure(v, f"demo-{name}", need(snap, "file", src), src)
+
+
+@extractor("local_planner.json", "local-planner", "lp")
+def _local_planner(data, src: Source, v: Values) -> None:
+    v["lp.dist"] = fixed(need(data, "joint_distance_rad", src), 4)
+    v["lp.conf1"] = vector(need(data, "conf1_deg", src), 0)
+    v["lp.conf2"] = vector(need(data, "conf2_deg", src), 0)
+    rows = need(data, "rows", src)
+    table = []
+    for minimum in sorted({int(need(r, "min_configs", src)) for r in rows}):
+        mine = sorted(
+            (r for r in rows if int(r["min_configs"]) == minimum),
+            key=lambda r: float(need(r, "resolution", src)),
+        )
+        for r in mine:
+            res = f"{float(r['resolution']):g}"
+            q = f"lp.m{minimum}.r{res}"
+            v[f"{q}.count"] = integer(need(r, "configs_checked", src))
+            v[f"{q}.valid"] = r"\texttt{True}" if need(r, "valid", src) else r"\texttt{False}"
+            v[f"{q}.colliding"] = integer(len(need(r, "colliding_indices", src)))
+        valid = [r for r in mine if r["valid"]]
+        invalid = [r for r in mine if not r["valid"]]
+        p = f"lp.m{minimum}"
+        if valid:
+            v[f"{p}.true.res"] = f"{float(valid[0]['resolution']):g}"
+            v[f"{p}.true.count"] = integer(valid[0]["configs_checked"])
+        v[f"{p}.anytrue"] = "some" if valid else "no"
+        if invalid:
+            coarse = invalid[-1]
+            v[f"{p}.false.coarse.res"] = f"{float(coarse['resolution']):g}"
+            v[f"{p}.false.coarse.count"] = integer(coarse["configs_checked"])
+        v[f"{p}.res.min"] = f"{float(mine[0]['resolution']):g}"
+        v[f"{p}.res.max"] = f"{float(mine[-1]['resolution']):g}"
+        table.append(mine)
+    # One row per resolution, one column pair (checked, verdict) per minimum.
+    resolutions = sorted({float(r["resolution"]) for r in rows})
+    minimums = sorted({int(r["min_configs"]) for r in rows})
+    body = []
+    for res in resolutions:
+        cells = [f"{res:g}"]
+        for minimum in minimums:
+            q = f"lp.m{minimum}.r{res:g}"
+            cells += [v.text.get(f"{q}.count", "--"), v.text.get(f"{q}.valid", "--")]
+        body.append(" & ".join(cells) + r" \\")
+    v["lp.table.body"] = " ".join(body)
+
+
 # --- section 5.2.5 -------------------------------------------------------------------------------
 
 
