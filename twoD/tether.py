@@ -374,11 +374,12 @@ class TetherPlanner:
         ``tolerance`` > 0 shrinks the obstacles by that much: used only for points sampled on a
         path that grazes a boundary, where rounding may put the point a hair inside.
         """
+        tree = self.tree
         if tolerance > 0:
-            polygons = shapely.buffer(self.polygons, -tolerance, join_style="mitre")
-            tree = shapely.STRtree(polygons)
-        else:
-            tree = self.tree
+            if getattr(self, "_shrunk", (None,))[0] != tolerance:
+                shrunk = shapely.buffer(self.polygons, -tolerance, join_style="mitre")
+                self._shrunk = (tolerance, shapely.STRtree(shrunk))
+            tree = self._shrunk[1]
         ends = np.broadcast_to(point, self.vertices.shape)
         seen = np.flatnonzero(segments_free(self.vertices, ends, None, tree))
         dist = np.linalg.norm(self.vertices[seen] - point, axis=1)
@@ -389,18 +390,26 @@ class TetherPlanner:
         pts = self.vertices[[v for v, _ in keys]]
         return pts if point is None else np.vstack([pts, point])
 
-    def cable(self, point, word, tolerance: float = 0.0) -> TetherClass | None:
-        """The taut cable ending at ``point`` (2,) in class ``word``, or None if longer than L."""
-        point = as_vector(point, "point", 2)
+    def _last_contact(self, point, word: Word, tolerance: float = 0.0):
+        """(cable length, G_h node of the cable's last vertex) at ``point`` in class ``word``."""
         best, best_key = math.inf, None
         for u, d, c in zip(*self._sight(point, tolerance), strict=True):
-            key = (u, concat(tuple(word), invert(c)))
+            key = (u, concat(word, invert(c)))
             g = self.g.get(key)
             if g is not None and g + d < best:
                 best, best_key = g + d, key
+        return best, best_key
+
+    def cable(self, point, word, tolerance: float = 0.0) -> TetherClass | None:
+        """The taut cable ending at ``point`` (2,) in class ``word``, or None if longer than L.
+
+        ``word`` must be reduced. ``tolerance`` (map units) is for points sampled on a path.
+        """
+        point = as_vector(point, "point", 2)
+        best, key = self._last_contact(point, tuple(word), tolerance)
         if best > self.L:
             return None
-        return TetherClass(tuple(word), best, self._polyline(self._chain(best_key), point))
+        return TetherClass(tuple(word), best, self._polyline(self._chain(key), point))
 
     def classes_at(self, point) -> list[TetherClass]:
         """Every admissible placement at ``point``: (word, cable length <= L, cable), by length."""
@@ -421,7 +430,23 @@ class TetherPlanner:
         return sorted(out, key=lambda k: (k.length, len(k.word), k.word))
 
     def query(self, p_s, p_t, w_s) -> TetherQuery:
-        """Shortest robot motion from placement (p_s, w_s) to p_t with the cable always <= L."""
+        """Shortest robot motion from placement (p_s, w_s) to p_t with the cable always <= L.
+
+        Parameters
+        ----------
+        p_s, p_t : (2,) start and target points, map units, outside every obstacle interior.
+        w_s : the start cable's class, signed obstacle numbers (1-based); reduced if it is not.
+
+        Returns
+        -------
+        TetherQuery with the path, its length and the start and target cables; when no class
+        at p_t has a cable <= L, ``reachable`` is False and ``reason`` says so.
+
+        Raises
+        ------
+        ValueError when p_s or p_t is inside an obstacle, or w_s names no obstacle or needs a
+        cable longer than L at p_s.
+        """
         started = time.perf_counter()
         p_s, p_t = as_vector(p_s, "p_s", 2), as_vector(p_t, "p_t", 2)
         self._check_free(p_s, "p_s")
@@ -487,20 +512,13 @@ class TetherPlanner:
         result.path = np.array([points.get(v, self.vertices[v]) for v, _ in keys])
         result.length, result.reachable = d, True
         result.target = targets[keys[-1][1]]
-        cable_back = [(S, result.start.word), *self._start_keys(result)[::-1]]
+        _, last = self._last_contact(result.p_s, result.start.word)
+        cable_back = [(S, result.start.word), *self._chain(last)[::-1]]
         while (
             result.retract + 1 < min(len(keys), len(cable_back))
             and keys[result.retract + 1] == cable_back[result.retract + 1]
         ):
             result.retract += 1
-
-    def _start_keys(self, result: TetherQuery) -> list[tuple[int, Word]]:
-        """G_h nodes of the start cable (base first, p_s excluded)."""
-        for u, d, c in zip(*self._sight(result.p_s), strict=True):
-            key = (u, concat(result.start.word, invert(c)))
-            if key in self.g and math.isclose(self.g[key] + d, result.start.length):
-                return self._chain(key)
-        return []
 
     def cables_along(self, path, start_word, samples: int = 100):
         """Taut cables at points along a robot ``path`` (m, 2) that starts in class ``start_word``.

@@ -132,6 +132,8 @@ def test_visibility_matches_relate_reference():
         for u, v in zip(i, j, strict=True)
     ]
     assert free.tolist() == expected
+    for k in range(0, len(i), 97):
+        assert segment_free(pts[i[k]], pts[j[k]], polygons) == free[k]
     assert 0.1 < free.mean() < 0.9
 
 
@@ -181,6 +183,12 @@ def test_query_retracts_the_cable_when_the_short_way_needs_too_much_cable():
     assert wide.length == pytest.approx(R2 + math.sqrt(13.25))
     assert wide.target_word == (1,) and wide.retract == 0
     assert wide.target.length == pytest.approx(R2 + 4 + 2 + math.sqrt(13.25))
+
+
+def test_query_to_the_start_point_stays_put():
+    result = TetherPlanner([RECT], (-1, 1), 10.0).query((5, 1), (5, 1), (1, -1, 1))
+    assert result.length == 0 and result.target_word == (1,)
+    assert result.target.length == pytest.approx(4 + 2 * R2)
 
 
 def test_unreachable_target_is_reported_with_L():
