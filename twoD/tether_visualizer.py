@@ -104,7 +104,7 @@ def animate_tether_query(
             fig.canvas.draw()
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
         with atomic_path(path) as tmp:
-            imageio.mimsave(tmp, images, duration=0.08, loop=0)
+            imageio.mimsave(tmp, images, duration=100, loop=0)  # ms per frame
     finally:
         plt.close(fig)
     return Path(path)
