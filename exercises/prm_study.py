@@ -182,9 +182,12 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
     for i, rule in enumerate(rules):
         rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
         colour = f"C{i}"
-        x = np.array([r[x_key] for r in rows], dtype=float)
+        # On the n axis, rules that coincide (k = 5 and ceil(ln n) at n = 100, say) would hide
+        # each other: shift each rule sideways by a few units of n.
+        dodge = (i - (len(rules) - 1) / 2) * 4.0 if x_key == "n" else 0.0
+        x = np.array([r[x_key] for r in rows], dtype=float) + dodge
         ok = [r for r in rows if r["successes"]]
-        xo = np.array([r[x_key] for r in ok], dtype=float)
+        xo = np.array([r[x_key] for r in ok], dtype=float) + dodge
         mean = np.array([r["cost_mean"] for r in ok], dtype=float)
         # The spread is the range over the seeds that found a path, shown as asymmetric bars.
         yerr = np.array(
@@ -208,7 +211,8 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
     top.text(
         0.01,
         0.01,
-        f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds",
+        f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds"
+        + ("; rules shifted sideways by a few n to stay visible" if x_key == "n" else ""),
         transform=top.transAxes,
         fontsize=7,
     )
