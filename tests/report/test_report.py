@@ -1,0 +1,200 @@
+"""The writeup: numbers from the result files, clear errors for missing inputs, the PDF, the zip."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import run
+from report import build, submission
+from report.extract import generate, write_numbers
+from report.values import fixed, integer, percent, sci, seconds, sig, word
+
+HAVE_LATEXMK = shutil.which("latexmk") is not None
+
+
+@pytest.fixture
+def out(small_run, tmp_path) -> Path:
+    """A private copy of the small run, free to modify."""
+    copy = tmp_path / "out"
+    shutil.copytree(small_run, copy)
+    return copy
+
+
+def edit_json(path: Path, change) -> None:
+    data = json.loads(path.read_text())
+    change(data)
+    path.write_text(json.dumps(data))
+
+
+# --- formatting ----------------------------------------------------------------------------------
+
+
+def test_number_formats_by_hand():
+    assert fixed(-1.25, 1) == r"\ensuremath{-}1.2"  # round half to even, as Python formats
+    assert fixed(3.14159, 2) == "3.14"
+    assert sig(0.012345, 3) == "0.0123"
+    assert sig(1234.6, 2) == "1235"  # integer digits kept, never exponent notation
+    assert integer(100000) == "100{,}000"
+    assert percent(0.19) == r"19.0\%"
+    assert sci(2.34e16) == r"\ensuremath{2.3\times 10^{16}}"
+    assert sci(1e6) == r"\ensuremath{10^{6}}"
+    assert seconds(0.0123) == r"12.3\,ms"
+    assert seconds(2.5) == r"2.50\,s"
+    assert word([4, -1]) == r"\ensuremath{o_{4}\,o_{1}^{-1}}"
+    assert word([]) == r"\ensuremath{\varepsilon}"
+
+
+# --- numbers.tex ---------------------------------------------------------------------------------
+
+
+def test_numbers_are_the_results(small_run):
+    v = generate(small_run).text
+    # Section 2 warm-up, by hand: 1 - 0.9^2 and 1 - 0.9^9.
+    assert v["ball.warmup.d2.eta"] == percent(1 - 0.9**2) == r"19.0\%"
+    assert v["ball.warmup.d9.eta"] == percent(1 - 0.9**9) == r"61.3\%"
+    assert v["ball.warmup.d2.option"].startswith("(c)")
+    assert v["ball.warmup.d9.option"].startswith("(d)")
+    # Sphere covers: R_k = r sqrt(1 + (5/k)^2).
+    assert v["cover.1.radius"] == "5.099"  # sqrt(26)
+    assert v["cover.10.radius"] == "1.118"  # sqrt(1.25)
+    assert v["cover.2.centres"] == r"\ensuremath{x \in \{2.5r, 7.5r\}}"
+    # PRM stand-in: cost 20 - n/100 - k/100 + seed, k = ceil(10 ln 700) = 66, seeds 0 and 1.
+    assert v["prm.tenlogn.n700.k"] == "66"
+    assert v["prm.tenlogn.n700.cost"] == fixed(np.mean([20 - 7 - 0.66, 20 - 7 - 0.66 + 1]), 2)
+    assert v["prm.k5.n100.succ"] == "1/2"
+    assert v["prm.fail"] == "1"
+    assert v["prm.fail.where"] == "$n=100$"
+    # Local planner (a real run): the joint-space distance of the spec's conf1 -> conf2.
+    conf1, conf2 = (
+        np.deg2rad([80, -72, 101, -120, -90, -10]),
+        np.deg2rad([20, -90, 90, -90, -90, -10]),
+    )
+    assert v["lp.dist"] == f"{np.linalg.norm(conf2 - conf1):.4f}"
+    assert v["lp.m2.r0.1.count"] == str(math.ceil(np.linalg.norm(conf2 - conf1) / 0.1) + 1)
+    # Inflation stand-in: false negatives 1 + 2 in each environment.
+    assert v["inflation.env0.fn.total"] == "3"
+    assert v["inflation.env1.f1.8.hits"] == integer(60_000 + 5000 * 8)
+
+
+def test_changing_a_result_changes_the_text(out):
+    edit_json(out / "prm.json", lambda d: d.update(cost=9.87))
+    text = write_numbers(out).read_text()
+    assert r"\defval{path.cost}{9.87}" in text
+    edit_json(out / "prm.json", lambda d: d.update(cost=1.23))
+    assert r"\defval{path.cost}{1.23}" in write_numbers(out).read_text()
+
+
+def test_every_value_the_text_quotes_is_generated(small_run):
+    values = generate(small_run)
+    build.check(values, small_run)  # raises when a key or figure is missing
+    assert build.used_keys(build.tex_sources()) <= values.text.keys()
+
+
+# --- errors ---------------------------------------------------------------------------------------
+
+
+def test_missing_file_names_the_subcommand_that_makes_it(out, capsys):
+    (out / "prm_study.json").unlink()
+    (out / "tether.json").unlink()
+    with pytest.raises(FileNotFoundError) as err:
+        generate(out)
+    assert "prm_study.json (python run.py prm-study)" in str(err.value)
+    assert "tether.json (python run.py tether)" in str(err.value)
+    assert run.main(["report", "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "prm_study.json (python run.py prm-study)" in lines[0]
+
+
+def test_missing_key_names_the_file_and_subcommand(out):
+    edit_json(out / "ball_volume.json", lambda d: d.pop("warmup"))
+    with pytest.raises(ValueError, match=r"ball_volume\.json: no 'warmup'.*run\.py ball-volume"):
+        generate(out)
+
+
+def test_missing_figure_names_the_subcommand(out):
+    (out / "collision_env1_wall.png").unlink()
+    with pytest.raises(FileNotFoundError, match=r"collision_env1_wall\.png \(python run\.py "
+                       r"collision-demo\)"):  # fmt: skip
+        build.check(generate(out), out)
+
+
+def test_text_quoting_an_unknown_value_is_reported(small_run, tmp_path):
+    source = tmp_path / "extra.tex"
+    source.write_text("The cost is \\val{prm.nosuch}. % \\val{ignored.in.comment}\n")
+    with pytest.raises(ValueError) as err:
+        build.check(generate(small_run), small_run, [source])
+    assert "prm.nosuch" in str(err.value)
+    assert "ignored.in.comment" not in str(err.value)
+    assert "prm_study.json (python run.py prm-study)" in str(err.value)
+
+
+def test_without_latexmk_numbers_are_written_and_packages_named(out, monkeypatch, capsys):
+    monkeypatch.setattr(build, "latexmk_available", lambda: False)
+    assert run.main(["report", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "apt-get install latexmk texlive-latex-recommended" in printed
+    assert (out / "numbers.tex").is_file()
+    assert not (out / "report.pdf").exists()
+
+
+# --- the PDF ---------------------------------------------------------------------------------
+
+
+@pytest.mark.skipif(not HAVE_LATEXMK, reason="latexmk is not installed (CI installs it)")
+def test_report_pdf_builds_and_quotes_the_run(out, capsys):
+    edit_json(out / "prm.json", lambda d: d.update(cost=4.321))
+    assert run.main(["report", "--out", str(out)]) == 0
+    pdf = out / "report.pdf"
+    assert pdf.read_bytes().startswith(b"%PDF")
+    assert f"wrote {pdf}" in capsys.readouterr().out
+    assert sorted(p.name for p in out.iterdir() if p.name.startswith(".")) == []  # no temporaries
+    if shutil.which("pdftotext"):
+        text = subprocess.run(
+            ["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True
+        ).stdout
+        assert "cost 4.32" in text
+        assert "61.3%" in text
+        for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
+            assert title in text
+
+
+@pytest.mark.skipif(not HAVE_LATEXMK, reason="latexmk is not installed (CI installs it)")
+def test_latex_error_is_one_line_and_keeps_the_log(out, capsys):
+    edit_json(out / "tether.json", lambda d: d["example"].update(map="\\nosuchmacro"))
+    assert run.main(["report", "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "LaTeX failed" in err[0] and "Undefined control sequence" in err[0]
+    assert (out / "report.log").is_file()
+    assert not (out / "report.pdf").exists()
+
+
+# --- the submission --------------------------------------------------------------------------
+
+
+def test_submission_zips_the_tracked_files_and_the_pdf(tmp_path):
+    (tmp_path / "report.pdf").write_bytes(b"%PDF-1.5 stand-in")
+    assert run.main(["submission", "--out", str(tmp_path)]) == 0
+    listed = subprocess.run(
+        ["git", "ls-files"], cwd=run.ROOT, capture_output=True, text=True, check=True
+    ).stdout.split()
+    expected = {p for p in listed if (run.ROOT / p).is_file()}
+    with zipfile.ZipFile(tmp_path / "submission.zip") as zf:
+        names = set(zf.namelist())
+        assert names == expected | {"report.pdf"}
+        assert zf.read("report.pdf") == b"%PDF-1.5 stand-in"
+        assert zf.read("run.py") == (run.ROOT / "run.py").read_bytes()
+    assert "run.py" in expected and "report/report.tex" in expected
+
+
+def test_submission_without_pdf_says_how_to_build_it(tmp_path):
+    with pytest.raises(FileNotFoundError, match=r"python run\.py report"):
+        submission.pack(tmp_path)
+    assert not (tmp_path / "submission.zip").exists()
