@@ -209,7 +209,7 @@ def cmd_tether(args) -> int:
     from outputs import write_json
     from twoD import tether, tether_visualizer
 
-    summaries, shown = {}, None
+    summaries, solved = {}, {}
     for name, map_path, L in (("example", args.map, args.L), ("many", args.many, None)):
         tmap = tether.load_tether_map(map_path)
         print(f"tether: {map_path.name}: building G_h, L = {L or tmap.L:g} ...", flush=True)
@@ -229,12 +229,19 @@ def cmd_tether(args) -> int:
             )
         else:
             print(f"tether: {map_path.name}: {result.reason}")
-        if shown is None:
-            shown = (tmap, planner, result)
-    tmap, planner, result = shown
+        solved[name] = (tmap, planner, result)
+    tmap = solved["many"][0]
+    lengths = [0.75 * tmap.L, 0.875 * tmap.L, tmap.L]
+    print(f"tether: {tmap.path.name}: G_h for L = {lengths} ...", flush=True)
+    summaries["many"]["gh_nodes_by_L"] = tether.gh_growth(tmap, lengths)
+    written = []
+    for name, stem in (("example", "tether"), ("many", "tether_many")):
+        tmap, planner, result = solved[name]
+        bounds = (tmap.env.xlimit, tmap.env.ylimit)
+        png = args.out / f"{stem}.png"
+        written.append(tether_visualizer.draw_tether_query(planner, result, png, bounds))
+    tmap, planner, result = solved["example"]
     bounds = (tmap.env.xlimit, tmap.env.ylimit)
-    png = args.out / "tether.png"
-    written = [tether_visualizer.draw_tether_query(planner, result, png, bounds)]
     if result.reachable:
         print("tether: animating the motion ...", flush=True)
         gif = args.out / "tether.gif"
