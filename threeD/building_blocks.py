@@ -278,9 +278,13 @@ class BuildingBlocks3D:
         hit = np.zeros(start.shape[2], dtype=bool)
         if not len(pair):
             return hit
-        ga, gb = pa[pair], pb[pair]
-        p1, p2 = start[ga, :, col], start[gb, :, col]  # (K, 3)
-        bound = segment_distance2(p1, end[ga, :, col] - p1, p2, end[gb, :, col] - p2)
+        n = start.shape[2]
+        # Rows (segment, configuration) of 3-vectors, gathered with one flat index each.
+        start_rows = start.transpose(0, 2, 1).reshape(-1, 3)
+        delta_rows = (end - start).transpose(0, 2, 1).reshape(-1, 3)
+        ia, ib = pa[pair] * n + col, pb[pair] * n + col
+        p1, p2 = start_rows[ia], start_rows[ib]  # (K, 3)
+        bound = segment_distance2(p1, delta_rows[ia], p2, delta_rows[ib])
         keep = bound < self._pair_reach2[pair] * (1 + 1e-9) + 1e-12
         pair, col = pair[keep], col[keep]
         for i in np.unique(pair):

@@ -334,11 +334,6 @@ class Transform:
             self.segment_start_local[self.sphere_segment]
             + self.sphere_step[:, None] * self.segment_step_local[self.sphere_segment]
         )
-        # Per link, the homogeneous local starts (x, y, z, 1) stacked over the steps (x, y, z, 0).
-        start_h = np.hstack([self.segment_start_local, np.ones((len(starts), 1))])
-        step_h = np.hstack([self.segment_step_local, np.zeros((len(starts), 1))])
-        self._link_segments = [np.flatnonzero(self.segment_link == i) for i in range(6)]
-        self._local_h = [np.vstack([start_h[rows], step_h[rows]]) for rows in self._link_segments]
 
     def link_transforms(self, conf) -> np.ndarray:
         """Base-frame pose of every link frame.
@@ -383,13 +378,20 @@ class Transform:
             metres, base_link frame.
         """
         q, _ = as_conf_batch(conf)
-        frames = link_frames(q, self.ur_params.ur_dh).reshape(6, 4, -1)  # (6, 4, 3N)
+        frames = link_frames(q, self.ur_params.ur_dh)  # (6, 4, 3, N)
         n_seg = len(self.segment_link)
         start, step = np.empty((n_seg, 3, len(q))), np.empty((n_seg, 3, len(q)))
-        for link, rows in enumerate(self._link_segments):
-            # (2 g, 4) @ (4, 3N): local coordinates weight the frame's axes and origin.
-            both = (self._local_h[link] @ frames[link]).reshape(2, len(rows), 3, len(q))
-            start[rows], step[rows] = both[0], both[1]
+        for g, link in enumerate(self.segment_link):
+            # Local coordinates weight the frame's axes; the segments are axis-aligned, so
+            # only their few non-zero coordinates cost work (no matrix product needed).
+            frame = frames[link]
+            start[g] = frame[3]
+            step[g] = 0.0
+            for k in range(3):
+                if self.segment_start_local[g, k]:
+                    start[g] += self.segment_start_local[g, k] * frame[k]
+                if self.segment_step_local[g, k]:
+                    step[g] += self.segment_step_local[g, k] * frame[k]
         return start, step
 
     def sphere_centres(self, conf) -> np.ndarray:

@@ -1,0 +1,77 @@
+"""UR5e collision checking: the batch ``is_in_collision`` on 100,000 random configurations.
+
+Figures per environment (0: floor and self-collision only; 1: a wall of 56 spheres):
+- the batch checker on all 100,000 configurations (wall time, best of 3 runs; its CPU time,
+  which a busy machine disturbs less) and its peak memory;
+- next to it, in the same run, a straightforward per-configuration loop (each configuration's
+  spheres from ``conf2sphere_coords``, every checked link pair and every obstacle by numpy
+  broadcasting), timed on the first LOOP_SAMPLES configurations and scaled to 100,000;
+  both give the same verdicts on those configurations.
+The configurations are numpy.random.default_rng(0).uniform(-pi, pi, (100000, 6)), radians.
+"""
+
+from __future__ import annotations
+
+import time
+import tracemalloc
+
+import numpy as np
+
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.environment import Environment
+from threeD.kinematics import Transform, UR5e_PARAMS
+
+N_SAMPLES = 100_000
+LOOP_SAMPLES = 2_000
+
+
+def loop_in_collision(transform: Transform, env: Environment, conf: np.ndarray) -> bool:
+    """One configuration, checked link pair by link pair (the per-configuration reference)."""
+    params = transform.ur_params
+    spheres = transform.conf2sphere_coords(conf)
+    radius = params.sphere_radius
+    for link_a, link_b in params.self_collision_pairs:
+        gap = np.linalg.norm(spheres[link_a][:, None] - spheres[link_b][None], axis=-1)
+        if np.any(gap < radius[link_a] + radius[link_b]):
+            return True
+    for link, centres in spheres.items():
+        if link != "shoulder_link" and np.any(centres[:, 2] < radius[link]):
+            return True
+        if len(env.obstacles):
+            gap = np.linalg.norm(centres[:, None] - env.obstacles[None], axis=-1)
+            if np.any(gap < radius[link] + env.radius):
+                return True
+    return False
+
+
+def main() -> None:
+    q = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(N_SAMPLES, 6))
+    params = UR5e_PARAMS()
+    transform = Transform(params)
+    print(f"is_in_collision, {N_SAMPLES} random configurations, inflation 1.0")
+    for env_idx in (0, 1):
+        env = Environment(env_idx)
+        bb = BuildingBlocks3D(transform, params, env)
+        bb.is_in_collision(q[:1000])  # warm up
+        times, cpu = [], []
+        for _ in range(3):
+            t0, c0 = time.perf_counter(), time.process_time()
+            verdicts = bb.is_in_collision(q)
+            times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+        tracemalloc.start()
+        bb.is_in_collision(q)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        t0 = time.perf_counter()
+        looped = [loop_in_collision(transform, env, conf) for conf in q[:LOOP_SAMPLES]]
+        loop_s = (time.perf_counter() - t0) * N_SAMPLES / LOOP_SAMPLES
+        agree = np.array_equal(looped, verdicts[:LOOP_SAMPLES])
+        print(
+            f"env {env_idx} ({len(env.obstacles)} obstacle spheres): batch {min(times):.3f} s "
+            f"(best of 3; runs {', '.join(f'{t:.3f}' for t in times)}; "
+            f"CPU {min(cpu):.3f} s), peak memory "
+            f"{peak / 2**20:.0f} MiB, {verdicts.mean():.1%} colliding; "
+            f"per-configuration loop {loop_s:.1f} s (timed on {LOOP_SAMPLES}, scaled), "
+            f"speed-up {loop_s / min(times):.0f}x, verdicts agree: {agree}"
+        )
