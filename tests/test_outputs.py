@@ -28,3 +28,10 @@ def test_temporary_keeps_suffix(tmp_path):
         assert tmp.suffix == ".png"
         tmp.write_bytes(b"x")
     assert (tmp_path / "fig.png").read_bytes() == b"x"
+
+
+def test_written_file_has_the_mode_of_a_plain_open(tmp_path):
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    path = write_json(tmp_path / "a.json", {})
+    assert path.stat().st_mode == plain.stat().st_mode
