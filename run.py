@@ -416,6 +416,164 @@ def cmd_local_planner(args) -> int:
     return 0
 
 
+# Start and goal of the UR5e planning subcommands per environment, joint angles in degrees. Env 0
+# and 1: conf1 and conf2 of section 5.2.4. conf1 collides with the obstacles of env 2 and 3, which
+# get queries of their own: in env 2 the arm swings across the wall at x = 0 (base 20 -> 140 deg,
+# the straight motion hits the wall); in env 3 the gripper, pointing down, moves from 0.22 m above
+# the first box to 0.22 m above the second (the straight motion hits a box).
+UR5E_QUERIES_DEG = {
+    0: ([80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]),
+    1: ([80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]),
+    2: ([20, -90, 90, -90, -90, -10], [140, -90, 90, -90, -90, -10]),
+    3: ([27, -73, 89, 73, 90, -63], [77, -75, 92, -108, -90, 167]),
+}
+# Most frames of a UR5e path GIF, and of the key-frame PNG: rendering bounds their run time.
+UR5E_GIF_FRAMES = 40
+UR5E_KEY_FRAMES = 6
+
+
+def _ur5e_query(args):
+    """Start and goal (6,) [rad] of a UR5e planning subcommand: --start/--goal or the table."""
+    import numpy as np
+
+    if args.env not in UR5E_QUERIES_DEG:
+        raise ValueError(f"--env must be one of {sorted(UR5E_QUERIES_DEG)}, got {args.env}")
+    start_deg, goal_deg = UR5E_QUERIES_DEG[args.env]
+    start = np.deg2rad(start_deg if args.start is None else args.start)
+    goal = np.deg2rad(goal_deg if args.goal is None else args.goal)
+    return start, goal
+
+
+def _save_ur5e_key_frames(png, bb, path, title: str) -> None:
+    """PNG of the arm at UR5E_KEY_FRAMES configurations evenly spaced along ``path`` (m, 6)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from outputs import atomic_path
+    from threeD import visualizer
+
+    dense = visualizer.interpolate_path(path, 0.02)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    picks = np.searchsorted(arc, np.linspace(0, arc[-1], UR5E_KEY_FRAMES))
+    picks = np.minimum(picks, len(dense) - 1)
+    cols = 3
+    rows = -(-len(picks) // cols)
+    fig = plt.figure(figsize=(4 * cols, 3.8 * rows))
+    try:
+        for i, j in enumerate(picks):
+            ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
+            share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
+            visualizer.draw_scene(ax, bb.transform, bb.env, dense[j], f"{share:.0%} of the way")
+        fig.suptitle(title, fontsize=10)
+        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.92, wspace=0.05)
+        with atomic_path(png) as tmp:
+            fig.savefig(tmp, dpi=70)
+    finally:
+        plt.close(fig)
+
+
+def _write_ur5e_plan(args, name: str, bb, path, result: dict) -> int:
+    """Write ``<name>.json`` and, for a path, ``<name>.png`` (key frames) and ``<name>.gif``."""
+    import numpy as np
+
+    from outputs import write_json
+
+    json_path = write_json(args.out / f"{name}.json", result)
+    if path is None:
+        _done(json_path)
+        print(f"{result['command']}: no path found", file=sys.stderr)
+        return 1
+    print(
+        f"{result['command']}: path cost {result['cost']:.4f} through {len(path)} configurations, "
+        f"{result['nodes']} nodes, {result['edges']} edges, {result['runtime_s']:.2f} s"
+    )
+    written = [json_path]
+    if not args.no_gif:
+        from threeD import visualizer
+
+        title = f"{result['command']}, env {args.env}: cost {result['cost']:.3f}"
+        png, gif = args.out / f"{name}.png", args.out / f"{name}.gif"
+        print(f"{result['command']}: drawing key frames and the GIF ...", flush=True)
+        _save_ur5e_key_frames(png, bb, path, title)
+        length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+        step = max(0.1, length / UR5E_GIF_FRAMES)
+        visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=step)
+        written += [png, gif]
+    _done(*written)
+    return 0
+
+
+def cmd_ur5e_prm(args) -> int:
+    """PRM for the UR5e from start to goal (default: conf1 -> conf2 of 5.2.4 in env 1)."""
+    from twoD.prm import PRMController, resolve_k
+
+    start, goal = _ur5e_query(args)
+    bb = _ur5e_blocks(args.env, resolution=args.resolution)
+    k = resolve_k(args.k, args.n, bb.dof)
+    print(f"ur5e-prm: env {args.env}, n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...")
+    prm = PRMController(start, goal, bb, seed=args.seed)
+    path = prm.run_PRM(args.n, k)
+    result = {
+        "command": "ur5e-prm",
+        "env": args.env,
+        "start": start.tolist(),
+        "goal": goal.tolist(),
+        "n": args.n,
+        "k_rule": str(args.k),
+        "k": k,
+        "seed": args.seed,
+        "resolution": args.resolution,
+        "success": path is not None,
+        "path": None if path is None else path.tolist(),
+        "cost": prm.cost,
+        "runtime_s": prm.time,
+        "nodes": prm.nodes,
+        "edges": prm.edges,
+    }
+    return _write_ur5e_plan(args, "ur5e_prm", bb, path, result)
+
+
+def cmd_ur5e_rrt(args) -> int:
+    """Goal-biased RRT for the UR5e from start to goal (default: conf1 -> conf2 in env 1)."""
+    from twoD.rrt import RRTPlanner
+
+    start, goal = _ur5e_query(args)
+    bb = _ur5e_blocks(args.env, resolution=args.resolution, p_bias=args.p_bias, seed=args.seed)
+    print(
+        f"ur5e-rrt: env {args.env}, p_bias {args.p_bias:g}, max step {args.max_step:g}, "
+        f"seed {args.seed} ...",
+        flush=True,
+    )
+    planner = RRTPlanner(
+        bb, start, goal, args.max_step, sampler=bb.sample, max_iterations=args.max_iterations
+    )
+    res = planner.plan(
+        lambda it, nodes: print(f"ur5e-rrt: {it} samples, {nodes} nodes", flush=True)
+    )
+    result = {
+        "command": "ur5e-rrt",
+        "env": args.env,
+        "start": start.tolist(),
+        "goal": goal.tolist(),
+        "p_bias": args.p_bias,
+        "max_step": args.max_step,
+        "max_iterations": args.max_iterations,
+        "seed": args.seed,
+        "resolution": args.resolution,
+        "success": res.success,
+        "path": None if res.path is None else res.path.tolist(),
+        "cost": res.cost,
+        "runtime_s": res.runtime_s,
+        "iterations": res.iterations,
+        "nodes": res.nodes,
+        "edges": res.nodes - 1,
+    }
+    return _write_ur5e_plan(args, "ur5e_rrt", bb, res.path, result)
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = []
 
@@ -533,6 +691,49 @@ def build_parser() -> OneLineParser:
     p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
     _add_out(p)
     p.set_defaults(func=cmd_arm)
+
+    for name, planner in (("ur5e-prm", "PRM"), ("ur5e-rrt", "goal-biased RRT")):
+        p = sub.add_parser(
+            name, help=f"UR5e {planner} path, conf1 -> conf2 of 5.2.4 by default; JSON, PNG, GIF"
+        )
+        p.add_argument("--env", type=int, default=1, help="environment 0..3 (default 1)")
+        p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+        p.add_argument(
+            "--start", type=float, nargs=6, metavar="DEG", help="start joint angles, degrees"
+        )
+        p.add_argument(
+            "--goal", type=float, nargs=6, metavar="DEG", help="goal joint angles, degrees"
+        )
+        p.add_argument(
+            "--resolution",
+            type=float,
+            default=0.1,
+            help="local planner step, radians (default 0.1)",
+        )
+        p.add_argument("--no-gif", action="store_true", help="skip the PNG and the GIF")
+        if name == "ur5e-prm":
+            p.add_argument("--n", type=int, default=300, help="number of milestones (default 300)")
+            p.add_argument(
+                "--k",
+                default="kprm",
+                help="neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default kprm)",
+            )
+            p.set_defaults(func=cmd_ur5e_prm)
+        else:
+            p.add_argument(
+                "--p-bias", type=float, default=0.05, help="goal bias of sampling (default 0.05)"
+            )
+            p.add_argument(
+                "--max-step",
+                type=float,
+                default=0.5,
+                help="largest extension, weighted radians of the UR5e metric (default 0.5)",
+            )
+            p.add_argument(
+                "--max-iterations", type=int, default=20000, help="samples before giving up"
+            )
+            p.set_defaults(func=cmd_ur5e_rrt)
+        _add_out(p)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)

@@ -19,6 +19,8 @@ import numpy as np
 from RRTTree import RRTTree
 
 Sampler = Callable[[np.ndarray], np.ndarray]
+# Samples between two calls of the progress callback of RRTPlanner.plan.
+PROGRESS_EVERY = 1000
 
 
 def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
@@ -152,8 +154,11 @@ class RRTPlanner:
         # The metric is a weighted norm, so scaling the joint-space step scales its length.
         return near + (target - near) * (self.max_step / distance)
 
-    def plan(self) -> RRTResult:
-        """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn."""
+    def plan(self, progress: Callable[[int, int], None] | None = None) -> RRTResult:
+        """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn.
+
+        ``progress(iterations, nodes)``, when given, is called every ``PROGRESS_EVERY`` samples.
+        """
         t0 = time.perf_counter()
         bb, goal = self.bb, self.goal
         tree = RRTTree(bb)
@@ -165,6 +170,8 @@ class RRTPlanner:
         iterations = 0
         while goal_id is None and iterations < self.max_iterations:
             iterations += 1
+            if progress is not None and iterations % PROGRESS_EVERY == 0:
+                progress(iterations, len(tree))
             target = np.asarray(self.sampler(goal), dtype=float)
             dist = tree.distances_to(target)
             near_id = int(np.argmin(dist))
