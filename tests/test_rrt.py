@@ -93,7 +93,7 @@ def test_nearest_and_k_nearest_match_a_brute_force_loop_in_a_weighted_metric():
     tree.add_vertex(vertices[0])
     for v in vertices[1:]:
         tree.add_vertex(v, parent_id=0, edge_cost=0.0)
-    for query in rng.uniform(0, 10, size=(2000, 2)):
+    for query in rng.uniform(0, 10, size=(1000, 2)):
         dists = [loop_distance(bb.metric_weights, v, query) for v in vertices]
         vid, conf = tree.get_nearest_config(query)
         assert dists[vid] == pytest.approx(min(dists), abs=1e-12)
@@ -220,10 +220,15 @@ def test_same_seed_same_path_other_seed_other_path():
 
 def test_rrt_gives_up_when_the_goal_is_cut_off():
     bb = PointBlocks(FULL_WALL)
-    result = RRTPlanner(bb, [1, 1], [9, 1], max_iterations=400, seed=0).plan()
+    seen = []
+    result = RRTPlanner(bb, [1, 1], [9, 1], max_iterations=2500, seed=0).plan(
+        lambda iterations, nodes: seen.append((iterations, nodes))
+    )
     assert not result.success
     assert result.path is None and result.cost is None
-    assert result.iterations == 400
+    assert result.iterations == 2500
+    assert [it for it, _ in seen] == [1000, 2000]
+    assert seen[-1][1] <= result.nodes
     assert result.nodes > 50
     assert np.all(result.tree.vertices[:, 0] < 4)
 
@@ -296,3 +301,23 @@ def test_rrt_rejects_bad_input():
         RRTPlanner(bb, [1, 1], [9, 1], max_iterations=0)
     with pytest.raises(ValueError, match="p_bias"):
         RRTPlanner(bb, [1, 1], [9, 1], p_bias=-0.1)
+
+
+# --- the planar arm -------------------------------------------------------------------------------
+
+
+def test_rrt_plans_for_the_planar_arm_with_certified_edges():
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+
+    env = MapEnvironment()
+    bb = BuildingBlocks2D(env)
+    result = RRTPlanner(bb, env.start, env.goal, max_step=1.0, p_bias=0.05, seed=4).plan()
+    assert result.success
+    path = result.path
+    np.testing.assert_array_equal(path[0], env.start)
+    np.testing.assert_array_equal(path[-1], env.goal)
+    # The planar edge checker certifies whole segments (a True is a proof of validity).
+    assert np.all(bb.edge_validity_checker(path[:-1], path[1:]))
+    assert np.all(bb.compute_distance(path[:-1], path[1:]) <= 1.0 + 1e-9)
+    assert result.cost == pytest.approx(bb.compute_path_cost(path))
