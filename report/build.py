@@ -22,7 +22,7 @@ from report.values import Missing, Values
 HERE = Path(__file__).resolve().parent
 MAIN = "report.tex"
 # The Debian packages that hold latexmk and every LaTeX package report.tex loads.
-TEX_PACKAGES = "latexmk texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended"
+TEX_PACKAGES = "latexmk texlive-latex-recommended"
 LATEX_TIMEOUT_S = 180
 
 _VAL = re.compile(r"\\(fig)?val\{([^}]*)\}")

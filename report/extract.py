@@ -244,6 +244,15 @@ def _prm_study(data, src: Source, v: Values) -> None:
     v["prm.fail.pct"] = percent(len(failed) / len(runs))
     where = sorted({int(r["n"]) for r in failed})
     v["prm.fail.where"] = ", ".join(f"$n={n}$" for n in where) if where else "no $n$"
+    v["prm.fail.kmax"] = str(max((int(r["k"]) for r in failed), default=0))
+    # Smallest k that connected every seed at the n where runs failed.
+    fine = [
+        int(r["k"])
+        for r in runs
+        if int(r["n"]) in where
+        and all(x["success"] for x in runs if x["k_rule"] == r["k_rule"] and x["n"] == r["n"])
+    ]
+    v["prm.fail.kok"] = str(min(fine)) if fine else "none"
     cost_rows, time_rows, at_max, points = [], [], {}, []
     for rule in rules:
         key = _rule_key(rule)
@@ -312,6 +321,17 @@ def _prm_study(data, src: Source, v: Values) -> None:
             best_cost = c
     v["prm.pareto"] = "; ".join(front)
     v["prm.pareto.count"] = str(len(front))
+    if points:
+        # The fastest run whose mean cost is within 5% of the best mean cost of all runs.
+        best = min(c for _, c, _, _ in points)
+        t, c, rule, n = min(p for p in points if p[1] <= 1.05 * best)
+        v["prm.near.label"] = _rule_label(rule)
+        v["prm.near.n"] = str(n)
+        v["prm.near.cost"] = fixed(c, 2)
+        v["prm.near.time"] = seconds(t)
+        v["prm.near.best"] = fixed(best, 2)
+        t_best = min(p[0] for p in points if p[1] == best)
+        v["prm.near.speedup"] = sig(t_best / t, 2)
     figure(v, "prmpone", "prm_p1.png", src)
     figure(v, "prmptwo", "prm_p2.png", src)
 

@@ -89,7 +89,7 @@ def seconds(t: float) -> str:
     """A duration in seconds, with the unit, to a precision that suits its size."""
     t = float(t)
     if t < 1e-3:
-        return sig(t * 1e6, 2) + r"\,\textmu s"
+        return sig(t * 1e6, 2) + r"\,\ensuremath{\mu}s"
     if t < 1.0:
         return sig(t * 1e3, 3) + r"\,ms"
     return sig(t, 3) + r"\,s"
