@@ -10,14 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from twoD.environment import MapEnvironment
-from twoD.segments import (
-    EdgeSet,
-    cross2,
-    dot2,
-    points_in_polygon,
-    segment_distance,
-    segments_intersect,
-)
+from twoD.segments import EdgeSet, chain_self_tests, dot2, points_in_polygon
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
 EE_FOV = np.pi / 3  # end-effector field of view, radians (+-pi/6 around the last link)
@@ -80,17 +73,31 @@ class BuildingBlocks2D:
         base = np.zeros((1, 2))
         self._base_in_obstacle = any(points_in_polygon(base, p)[0] for p in env.obstacles)
 
-        # reach[i, j]: largest distance from joint i (the pivot of link i) to a point of link j,
-        # sum of link lengths i..j (0 when i > j). See edge_validity_checker.
+        # reach[i, j]: largest distance from joint i (the pivot of link i) to a point of link j
+        # over all configurations, L_i + ... + L_j (0 when i > j).
         n = self.dof
         self._reach = np.array(
             [[self.links[i : j + 1].sum() if i <= j else 0.0 for j in range(n)] for i in range(n)]
         )
-        # Relative-motion bound of each non-adjacent pair (a, c): only joints a+1..c move link c
-        # relative to link a.
-        self._pair_reach = np.zeros((n, len(SELF_PAIRS)))
+        # Pivot-link pairs (i, j), i < j, whose actual reach rho_ij each configuration records.
+        pairs = [(i, j) for j in range(n) for i in range(j)]
+        self._rho_pivot = np.array([i for i, _ in pairs])
+        self._rho_link = np.array([j for _, j in pairs])
+        self._rho_max = self._reach[self._rho_pivot, self._rho_link]
+        # rho_ij changes only through joints i+1..j: rate <= sum_{i < l <= j} |dq_l| reach[l, j].
+        self._rho_rate = np.zeros((n, len(pairs)))
+        self._rho_to_link = np.zeros((len(pairs), n))
+        for p, (i, j) in enumerate(pairs):
+            self._rho_rate[i + 1 : j + 1, p] = self._reach[i + 1 : j + 1, j]
+            self._rho_to_link[p, j] = 1.0
+        # Link c relative to link a moves through joints a+1..c only.
+        self._rho_to_pair = np.zeros((len(pairs), len(SELF_PAIRS)))
+        self._own_to_pair = np.zeros((n, len(SELF_PAIRS)))
         for k, (a, c) in enumerate(SELF_PAIRS):
-            self._pair_reach[a + 1 : c + 1, k] = self._reach[a + 1 : c + 1, c]
+            self._own_to_pair[c, k] = self.links[c]
+            for i in range(a + 1, c):
+                self._rho_to_pair[pairs.index((i, c)), k] = 1.0
+        self._n_clear = 2 * n + len(SELF_PAIRS)  # clearance columns before the reaches
 
     # --- distance ------------------------------------------------------------------------------
 
@@ -149,24 +156,13 @@ class BuildingBlocks2D:
                 f"positions must have shape ({self.dof + 1}, 2) or (N, {self.dof + 1}, 2), "
                 f"got {np.shape(positions)}"
             )
-        ok = ~self._self_collides(pos)
-        return bool(ok[0]) if single else ok
-
-    def _self_collides(self, pos: np.ndarray) -> np.ndarray:
-        """(N, 5, 2) joint positions -> (N,) True where some pair of links collides."""
-        prev = pos[:, 1:-1] - pos[:, :-2]  # link i, i = 0..2
-        nxt = pos[:, 2:] - pos[:, 1:-1]  # link i + 1
-        len_prev = np.hypot(prev[..., 0], prev[..., 1])
-        folded = (np.abs(cross2(prev, nxt)) <= self.tol * len_prev) & (dot2(prev, nxt) < 0)
-        hit = folded.any(axis=1)
-        a_idx = [a for a, _ in SELF_PAIRS]
-        c_idx = [c for _, c in SELF_PAIRS]
-        cross = segments_intersect(
-            pos[:, a_idx], pos[:, [i + 1 for i in a_idx]],
-            pos[:, c_idx], pos[:, [i + 1 for i in c_idx]],
-            self.tol,
-        )  # fmt: skip
-        return hit | cross.any(axis=1)
+        vec = np.diff(pos, axis=1)
+        lengths = np.hypot(vec[..., 0], vec[..., 1])
+        if np.any(lengths == 0):
+            raise ValueError("positions must give links of positive length")
+        unit = vec / lengths[..., None]
+        hits, _ = chain_self_tests(pos, unit, lengths, SELF_PAIRS, self.tol, False)
+        return bool(~hits[0]) if single else ~hits
 
     def _within_limits(self, q: np.ndarray) -> np.ndarray:
         return np.all((q >= self.limits[:, 0]) & (q <= self.limits[:, 1]), axis=1)
@@ -174,12 +170,14 @@ class BuildingBlocks2D:
     def _evaluate(self, q: np.ndarray, clearance: bool = False):
         """Validity of (N, 4) configurations, cheapest tests first, in chunks.
 
-        Returns valid (N,) and, if asked, clearances (N, 11) in map units, filled for valid rows
+        Returns valid (N,) and, if asked, clearances (N, 17) in map units, filled for valid rows
         only: columns 0-3 distance of each link to the obstacles, 4-7 distance of each moving
-        joint to the map border, 8-10 distance between the links of each non-adjacent pair.
+        joint to the map border, 8-10 distance between the links of each non-adjacent pair,
+        11-16 the reaches rho_ij of ``_reaches`` (for ``_motion_bounds``).
         """
         valid = self._within_limits(q)
-        clear = np.full((len(q), 2 * self.dof + len(SELF_PAIRS)), np.nan) if clearance else None
+        cols = self._n_clear + len(self._rho_max)
+        clear = np.full((len(q), cols), np.nan) if clearance else None
         for lo in range(0, len(q), FK_CHUNK):
             pos, unit = self._joints(q[lo : lo + FK_CHUNK])
             ok = valid[lo : lo + FK_CHUNK]  # a view: updated in place
@@ -194,28 +192,24 @@ class BuildingBlocks2D:
                 else:
                     hits = np.zeros(len(idx), dtype=bool)
                     obs = np.full((len(idx), self.dof), np.inf)
-                bad = hits | self._self_collides(pos[idx])
+                selfhit, pair = chain_self_tests(
+                    pos[idx], unit[idx], self.links, SELF_PAIRS, self.tol, clearance
+                )
+                bad = hits | selfhit
                 ok[idx[bad]] = False
                 if clearance:
                     good = idx[~bad]
                     clear[lo + good, : self.dof] = obs[~bad]
-                    clear[lo + good, self.dof :] = self._free_clearances(pos[good])
+                    clear[lo + good, self.dof : 2 * self.dof] = self._border_clearance(pos[good])
+                    clear[lo + good, 2 * self.dof : self._n_clear] = pair[~bad]
+                    clear[lo + good, self._n_clear :] = self._reaches(pos[good])
         return (valid, clear) if clearance else valid
 
-    def _free_clearances(self, pos: np.ndarray) -> np.ndarray:
-        """(N, 5, 2) valid joint positions -> (N, 4 + 3) distances of the moving joints to the
-        map border and between the links of each non-adjacent pair (they do not intersect, so
-        ``segment_distance`` applies)."""
+    def _border_clearance(self, pos: np.ndarray) -> np.ndarray:
+        """(N, 5, 2) joint positions -> (N, 4) distance of each moving joint to the map border."""
         x, y = pos[:, 1:, 0], pos[:, 1:, 1]
         xl, yl = self.env.xlimit, self.env.ylimit
-        border = np.minimum(np.minimum(x - xl[0], xl[1] - x), np.minimum(y - yl[0], yl[1] - y))
-        a_idx = [a for a, _ in SELF_PAIRS]
-        c_idx = [c for _, c in SELF_PAIRS]
-        pair = segment_distance(
-            pos[:, a_idx], pos[:, [i + 1 for i in a_idx]],
-            pos[:, c_idx], pos[:, [i + 1 for i in c_idx]],
-        )  # fmt: skip
-        return np.concatenate([border, pair], axis=1)
+        return np.minimum(np.minimum(x - xl[0], xl[1] - x), np.minimum(y - yl[0], yl[1] - y))
 
     def config_validity_checker(self, q):
         """True where a configuration is valid: (4,) -> bool; (N, 4) -> (N,) bool.
@@ -243,27 +237,48 @@ class BuildingBlocks2D:
             len(self.edges) and self.edges.chain_tests(pos, unit, self.links, False)[0][0]
         ):
             reasons.append("obstacle")
-        if self._self_collides(pos)[0]:
+        if chain_self_tests(pos, unit, self.links, SELF_PAIRS, self.tol, False)[0][0]:
             reasons.append("self-collision")
         return reasons
 
     # --- validity of edges ---------------------------------------------------------------------
 
-    def _motion_bounds(self, dq: np.ndarray) -> np.ndarray:
-        """Motion bounds for joint steps dq (N, 4): (N, 4 + 4 + 3), matching ``_clearances``.
+    def _reaches(self, pos: np.ndarray) -> np.ndarray:
+        """(N, 5, 2) joint positions -> (N, 6) rho_ij = max(|J_j - J_i|, |J_{j+1} - J_i|), the
+        distance from pivot i to the farthest point of link j, for the pairs i < j."""
+        piv = pos[:, self._rho_pivot]
+        near = pos[:, self._rho_link] - piv
+        far = pos[:, self._rho_link + 1] - piv
+        return np.sqrt(np.maximum(dot2(near, near), dot2(far, far)))
 
-        Along a straight joint-space step, a point of link j moves (path length) at most
-        sum_{i <= j} |dq_i| * reach[i, j]; the end of link j (a moving joint) likewise; link c
-        moves relative to link a by at most sum_{a < i <= c} |dq_i| * reach[i, c].
+    def _motion_bounds(self, dq: np.ndarray, rho_a: np.ndarray, rho_b: np.ndarray) -> np.ndarray:
+        """Motion bounds of steps dq (S, 4) between configurations with reaches rho_a, rho_b
+        (S, 6): (S, 4 + 4 + 3), matching the clearance columns, map units.
+
+        A point p of link j moves at speed <= sum_{i <= j} |dq_i| |p - J_i| (joint i turns p
+        about pivot J_i). |p - J_i| <= rho_ij, and rho_ij changes only through joints i+1..j, at
+        rate <= S_ij = sum_{i < l <= j} |dq_l| reach[l, j]; so along the step
+        rho_ij(t) <= min(rho_ij(0) + S_ij t, rho_ij(1) + S_ij (1 - t), reach[i, j])
+        <= min((rho_ij(0) + rho_ij(1) + S_ij) / 2, reach[i, j]) =: r_ij, and r_jj = L_j. Hence:
+        link j moves at most D_j = sum_{i <= j} |dq_i| r_ij; its end joint likewise; link c
+        moves relative to link a at most sum_{a < i <= c} |dq_i| r_ic.
         """
         adq = np.abs(dq)
-        link = adq @ self._reach
-        return np.concatenate([link, link, adq @ self._pair_reach], axis=1)
+        rho = np.minimum(self._rho_max, 0.5 * (rho_a + rho_b + adq @ self._rho_rate))
+        w = adq[:, self._rho_pivot] * rho
+        link = adq * self.links + w @ self._rho_to_link
+        pair = adq @ self._own_to_pair + w @ self._rho_to_pair
+        return np.concatenate([link, link, pair], axis=1)
+
+    def _bounds(self, qa, qb, ca, cb) -> np.ndarray:
+        k = self._n_clear
+        return self._motion_bounds(qb - qa, ca[:, k:], cb[:, k:])
 
     def _certified(self, ca, cb, bound) -> np.ndarray:
         """(S,) True where clearances at both ends of a step cover its motion bound."""
         n = self.dof
-        slack = ca + cb - bound * (1 + 1e-9)
+        k = self._n_clear
+        slack = ca[:, :k] + cb[:, :k] - bound * (1 + 1e-9)
         # Obstacles and links must stay strictly apart (touching is a collision); joints may
         # reach the border (the bounds are closed), so a joint that does not move passes.
         strict = np.concatenate([slack[:, :n], slack[:, 2 * n :]], axis=1)
@@ -315,14 +330,17 @@ class BuildingBlocks2D:
         return ok, steps
 
     def _edges_valid(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        va, ca = self._evaluate(a, clearance=True)
-        vb, cb = self._evaluate(b, clearance=True)
-        ok = va & vb
+        # Roadmap edges share their end points: evaluate each distinct configuration once.
+        ends, inverse = np.unique(np.vstack([a, b]), axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        v_end, c_end = self._evaluate(ends, clearance=True)
+        ia, ib = inverse[: len(a)], inverse[len(a) :]
+        ok = v_end[ia] & v_end[ib]
         depth = np.zeros(len(a), dtype=np.int64)
         eid = np.flatnonzero(ok)
-        qa, qb, ca, cb = a[eid], b[eid], ca[eid], cb[eid]
+        qa, qb, ca, cb = a[eid], b[eid], c_end[ia[eid]], c_end[ib[eid]]
         for level in range(1, self.max_depth + 1):
-            open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa)) & ok[eid]
+            open_ = ~self._certified(ca, cb, self._bounds(qa, qb, ca, cb)) & ok[eid]
             eid, qa, qb, ca, cb = eid[open_], qa[open_], qb[open_], ca[open_], cb[open_]
             if len(eid) == 0:
                 break
@@ -337,6 +355,6 @@ class BuildingBlocks2D:
             qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
             ca, cb = np.concatenate([ca, cm]), np.concatenate([cm, cb])
         else:
-            open_ = ~self._certified(ca, cb, self._motion_bounds(qb - qa))
+            open_ = ~self._certified(ca, cb, self._bounds(qa, qb, ca, cb))
             ok[eid[open_]] = False  # still not certified after max_depth halvings
         return ok, 2**depth

@@ -95,7 +95,8 @@ class EdgeSet:
     Each edge m runs from vertex C_m to vertex D_m = C_{next[m]}, with unit direction d_m and
     unit normal n_m = (-d_y, d_x). For a point p, n_m . (p - C_m) is its signed distance to the
     edge's line and d_m . (p - C_m) its position along the edge; both come from one matrix
-    product for all points and edges, which is what makes the tests fast.
+    product for all points and edges, which is what makes the tests fast. Likewise the signed
+    distances of the vertices to the lines of the chain's segments.
 
     Parameters
     ----------
@@ -118,11 +119,9 @@ class EdgeSet:
         self.length = np.hypot(vec[:, 0], vec[:, 1])
         unit = vec / self.length[:, None]
         normal = np.stack([-unit[:, 1], unit[:, 0]], axis=1)
-        self._normal_t = np.ascontiguousarray(normal.T)  # (2, M)
-        self._unit_t = np.ascontiguousarray(unit.T)
+        self._normal, self._unit = normal, unit  # (M, 2)
         self._normal_off = np.sum(normal * self.vertices, axis=1)  # (M,)
         self._unit_off = np.sum(unit * self.vertices, axis=1)
-        self._vert_t = np.ascontiguousarray(self.vertices.T)  # (2, M)
 
     def __len__(self) -> int:
         return len(self.vertices)
@@ -151,48 +150,108 @@ class EdgeSet:
         """
         n, k1, _ = joints.shape
         k, m, tol = k1 - 1, len(self), self.tol
-        flat = joints.reshape(-1, 2)
-        # s[i, j, e]: signed distance of joint j to the line of edge e.
-        s = (flat @ self._normal_t - self._normal_off).reshape(n, k1, m)
+        # Arrays are laid out edges first, (M, N, ...), so that minima and "any" over the edges
+        # reduce along the leading axis, which numpy does at full vector speed.
+        flat_t = joints.reshape(-1, 2).T  # (2, N * (K + 1))
+        # s[e, i, j]: signed distance of joint j of chain i to the line of edge e.
+        s = (self._normal @ flat_t - self._normal_off[:, None]).reshape(m, n, k1)
         normal = np.empty_like(unit)
         normal[..., 0] = -unit[..., 1]
         normal[..., 1] = unit[..., 0]
         start = joints[:, :-1]
-        # t[i, j, v]: signed distance of vertex v to the line of segment j.
-        t = normal.reshape(-1, 2) @ self._vert_t
-        t -= dot2(normal, start).reshape(-1, 1)
-        t = t.reshape(n, k, m)
+        # t[v, i, j]: signed distance of vertex v to the line of segment j of chain i.
+        t = (self.vertices @ normal.reshape(-1, 2).T).reshape(m, n, k) - dot2(normal, start)
 
         side_s = (s > tol).view(np.int8) - (s < -tol).view(np.int8)  # -1, 0, +1
         side_t = (t > tol).view(np.int8) - (t < -tol).view(np.int8)
-        apart = side_s[:, :-1] * side_s[:, 1:] > 0  # both ends of segment j on one side of e
-        apart |= side_t * side_t[..., self.next] > 0  # both ends of edge e on one side of j
-        hit = ~apart
+        side_t_next = side_t[self.next]  # the other end of each edge
+        apart = side_s[..., :-1] * side_s[..., 1:] > 0  # both ends of segment j on one side of e
+        apart |= side_t * side_t_next > 0  # both ends of edge e on one side of segment j
+        hit = ~apart  # (M, N, K)
+        u = None
         if (side_s == 0).any():  # some joint on an edge's line: resolve collinear pairs
-            u = unit.reshape(-1, 2) @ self._vert_t
-            u -= dot2(unit, start).reshape(-1, 1)
-            u = u.reshape(n, k, m)
-            collinear = (
-                hit
-                & (side_s[:, :-1] == 0)
-                & (side_s[:, 1:] == 0)
-                & (side_t == 0)
-                & (side_t[..., self.next] == 0)
-            )
-            ni, ji, ei = np.nonzero(collinear)
-            uc, ud = u[ni, ji, ei], u[ni, ji, self.next[ei]]
+            u = (self.vertices @ unit.reshape(-1, 2).T).reshape(m, n, k) - dot2(unit, start)
+            collinear = hit & (side_s[..., :-1] == 0) & (side_s[..., 1:] == 0)
+            collinear &= (side_t == 0) & (side_t_next == 0)
+            ei, ni, ji = np.nonzero(collinear)
+            uc, ud = u[ei, ni, ji], u[self.next[ei], ni, ji]
             overlap = (np.maximum(uc, ud) >= -tol) & (np.minimum(uc, ud) <= lengths[ji] + tol)
-            hit[ni[~overlap], ji[~overlap], ei[~overlap]] = False
-        hits = hit.reshape(n, -1).any(axis=1)
+            hit[ei[~overlap], ni[~overlap], ji[~overlap]] = False
+        hits = hit.any(axis=0).any(axis=1)
         if not clearance:
             return hits, None
-        p = (flat @ self._unit_t - self._unit_off).reshape(n, k1, m)
-        out = np.maximum(np.maximum(-p, p - self.length), 0.0)
-        joint2 = np.min(s * s + out * out, axis=2)  # (N, K + 1) squared joint-to-edge distance
-        u = unit.reshape(-1, 2) @ self._vert_t
-        u -= dot2(unit, start).reshape(-1, 1)
-        u = u.reshape(n, k, m)
-        out = np.maximum(np.maximum(-u, u - lengths[:, None]), 0.0)
-        vert2 = np.min(t * t + out * out, axis=2)  # (N, K) squared vertex-to-segment distance
+        p = (self._unit @ flat_t - self._unit_off[:, None]).reshape(m, n, k1)
+        out = np.maximum(np.maximum(-p, p - self.length[:, None, None]), 0.0)
+        joint2 = np.min(s * s + out * out, axis=0)  # (N, K + 1) squared joint-to-edge distance
+        if u is None:
+            u = (self.vertices @ unit.reshape(-1, 2).T).reshape(m, n, k) - dot2(unit, start)
+        out = np.maximum(np.maximum(-u, u - lengths), 0.0)
+        vert2 = np.min(t * t + out * out, axis=0)  # (N, K) squared vertex-to-segment distance
         clear = np.sqrt(np.minimum(np.minimum(joint2[:, :-1], joint2[:, 1:]), vert2))
         return hits, clear
+
+
+def chain_self_tests(
+    joints: np.ndarray,
+    unit: np.ndarray,
+    lengths: np.ndarray,
+    pairs: tuple[tuple[int, int], ...],
+    tol: float,
+    clearance: bool,
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Self-contact of chains of segments, and distances between chosen pairs of segments.
+
+    Parameters
+    ----------
+    joints : (N, K + 1, 2) chain points; segment j runs from joint j to joint j + 1.
+    unit : (N, K, 2) unit direction of each segment.
+    lengths : (K,) or (N, K) segment lengths, all positive.
+    pairs : non-adjacent segment pairs (a, c), a + 1 < c, that must not touch.
+    tol : distance within which a point counts as on a line (see ``segments_intersect``).
+    clearance : whether to return distances too.
+
+    Returns
+    -------
+    hits : (N,) True where a pair touches or crosses (the ``segments_intersect`` rule written in
+        signed distances g = unit_a x (J_k - J_a)) or where adjacent segments overlap beyond their
+        shared joint: folded back, the next segment's end lies on the previous one's line
+        (|g| <= tol) and behind the joint (its position along the line h < length).
+    clear : (N, len(pairs)) distances between the paired segments, from the four end-point-to-
+        segment distances sqrt(g**2 + outside(h)**2); meaningful only where there is no hit.
+    """
+    n, k1, _ = joints.shape
+    k = k1 - 1
+    lengths = np.broadcast_to(lengths, (n, k))
+    rel = joints[:, None, :, :] - joints[:, :-1, None, :]  # (N, K, K + 1, 2): J_k - J_a
+    ux, uy = unit[..., 0:1], unit[..., 1:2]
+    g = (ux * rel[..., 1] - uy * rel[..., 0]).reshape(n, -1)  # signed distance to line a
+    h = (ux * rel[..., 0] + uy * rel[..., 1]).reshape(n, -1)  # position along line a
+    side = (g > tol).view(np.int8) - (g < -tol).view(np.int8)
+
+    a = np.array([p[0] for p in pairs])
+    c = np.array([p[1] for p in pairs])
+    ac0, ac1 = a * k1 + c, a * k1 + c + 1  # ends of segment c against line a
+    ca0, ca1 = c * k1 + a, c * k1 + a + 1  # ends of segment a against line c
+    apart = (side[:, ac0] * side[:, ac1] > 0) | (side[:, ca0] * side[:, ca1] > 0)
+    hit = ~apart
+    collinear = hit & (side[:, ac0] == 0) & (side[:, ac1] == 0)
+    collinear &= (side[:, ca0] == 0) & (side[:, ca1] == 0)
+    if collinear.any():
+        h0, h1 = h[:, ac0], h[:, ac1]
+        overlap = (np.maximum(h0, h1) >= -tol) & (np.minimum(h0, h1) <= lengths[:, a] + tol)
+        hit &= ~collinear | overlap
+    adj = np.arange(k - 1)
+    nxt_end = adj * k1 + adj + 2  # end of segment a + 1 against line a
+    folded = (side[:, nxt_end] == 0) & (h[:, nxt_end] < lengths[:, adj])
+    hits = hit.any(axis=1) | folded.any(axis=1)
+    if not clearance:
+        return hits, None
+
+    def dist2(line, idx):
+        out = np.maximum(np.maximum(-h[:, idx], h[:, idx] - lengths[:, line]), 0.0)
+        return g[:, idx] ** 2 + out**2
+
+    d2 = np.minimum(
+        np.minimum(dist2(a, ac0), dist2(a, ac1)), np.minimum(dist2(c, ca0), dist2(c, ca1))
+    )
+    return hits, np.sqrt(d2)

@@ -265,21 +265,35 @@ def test_base_inside_an_obstacle_makes_everything_invalid(tmp_path):
 # --- validity of edges ---------------------------------------------------------------------
 
 
-def test_motion_bound_holds(bb):
-    """Points of link j travel at most D_j (path length) along a straight joint-space step."""
+def test_motion_bounds_hold(bb):
+    """Along a straight joint-space step, points of link j travel (path length) at most D_j,
+    and points of link c, seen from link a's frame, at most the pair bound."""
     rng = np.random.default_rng(6)
     q = rng.uniform(-PI, PI, (300, 4))
-    dq = rng.normal(0, 0.3, (300, 4))
-    bound = bb._motion_bounds(dq)[:, :4]
+    dq = rng.normal(0, 0.4, (300, 4))
+    ends = [
+        np.concatenate([np.zeros((300, 1, 2)), bb.compute_forward_kinematics(x)], axis=1)
+        for x in (q, q + dq)
+    ]
+    bound = bb._motion_bounds(dq, bb._reaches(ends[0]), bb._reaches(ends[1]))
     t = np.linspace(0, 1, 401)
     qt = (q[:, None] + t[None, :, None] * dq[:, None]).reshape(-1, 4)
     traj = bb.compute_forward_kinematics(qt).reshape(300, len(t), 4, 2)
     joints = np.concatenate([np.zeros((300, len(t), 1, 2)), traj], axis=2)  # (300, T, 5, 2)
+    theta = np.cumsum(qt, axis=1).reshape(300, len(t), 4)
     for frac in (0.0, 0.3, 1.0):  # a point that far along each link
         pts = joints[:, :, :-1] + frac * (joints[:, :, 1:] - joints[:, :, :-1])
         travelled = np.linalg.norm(np.diff(pts, axis=1), axis=3).sum(axis=1)  # (300, 4)
-        assert np.all(travelled <= bound + 1e-9)
-        assert np.any(travelled > 0.5 * bound)  # the bound is not vacuous
+        assert np.all(travelled <= bound[:, :4] + 1e-9)
+        assert np.any(travelled > 0.5 * bound[:, :4])  # the bound is not vacuous
+        for k, (a, c) in enumerate([(0, 2), (0, 3), (1, 3)]):
+            rel = pts[:, :, c] - joints[:, :, a]
+            cos, sin = np.cos(theta[:, :, a]), np.sin(theta[:, :, a])
+            local = np.stack(
+                [cos * rel[..., 0] + sin * rel[..., 1], cos * rel[..., 1] - sin * rel[..., 0]], -1
+            )
+            moved = np.linalg.norm(np.diff(local, axis=1), axis=2).sum(axis=1)
+            assert np.all(moved <= bound[:, 8 + k] + 1e-9)
 
 
 def test_edge_through_the_ring_is_rejected(bb):
