@@ -101,11 +101,8 @@ def main() -> None:
         ok = bb.edge_validity_checker(qa, qb)
         batch = _rate(lambda qa=qa, qb=qb: bb.edge_validity_checker(qa, qb), len(qa))
         la, lb = qa[:150], qb[:150]
-        loop = _rate(
-            lambda la=la, lb=lb: [shapely_edge_valid(bb, a, b) for a, b in zip(la, lb, strict=True)],
-            len(la),
-            repeats=1,
-        )
+        pairs = list(zip(la, lb, strict=True))
+        loop = _rate(lambda p=pairs: [shapely_edge_valid(bb, a, b) for a, b in p], len(la), 1)
         _compare(
             f"PRM edges, 700 nodes, k = {k} ({len(qa)} edges, {ok.mean():.1%} valid)",
             batch,
