@@ -221,37 +221,59 @@ def chain_self_tests(
     """
     n, k1, _ = joints.shape
     k = k1 - 1
-    lengths = np.broadcast_to(lengths, (n, k))
-    rel = joints[:, None, :, :] - joints[:, :-1, None, :]  # (N, K, K + 1, 2): J_k - J_a
-    ux, uy = unit[..., 0:1], unit[..., 1:2]
-    g = (ux * rel[..., 1] - uy * rel[..., 0]).reshape(n, -1)  # signed distance to line a
-    h = (ux * rel[..., 0] + uy * rel[..., 1]).reshape(n, -1)  # position along line a
+    lengths = np.broadcast_to(lengths, (n, k)).T  # (K, N)
+    a = [p[0] for p in pairs]
+    c = [p[1] for p in pairs]
+    adj = list(range(k - 1))
+    # The (line, joint) entries the tests need: both ends of each paired segment against the
+    # other's line, and the far end of each next segment against the previous line.
+    wanted = [(x, y) for x, y in zip(a, c, strict=True)]
+    needed = {}
+    for x, y in wanted:
+        for entry in ((x, y), (x, y + 1), (y, x), (y, x + 1)):
+            needed.setdefault(entry, len(needed))
+    for x in adj:
+        needed.setdefault((x, x + 2), len(needed))
+    line = np.array([e[0] for e in needed])
+    joint = np.array([e[1] for e in needed])
+    # Entries first, (E, N): gathers of entries are row copies and stay fast.
+    jt = joints.transpose(1, 2, 0)  # (K + 1, 2, N)
+    ut = unit.transpose(1, 2, 0)  # (K, 2, N)
+    rel = jt[joint] - jt[line]  # (E, 2, N): J_joint - J_line
+    ux, uy = ut[line, 0], ut[line, 1]
+    g = ux * rel[:, 1] - uy * rel[:, 0]  # signed distance to the line, (E, N)
     side = (g > tol).view(np.int8) - (g < -tol).view(np.int8)
 
-    a = np.array([p[0] for p in pairs])
-    c = np.array([p[1] for p in pairs])
-    ac0, ac1 = a * k1 + c, a * k1 + c + 1  # ends of segment c against line a
-    ca0, ca1 = c * k1 + a, c * k1 + a + 1  # ends of segment a against line c
-    apart = (side[:, ac0] * side[:, ac1] > 0) | (side[:, ca0] * side[:, ca1] > 0)
-    hit = ~apart
-    collinear = hit & (side[:, ac0] == 0) & (side[:, ac1] == 0)
-    collinear &= (side[:, ca0] == 0) & (side[:, ca1] == 0)
+    def rows(entries):
+        return np.array([needed[e] for e in entries])
+
+    ac0 = rows([(x, y) for x, y in wanted])  # ends of segment c against line a
+    ac1 = rows([(x, y + 1) for x, y in wanted])
+    ca0 = rows([(y, x) for x, y in wanted])  # ends of segment a against line c
+    ca1 = rows([(y, x + 1) for x, y in wanted])
+    fold = rows([(x, x + 2) for x in adj])
+    apart = (side[ac0] * side[ac1] > 0) | (side[ca0] * side[ca1] > 0)
+    hit = ~apart  # (P, N)
+    h = None
+    collinear = hit & (side[ac0] == 0) & (side[ac1] == 0) & (side[ca0] == 0) & (side[ca1] == 0)
+    on_line = side[fold] == 0
+    if collinear.any() or on_line.any() or clearance:
+        h = ux * rel[:, 0] + uy * rel[:, 1]  # position along the line, (E, N)
     if collinear.any():
-        h0, h1 = h[:, ac0], h[:, ac1]
-        overlap = (np.maximum(h0, h1) >= -tol) & (np.minimum(h0, h1) <= lengths[:, a] + tol)
+        h0, h1 = h[ac0], h[ac1]
+        overlap = (np.maximum(h0, h1) >= -tol) & (np.minimum(h0, h1) <= lengths[a] + tol)
         hit &= ~collinear | overlap
-    adj = np.arange(k - 1)
-    nxt_end = adj * k1 + adj + 2  # end of segment a + 1 against line a
-    folded = (side[:, nxt_end] == 0) & (h[:, nxt_end] < lengths[:, adj])
-    hits = hit.any(axis=1) | folded.any(axis=1)
+    hits = hit.any(axis=0)
+    if on_line.any():
+        hits |= (on_line & (h[fold] < lengths[adj])).any(axis=0)
     if not clearance:
         return hits, None
 
-    def dist2(line, idx):
-        out = np.maximum(np.maximum(-h[:, idx], h[:, idx] - lengths[:, line]), 0.0)
-        return g[:, idx] ** 2 + out**2
+    def dist2(rows_, seg):
+        out = np.maximum(np.maximum(-h[rows_], h[rows_] - lengths[seg]), 0.0)
+        return g[rows_] ** 2 + out**2
 
     d2 = np.minimum(
-        np.minimum(dist2(a, ac0), dist2(a, ac1)), np.minimum(dist2(c, ca0), dist2(c, ca1))
+        np.minimum(dist2(ac0, a), dist2(ac1, a)), np.minimum(dist2(ca0, c), dist2(ca1, c))
     )
-    return hits, np.sqrt(d2)
+    return hits, np.sqrt(d2).T
