@@ -7,6 +7,7 @@ and answers in kind; the single-configuration call is the batch call on one row.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -101,6 +102,14 @@ class BuildingBlocks3D:
         end points and the midpoint).
     chunk_size : int
         Configurations processed at once by the batch collision checker; bounds memory.
+    certify_margin : float
+        Largest margin [m] by which ``certified_edge_validity_checker`` grows every arm sphere
+        at the configurations it checks, spaced so that no sphere centre moves more than the
+        margin in between; edges it cannot certify are retried at a quarter and a sixteenth
+        (default 0.01).
+    certify_edges : bool
+        Whether ``edge_validity_checker`` certifies whole edges (default False: it checks the
+        local planner's configurations, as section 5.2.4 describes).
 
     Attributes
     ----------
@@ -124,6 +133,8 @@ class BuildingBlocks3D:
         seed=None,
         min_configs: int = 3,
         chunk_size: int = 16384,
+        certify_margin: float = 0.01,
+        certify_edges: bool = False,
     ):
         self.transform = transform
         self.ur_params = ur_params
@@ -137,7 +148,20 @@ class BuildingBlocks3D:
         self.rng = np.random.default_rng(seed)
         self.limits = np.asarray(ur_params.mechanical_limits, dtype=float)
         self.metric_weights = np.asarray(ur_params.metric_weights, dtype=float)
+        if isinstance(certify_margin, bool) or not isinstance(certify_margin, (int, float)):
+            raise ValueError(
+                f"certify_margin must be a positive number of metres, got {certify_margin!r}"
+            )
+        if not (math.isfinite(certify_margin) and certify_margin > 0):
+            raise ValueError(
+                f"certify_margin must be a positive number of metres, got {certify_margin!r}"
+            )
+        self.certify_margin = float(certify_margin)
+        self.certify_edges = bool(certify_edges)
         self._prepare_collision_model()
+        # Finer margins (with denser configurations) retry the edges a coarser one cannot
+        # certify, so that near-contact edges are not rejected for the margin alone.
+        self._margin_models = [self._sphere_model(self.certify_margin / 4**k) for k in range(3)]
 
     # --- parameters -----------------------------------------------------------------------------
 
@@ -228,12 +252,11 @@ class BuildingBlocks3D:
     # --- collision checking ---------------------------------------------------------------------
 
     def _prepare_collision_model(self) -> None:
-        """Index arrays of the segments and sphere pairs to test, built once per robot and env."""
+        """Index arrays of the segments and segment pairs to test, built once per robot and env."""
         t, p = self.transform, self.ur_params
         shoulder = p.ur_links.index("shoulder_link")
         # The shoulder stands on the floor; every other link's spheres must stay above it.
         self._floor_segments = np.flatnonzero(t.segment_link != shoulder)
-        self._floor_radius = t.segment_radius[self._floor_segments][:, None]
         link_of = {link: i for i, link in enumerate(p.ur_links)}
         pairs = [
             (ga, gb)
@@ -243,12 +266,6 @@ class BuildingBlocks3D:
         ]
         self._pair_a = np.array([ga for ga, _ in pairs])
         self._pair_b = np.array([gb for _, gb in pairs])
-        reach = t.segment_radius[self._pair_a] + t.segment_radius[self._pair_b]
-        self._pair_reach2 = reach * reach
-        # A segment's spheres lie within half its length plus their radius of its midpoint.
-        length = (t.segment_count - 1) * np.linalg.norm(t.segment_step_local, axis=1)
-        bound = 0.5 * length + t.segment_radius
-        self._pair_bound2 = (bound[self._pair_a] + bound[self._pair_b]) ** 2
         self._obstacles = np.asarray(self.env.obstacles, dtype=float).reshape(-1, 3)
         self._obstacle_radius = float(self.env.radius)
         if len(self._obstacles):
@@ -257,13 +274,35 @@ class BuildingBlocks3D:
             self._obstacle_hi = self._obstacles.max(axis=0)[:, None] + self._obstacle_radius
         else:
             self._obstacle_tree = None
+        self._model = self._sphere_model(0.0)
+
+    def _sphere_model(self, margin: float) -> SimpleNamespace:
+        """Radius-dependent thresholds of the collision rules, every arm sphere grown by margin [m].
+
+        ``radius`` (G,) per segment; ``floor`` (F, 1) for the segments that must clear the floor;
+        ``reach2`` (P,) squared sum of radii and ``bound2`` (P,) squared sum of bounding radii
+        (midpoint to farthest sphere surface) of each checked segment pair.
+        """
+        t = self.transform
+        radius = t.segment_radius + margin
+        reach = radius[self._pair_a] + radius[self._pair_b]
+        # A segment's spheres lie within half its length plus their radius of its midpoint.
+        length = (t.segment_count - 1) * np.linalg.norm(t.segment_step_local, axis=1)
+        bound = 0.5 * length + radius
+        return SimpleNamespace(
+            margin=margin,
+            radius=radius,
+            floor=radius[self._floor_segments][:, None],
+            reach2=reach * reach,
+            bound2=(bound[self._pair_a] + bound[self._pair_b]) ** 2,
+        )
 
     def _segment_centres(self, start, step, g: int, cols) -> np.ndarray:
         """Centres (n_g, 3, c) of segment g's spheres in the configurations ``cols``."""
         k = np.arange(self.transform.segment_count[g])[:, None, None]
         return start[g][None, :, cols] + k * step[g][None, :, cols]
 
-    def _self_collision(self, start, step, end) -> np.ndarray:
+    def _self_collision(self, model, start, step, end) -> np.ndarray:
         """Self-collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
 
         Three exact filters, each on what the previous one kept: the bounding spheres of two
@@ -274,7 +313,7 @@ class BuildingBlocks3D:
         pa, pb = self._pair_a, self._pair_b
         mid = 0.5 * (start + end)
         gap = mid[pa] - mid[pb]  # (P, 3, n)
-        pair, col = np.nonzero(squared_norm(gap, axis=1) < self._pair_bound2[:, None] * (1 + 1e-9))
+        pair, col = np.nonzero(squared_norm(gap, axis=1) < model.bound2[:, None] * (1 + 1e-9))
         hit = np.zeros(start.shape[2], dtype=bool)
         if not len(pair):
             return hit
@@ -285,7 +324,7 @@ class BuildingBlocks3D:
         ia, ib = pa[pair] * n + col, pb[pair] * n + col
         p1, p2 = start_rows[ia], start_rows[ib]  # (K, 3)
         bound = segment_distance2(p1, delta_rows[ia], p2, delta_rows[ib])
-        keep = bound < self._pair_reach2[pair] * (1 + 1e-9) + 1e-12
+        keep = bound < model.reach2[pair] * (1 + 1e-9) + 1e-12
         pair, col = pair[keep], col[keep]
         for i in np.unique(pair):
             cols = col[pair == i]
@@ -295,11 +334,11 @@ class BuildingBlocks3D:
             ca = self._segment_centres(start, step, pa[i], cols)[:, None]
             cb = self._segment_centres(start, step, pb[i], cols)[None, :]
             d2 = squared_norm(ca - cb, axis=2)  # (n_a, n_b, c)
-            hit[cols[np.any(d2 < self._pair_reach2[i], axis=(0, 1))]] = True
+            hit[cols[np.any(d2 < model.reach2[i], axis=(0, 1))]] = True
         return hit
 
-    def _collide_chunk(self, q: np.ndarray) -> np.ndarray:
-        """Collision verdicts of a batch (n, 6) of configurations; True = colliding.
+    def _collide_chunk(self, q: np.ndarray, model) -> np.ndarray:
+        """Collision verdicts of a batch (n, 6) of configurations under ``model``; True = colliding.
 
         Cheap exact bounds decide most configurations; sphere pairs are compared one by one only
         where a bound cannot rule a collision out: a segment's spheres all lie on the segment,
@@ -313,26 +352,26 @@ class BuildingBlocks3D:
         fl = self._floor_segments
         # Centre heights along a segment are linear in k: the lowest is at one of its ends.
         low = np.minimum(start[fl, 2], end[fl, 2])
-        hit = np.any(low < self._floor_radius, axis=0)
+        hit = np.any(low < model.floor, axis=0)
 
         for check in (self._self_collision, self._obstacle_collision):
             alive = np.flatnonzero(~hit)
             if len(alive):
-                hit[alive[check(start[:, :, alive], step[:, :, alive], end[:, :, alive])]] = True
+                sub = start[:, :, alive], step[:, :, alive], end[:, :, alive]
+                hit[alive[check(model, *sub)]] = True
         return hit
 
-    def _obstacle_collision(self, start, step, end) -> np.ndarray:
+    def _obstacle_collision(self, model, start, step, end) -> np.ndarray:
         """Obstacle collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
 
         A segment's spheres can reach an obstacle only if the segment's box, grown by its radius,
         meets the obstacles' box grown by theirs; for those, each sphere's nearest obstacle
         (KD-tree) decides with the same squared-distance rule as everywhere else.
         """
-        t = self.transform
         hit = np.zeros(start.shape[2], dtype=bool)
         if self._obstacle_tree is None:
             return hit
-        r = t.segment_radius[:, None, None]
+        r = model.radius[:, None, None]
         lo, hi = np.minimum(start, end) - r, np.maximum(start, end) + r
         near = np.all((lo < self._obstacle_hi) & (hi > self._obstacle_lo), axis=1)  # (G, n)
         for g in np.flatnonzero(near.any(axis=1)):
@@ -341,7 +380,7 @@ class BuildingBlocks3D:
                 continue
             centres = self._segment_centres(start, step, g, cols)  # (n_g, 3, c)
             flat = centres.transpose(0, 2, 1).reshape(-1, 3)  # row k c + j: sphere k, cols[j]
-            reach = t.segment_radius[g] + self._obstacle_radius
+            reach = model.radius[g] + self._obstacle_radius
             # Widened a little so that rounding in the tree cannot drop a colliding obstacle.
             dist, idx = self._obstacle_tree.query(flat, distance_upper_bound=reach * (1 + 1e-9))
             found = np.flatnonzero(np.isfinite(dist))
@@ -367,11 +406,16 @@ class BuildingBlocks3D:
             True where the configuration is in collision.
         """
         q, single = as_conf_batch(conf)
+        out = self._collide(q, self._model)
+        return bool(out[0]) if single else out
+
+    def _collide(self, q: np.ndarray, model) -> np.ndarray:
+        """Verdicts (N,) of configurations q (N, 6) under ``model``, chunk by chunk."""
         out = np.empty(len(q), dtype=bool)
         for start in range(0, len(q), self.chunk_size):
             stop = start + self.chunk_size
-            out[start:stop] = self._collide_chunk(q[start:stop])
-        return bool(out[0]) if single else out
+            out[start:stop] = self._collide_chunk(q[start:stop], model)
+        return out
 
     def config_validity_checker(self, conf):
         """``~is_in_collision(conf)``: True where a configuration (6,) or (N, 6) is valid."""
@@ -425,24 +469,39 @@ class BuildingBlocks3D:
 
     # --- local planner --------------------------------------------------------------------------
 
-    def _edge_configs(self, q1: np.ndarray, q2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Configurations the local planner checks on edges q1[e] -> q2[e], both (E, 6).
+    def _local_planner_counts(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+        """m_e = max(min_configs, ceil(||q2[e] - q1[e]|| / resolution) + 1) for edges (E, 6).
 
-        Edge e gets m_e = max(min_configs, ceil(||q2[e] - q1[e]|| / resolution) + 1) evenly
-        spaced configurations including both ends (Euclidean norm in joint space, radians), so
-        neighbouring checked configurations are at most ``resolution`` apart.
-
-        Returns
-        -------
-        configs : ndarray, shape (sum m_e, 6)
-            Edge by edge, from q1[e] to q2[e].
-        edge : ndarray of int, shape (sum m_e,)
-            The edge of each row.
+        Euclidean norm in joint space, radians: neighbouring checked configurations are at most
+        ``resolution`` apart.
         """
         length = np.linalg.norm(q2 - q1, axis=1)
         # Rounding keeps an exact multiple of the resolution from gaining a configuration.
         steps = np.ceil(np.round(length / self.resolution, 9)).astype(int)
-        m = np.maximum(self.min_configs, steps + 1)
+        return np.maximum(self.min_configs, steps + 1)
+
+    def _certified_counts(self, q1: np.ndarray, q2: np.ndarray, margin: float) -> np.ndarray:
+        """Configurations per edge so that no sphere centre moves over certify_margin between.
+
+        Along an edge a sphere centre moves at most sum_i reach_i |q2_i - q1_i| (see
+        ``Transform.sphere_joint_reach``); with m evenly spaced configurations every point of
+        the edge is within half a step of one of them, so m = ceil(motion / (2 margin)) + 1.
+        """
+        motion = (np.abs(q2 - q1) @ self.transform.sphere_joint_reach.T).max(axis=1)
+        steps = np.ceil(np.round(motion / (2 * margin), 9)).astype(int)
+        return np.maximum(2, steps + 1)
+
+    @staticmethod
+    def _edge_configs(q1: np.ndarray, q2: np.ndarray, m: np.ndarray) -> tuple:
+        """m[e] evenly spaced configurations on each edge q1[e] -> q2[e], both ends included.
+
+        Returns
+        -------
+        configs : ndarray, shape (sum m, 6)
+            Edge by edge, from q1[e] to q2[e], radians.
+        edge : ndarray of int, shape (sum m,)
+            The edge of each row.
+        """
         edge = np.repeat(np.arange(len(q1)), m)
         first = np.cumsum(m) - m
         frac = (np.arange(len(edge)) - first[edge]) / (m[edge] - 1)
@@ -460,10 +519,16 @@ class BuildingBlocks3D:
         q2, single2 = as_conf_batch(current_conf, name="current_conf")
         if not (single1 and single2):
             raise ValueError("prev_conf and current_conf must each have shape (6,)")
-        return self._edge_configs(q1, q2)[0]
+        return self._edge_configs(q1, q2, self._local_planner_counts(q1, q2))[0]
 
     def edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
-        """Whether straight joint-space edges are collision free at the planner's resolution.
+        """Whether straight joint-space edges are collision free, for a batch of edges.
+
+        By default each edge is checked at the configurations of ``local_planner_configs`` (the
+        section 5.2.4 rule at the planner's resolution), all edges at once: the same verdicts
+        as ``local_planner`` edge by edge, but collisions between two checked configurations
+        go unseen. With ``certify_edges`` the answer is ``certified_edge_validity_checker``,
+        which holds for every configuration of the edge.
 
         Parameters
         ----------
@@ -475,24 +540,89 @@ class BuildingBlocks3D:
         Returns
         -------
         bool or ndarray of bool, shape (E,)
-            True where every configuration of ``local_planner_configs`` on the edge is valid.
+            True where the edge is valid.
         """
+        if self.certify_edges:
+            return self.certified_edge_validity_checker(q1, q2, max_configs)
+        a, b, single = self._edge_batch(q1, q2)
+        counts = self._local_planner_counts(a, b)
+        valid = np.empty(len(a), dtype=bool)
+        for start, stop in self._edge_groups(counts, max_configs):
+            configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
+            hit = self._collide(configs, self._model)
+            valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+        return bool(valid[0]) if single else valid
+
+    @staticmethod
+    def _edge_batch(q1, q2) -> tuple[np.ndarray, np.ndarray, bool]:
         a, single_a = as_conf_batch(q1, name="q1")
         b, single_b = as_conf_batch(q2, name="q2")
         if a.shape != b.shape:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
-        valid = np.empty(len(a), dtype=bool)
-        length = np.linalg.norm(b - a, axis=1)
-        per_edge = np.maximum(self.min_configs, np.ceil(length / self.resolution) + 2)
+        return a, b, single_a and single_b
+
+    @staticmethod
+    def _edge_groups(counts: np.ndarray, max_configs: int):
+        """(start, stop) of runs of edges whose configurations fit in max_configs (>= 1 edge)."""
         start = 0
-        while start < len(a):
-            # Take edges while their configurations fit in max_configs (at least one edge).
-            stop = start + max(1, int(np.searchsorted(np.cumsum(per_edge[start:]), max_configs)))
-            configs, edge = self._edge_configs(a[start:stop], b[start:stop])
-            hit = self.is_in_collision(configs)
-            valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+        while start < len(counts):
+            stop = start + max(1, int(np.searchsorted(np.cumsum(counts[start:]), max_configs)))
+            yield start, stop
             start = stop
-        return bool(valid[0]) if single_a and single_b else valid
+
+    def certified_edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
+        """Whether whole straight joint-space edges are collision free (certified).
+
+        Every arm sphere is grown by a margin and checked at configurations spaced so that no
+        sphere centre moves more than that margin in between (``_certified_counts``): then every
+        configuration of the edge, not only the checked ones, is collision free with the true
+        radii. Edges not certified with ``certify_margin`` are retried with a quarter and a
+        sixteenth of it, unless a checked configuration already collides with the true radii.
+        The answer may be a false "invalid" within the last margin, never a false "valid".
+
+        Parameters
+        ----------
+        q1, q2 : array_like, shape (6,) or (E, 6)
+            Edge end points, radians. Angles are not wrapped: the edge is the straight segment.
+        max_configs : int
+            Configurations checked at once; edges are taken in groups to bound memory.
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (E,)
+            True where the whole edge is valid.
+        """
+        a, b, single = self._edge_batch(q1, q2)
+        valid = np.zeros(len(a), dtype=bool)
+        todo = np.arange(len(a))
+        for model in self._margin_models:
+            if not len(todo):
+                break
+            certified, colliding = self._certify_edges(a[todo], b[todo], model, max_configs)
+            valid[todo[certified]] = True
+            todo = todo[~certified & ~colliding]
+        return bool(valid[0]) if single else valid
+
+    def _certify_edges(self, a, b, model, max_configs: int) -> tuple[np.ndarray, np.ndarray]:
+        """Edges (E, 6) certified free under ``model``'s margin, and edges seen to collide.
+
+        Returns
+        -------
+        certified, colliding : ndarray of bool, shape (E,)
+            ``colliding``: some checked configuration collides with the true radii.
+        """
+        counts = self._certified_counts(a, b, model.margin)
+        certified = np.empty(len(a), dtype=bool)
+        colliding = np.zeros(len(a), dtype=bool)
+        for start, stop in self._edge_groups(counts, max_configs):
+            configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
+            hit = self._collide(configs, model)
+            certified[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+            # Only configurations flagged with the margin can collide with the true radii.
+            flagged = np.flatnonzero(hit)
+            truly = flagged[self._collide(configs[flagged], self._model)]
+            colliding[start + edge[truly]] = True
+        return certified, colliding
 
     def local_planner(self, prev_conf, current_conf) -> bool:
         """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.

@@ -303,6 +303,8 @@ class Transform:
         Sphere radius of each segment, metres.
     segment_slices : list of slice
         The rows of each segment in the (S, ...) arrays.
+    sphere_joint_reach : ndarray, shape (S, 6)
+        Bound on each sphere centre's distance from each joint axis, metres (``_joint_reach``).
     """
 
     def __init__(self, ur_params: UR5e_PARAMS):
@@ -334,6 +336,26 @@ class Transform:
             self.segment_start_local[self.sphere_segment]
             + self.sphere_step[:, None] * self.segment_step_local[self.sphere_segment]
         )
+        self.sphere_joint_reach = self._joint_reach()
+
+    def _joint_reach(self) -> np.ndarray:
+        """Bound rho[s, i] [m] on the distance of sphere centre s from joint i's axis.
+
+        Turning joint i by dq moves the centre by at most rho[s, i] |dq|, whatever the other
+        joints, so along a joint-space segment it moves at most sum_i rho[s, i] |dq_i|. For the
+        sphere's own joint the distance to its z axis is exact; for an earlier joint i the
+        distance to frame i's origin (on the axis) is at most the lengths of the frame offsets
+        sqrt(a^2 + d^2) from frame i to the sphere's link plus the centre's local distance.
+        Joints after the sphere's link do not move it (rho = 0).
+        """
+        dh = self.ur_params.ur_dh
+        offset = np.hypot(dh[:, 1], dh[:, 2])  # |origin_j - origin_{j-1}|, metres
+        reach = np.zeros((len(self.local_centres), len(dh)))
+        for s, (link, local) in enumerate(zip(self.sphere_link, self.local_centres, strict=True)):
+            reach[s, link] = math.hypot(local[0], local[1])
+            for i in range(link):
+                reach[s, i] = offset[i + 1 : link + 1].sum() + np.linalg.norm(local)
+        return reach
 
     def link_transforms(self, conf) -> np.ndarray:
         """Base-frame pose of every link frame.

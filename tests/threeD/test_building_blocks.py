@@ -130,12 +130,15 @@ def test_collision_report_names_what_collides():
 def test_prm_plans_for_the_ur5e():
     from twoD.prm import PRMController
 
-    bb = make_bb(1, resolution=0.2)
+    bb = make_bb(1, certify_edges=True)
     prm = PRMController(CONF1, CONF2, bb, seed=0)
     path = prm.run_PRM(150, 10)
     assert path is not None
     assert np.allclose(path[0], CONF1) and np.allclose(path[-1], CONF2)
-    assert np.all(bb.edge_validity_checker(path[:-1], path[1:]))
+    # Every edge is free all along: checked at 200 configurations each.
+    s = np.linspace(0, 1, 200)[:, None]
+    for x, y in zip(path[:-1], path[1:], strict=True):
+        assert not bb.is_in_collision((1 - s) * x + s * y).any()
     assert prm.cost == pytest.approx(bb.compute_path_cost(path))
 
 
@@ -194,3 +197,41 @@ def test_environments():
 def test_unknown_environment_lists_the_valid_ones(env_idx):
     with pytest.raises(ValueError, match=r"\[0, 1, 2, 3\]"):
         Environment(env_idx)
+
+
+def test_certified_edges_hold_along_the_whole_edge():
+    bb = make_bb(3)
+    rng = np.random.default_rng(12)
+    q = rng.uniform(-math.pi, math.pi, size=(3000, 6))
+    free = q[bb.config_validity_checker(q)]
+    a = free[:200]
+    b = a + 0.2 * (free[200:400] - a)  # neighbour-like edges
+    certified = bb.certified_edge_validity_checker(a, b)
+    s = np.linspace(0, 1, 401)[:, None]
+    dense = np.array(
+        [not bb.is_in_collision((1 - s) * x + s * y).any() for x, y in zip(a, b, strict=True)]
+    )
+    assert not np.any(certified & ~dense)  # never a false "valid"
+    assert certified.sum() >= 0.9 * dense.sum()  # and few false "invalid"
+    assert 0 < certified.sum() < len(a)
+    bb.resolution = 0.1
+    assert all(bb.local_planner(x, y) for x, y in zip(a[certified], b[certified], strict=True))
+    assert np.array_equal(
+        [bb.certified_edge_validity_checker(x, y) for x, y in zip(a[:30], b[:30], strict=True)],
+        certified[:30],
+    )
+    flagged = make_bb(3, certify_edges=True)
+    assert np.array_equal(flagged.edge_validity_checker(a, b), certified)
+
+
+def test_certified_spec_edge_is_invalid_and_a_clear_edge_valid():
+    bb = make_bb(1)
+    assert bb.certified_edge_validity_checker(CONF1, CONF2) is False
+    upright = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
+    assert bb.certified_edge_validity_checker(upright, upright + [0.3, 0, 0, 0, 0, 0.5]) is True
+
+
+@pytest.mark.parametrize("margin", [0.0, -0.01, float("inf")])
+def test_bad_certify_margin_is_a_value_error(margin):
+    with pytest.raises(ValueError, match="certify_margin"):
+        make_bb(certify_margin=margin)

@@ -147,3 +147,20 @@ def test_bad_inflation_factor_is_a_value_error(value):
 def test_bad_configuration_is_a_value_error(conf):
     with pytest.raises(ValueError, match="conf"):
         Transform(UR5e_PARAMS()).sphere_centres(conf)
+
+
+def test_joint_reach_bounds_sphere_motion():
+    # Along a straight joint-space step dq a centre moves at most sum_i reach[s, i] |dq_i|.
+    transform = Transform(UR5e_PARAMS())
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-math.pi, math.pi, size=(5000, 6))
+    dq = rng.normal(size=(5000, 6)) * rng.uniform(0, 0.5, size=(5000, 1))
+    moved = np.linalg.norm(transform.sphere_centres(q + dq) - transform.sphere_centres(q), axis=2)
+    assert np.all(moved <= np.abs(dq) @ transform.sphere_joint_reach.T + 1e-12)
+    # Turning only the base moves a sphere by the chord 2 rho sin(dq / 2) <= rho dq; at
+    # q = 0 the tool tip is 0.8172^2 + 0.3676^2 from the base axis (hand: 0.8961 m).
+    tip = transform.link_slices["wrist_3_link"].stop - 1
+    assert transform.sphere_joint_reach[tip, 0] >= math.hypot(0.8172, 0.3676)
+    # Joints after a sphere's link do not move it.
+    shoulder = transform.link_slices["shoulder_link"]
+    assert np.all(transform.sphere_joint_reach[shoulder, 1:] == 0)
