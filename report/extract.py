@@ -463,6 +463,51 @@ def _local_planner(data, src: Source, v: Values) -> None:
     v["lp.table.body"] = " ".join(body)
 
 
+# --- beyond the spec: planning for the UR5e ------------------------------------------------------
+
+
+def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
+    if not need(data, "success", src):
+        raise Malformed(f"{src.file}: no path was found; rerun `python run.py {src.command}`")
+    from threeD.kinematics import UR5e_PARAMS  # the metric the planner used
+
+    weights = np.asarray(UR5e_PARAMS().metric_weights, dtype=float)
+    start = np.asarray(need(data, "start", src), dtype=float)
+    goal = np.asarray(need(data, "goal", src), dtype=float)
+    path = np.asarray(need(data, "path", src), dtype=float)
+    straight = float(np.sqrt(np.sum(weights * (goal - start) ** 2)))
+    cost = float(need(data, "cost", src))
+    v[f"{p}.env"] = str(need(data, "env", src))
+    v[f"{p}.seed"] = str(need(data, "seed", src))
+    v[f"{p}.cost"] = fixed(cost, 3)
+    v[f"{p}.straight"] = fixed(straight, 3)
+    v[f"{p}.detour"] = sig(cost / straight, 2)
+    v[f"{p}.time"] = seconds(need(data, "runtime_s", src))
+    v.raw[f"{p}.cost"] = cost
+    v.raw[f"{p}.time"] = float(need(data, "runtime_s", src))
+    v[f"{p}.nodes"] = integer(need(data, "nodes", src))
+    v[f"{p}.edges"] = integer(need(data, "edges", src))
+    v[f"{p}.waypoints"] = str(len(path))
+    v[f"{p}.resolution"] = f"{float(need(data, 'resolution', src)):g}"
+    figure(v, p, Path(src.file).with_suffix(".png").name, src)
+
+
+@extractor("ur5e_prm.json", "ur5e-prm", "urprm")
+def _ur5e_prm(data, src: Source, v: Values) -> None:
+    _ur5e_plan(data, src, v, "urprm")
+    v["urprm.n"] = integer(need(data, "n", src))
+    v["urprm.k"] = integer(need(data, "k", src))
+    v["urprm.rule"] = _rule_label(str(need(data, "k_rule", src)))
+
+
+@extractor("ur5e_rrt.json", "ur5e-rrt", "urrrt")
+def _ur5e_rrt(data, src: Source, v: Values) -> None:
+    _ur5e_plan(data, src, v, "urrrt")
+    v["urrrt.pbias"] = f"{float(need(data, 'p_bias', src)):g}"
+    v["urrrt.step"] = f"{float(need(data, 'max_step', src)):g}"
+    v["urrrt.iterations"] = integer(need(data, "iterations", src))
+
+
 # --- section 5.2.5 -------------------------------------------------------------------------------
 
 
@@ -560,7 +605,15 @@ def generate(out_dir: Path, files: list[str] | None = None) -> Values:
     values = Values()
     for src, fn in chosen:
         fn(loaded[src.file], src, values)
+    _combine(values)
     return values
+
+
+def _combine(v: Values) -> None:
+    """Values that compare results of different files (when both were read)."""
+    if {"urprm.cost", "urrrt.cost"} <= v.raw.keys():
+        v["plan.costratio"] = sig(v.raw["urrrt.cost"] / v.raw["urprm.cost"], 2)
+        v["plan.timeratio"] = integer(v.raw["urprm.time"] / v.raw["urrrt.time"])
 
 
 def render(values: Values) -> str:

@@ -26,6 +26,8 @@ class Values:
 
     text: dict[str, str] = field(default_factory=dict)
     figures: dict[str, Source] = field(default_factory=dict)
+    # Unformatted numbers that values combining several files are computed from.
+    raw: dict[str, float] = field(default_factory=dict)
 
     def __setitem__(self, key: str, value: str) -> None:
         if not all(c.isalnum() or c in ".-" for c in key):

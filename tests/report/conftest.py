@@ -1,8 +1,9 @@
 """A small run for the writeup: tiny real runs where they are quick, stand-ins where they are not.
 
-Real (small) runs: ball-volume, sphere-cover, local-planner, collision-demo and the tether maps.
-Stand-ins, in the shape the studies write them, for the long studies (prm-study, inflation-study)
-and the single PRM run; their values are chosen here, so the tests know what the text must quote.
+Real (small) runs: ball-volume, sphere-cover, local-planner, collision-demo, ur5e-rrt and the
+tether maps. Stand-ins, in the shape the studies write them, for the long studies (prm-study,
+inflation-study), the planar PRM example and the UR5e PRM, and for the figures of those; their
+values are chosen here, so the tests know what the text must quote.
 """
 
 from __future__ import annotations
@@ -95,6 +96,27 @@ def prm_standin() -> dict:
     }
 
 
+def ur5e_prm_standin() -> dict:
+    conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
+    conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+    return {
+        "env": 1,
+        "start": conf1.tolist(),
+        "goal": conf2.tolist(),
+        "n": 300,
+        "k_rule": "kprm",
+        "k": 19,
+        "seed": 0,
+        "resolution": 0.1,
+        "success": True,
+        "path": [conf1.tolist(), ((conf1 + conf2) / 2 + 0.5).tolist(), conf2.tolist()],
+        "cost": 1.5,
+        "runtime_s": 2.0,
+        "nodes": 302,
+        "edges": 3000,
+    }
+
+
 def write_small_run(out: Path) -> None:
     """Fill ``out`` with every result file and figure the writeup needs."""
     out.mkdir(parents=True, exist_ok=True)
@@ -103,6 +125,7 @@ def write_small_run(out: Path) -> None:
         ["sphere-cover", "--samples", "2000"],
         ["local-planner"],
         ["collision-demo"],
+        ["ur5e-rrt", "--no-gif"],
     ]
     for step in steps:
         assert run.main([*step, "--out", str(out)]) == 0, step
@@ -118,7 +141,9 @@ def write_small_run(out: Path) -> None:
     (out / "prm_study.json").write_text(json.dumps(prm_study_standin()))
     (out / "inflation_study.json").write_text(json.dumps(inflation_standin()))
     (out / "prm.json").write_text(json.dumps(prm_standin()))
-    for name in ("prm_p1.png", "prm_p2.png", "prm_path.png", "inflation_study.png", "tether.png"):
+    (out / "ur5e_prm.json").write_text(json.dumps(ur5e_prm_standin()))
+    figures = ["prm_p1.png", "prm_p2.png", "prm_path.png", "inflation_study.png", "tether.png"]
+    for name in [*figures, "ur5e_prm.png", "ur5e_rrt.png"]:
         png(out / name)
 
 

@@ -82,6 +82,11 @@ def test_numbers_are_the_results(small_run):
     # Inflation stand-in: false negatives 1 + 2 in each environment.
     assert v["inflation.env0.fn.total"] == "3"
     assert v["inflation.env1.f1.8.hits"] == integer(60_000 + 5000 * 8)
+    # UR5e PRM stand-in: the straight motion's weighted length, by hand, and its detour factor.
+    dq = np.deg2rad([20, -90, 90, -90, -90, -10]) - np.deg2rad([80, -72, 101, -120, -90, -10])
+    straight = math.sqrt(np.dot([0.4, 0.3, 0.2, 0.1, 0.07, 0.05], dq**2))
+    assert v["urprm.straight"] == f"{straight:.3f}"
+    assert v["urprm.detour"] == sig(1.5 / straight, 2)
 
 
 def test_changing_a_result_changes_the_text(out):
