@@ -1,5 +1,6 @@
 """BuildingBlocks2D: known answers, batch == single, and a slow exact shapely reference."""
 
+import json
 import math
 
 import numpy as np
@@ -301,6 +302,36 @@ def test_edge_through_the_ring_is_rejected(bb):
     assert bb.config_validity_checker(qa) and bb.config_validity_checker(qb)
     assert not bb.config_validity_checker(0.5 * (qa + qb))  # the straight arm hits the ring
     assert not bb.edge_validity_checker(qa, qb)
+
+
+def spike_map(tmp_path, depth):
+    """A thin triangle whose tip lies ``depth`` inside the circle of radius 230 (the straight
+    arm's reach) at polar angle 0.513731 rad; negative depth leaves it outside."""
+    r, a = 230 - depth, 0.513731
+    tri = [[r * math.cos(a), r * math.sin(a)]]
+    tri += [[260 * math.cos(a + d), 260 * math.sin(a + d)] for d in (-0.05, 0.05)]
+    path = tmp_path / "spike.json"
+    path.write_text(json.dumps({"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": [tri]}))
+    return BuildingBlocks2D(MapEnvironment(path))
+
+
+def test_edge_grazing_a_spike_is_rejected(tmp_path):
+    # The straight arm sweeps q1 from 0.4 to 0.6 rad; only near q1 = 0.513731 does link 4 touch
+    # the spike, 1e-4 deep: a window of about 1e-6 rad that sampled checks at any usual
+    # resolution step over.
+    bb = spike_map(tmp_path, 1e-4)
+    qa, qb = np.array([0.4, 0, 0, 0]), np.array([0.6, 0, 0, 0])
+    assert bb.config_validity_checker(qa) and bb.config_validity_checker(qb)
+    assert not bb.config_validity_checker([0.513731, 0, 0, 0])
+    ts = np.linspace(0, 1, 2001)[:, None]
+    assert bb.config_validity_checker(qa + ts * (qb - qa)).all()  # a fine grid sees nothing
+    assert not bb.edge_validity_checker(qa, qb)
+
+
+def test_edge_passing_near_a_spike_is_accepted(tmp_path):
+    # 1e-3 outside the arm's reach the sweep is free, and the checker proves it.
+    bb = spike_map(tmp_path, -1e-3)
+    assert bb.edge_validity_checker([0.4, 0, 0, 0], [0.6, 0, 0, 0])
 
 
 def test_start_goal_edge_is_rejected(bb, env):
