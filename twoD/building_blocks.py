@@ -279,10 +279,11 @@ class BuildingBlocks2D:
         n = self.dof
         k = self._n_clear
         slack = ca[:, :k] + cb[:, :k] - bound * (1 + 1e-9)
-        # Obstacles and links must stay strictly apart (touching is a collision); joints may
-        # reach the border (the bounds are closed), so a joint that does not move passes.
+        # Obstacles and links must stay strictly apart (touching is a collision), with a margin
+        # far above the rounding error of the distances; joints may reach the border (the
+        # bounds are closed), so a joint that does not move passes.
         strict = np.concatenate([slack[:, :n], slack[:, 2 * n :]], axis=1)
-        return np.all(strict > 0, axis=1) & np.all(slack[:, n : 2 * n] >= 0, axis=1)
+        return np.all(strict > 1e-3 * self.tol, axis=1) & np.all(slack[:, n : 2 * n] >= 0, axis=1)
 
     def edge_validity_checker(self, q1, q2):
         """True where the whole straight joint-space segment q1 -> q2 is valid.
@@ -292,21 +293,24 @@ class BuildingBlocks2D:
 
         Step rule (adaptive bisection with a certified motion bound). Along the segment
         q(t) = a + t (b - a), t in [0, 1], a point p of link j moves with speed
-        |dp/dt| <= sum_{i <= j} |b_i - a_i| |p - J_i| <= sum_{i <= j} |b_i - a_i| R_ij =: D_j,
-        where J_i is the pivot of joint i and R_ij = L_i + ... + L_j bounds |p - J_i| (rotating
-        joint i moves p on a circle of radius |p - J_i|). So p(t) lies within D_j t of p(0) and
-        within D_j (1 - t) of p(1). If link j's clearance from the obstacles is c(a) at a and c(b)
-        at b, and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no point of
-        the link reaches an obstacle anywhere on the step, not merely at sampled configurations
-        and not merely along the joints' traces. The same argument with the joints' distances to
-        the (closed) map border and with the distances between non-adjacent links (whose
-        relative motion only joints between them cause) covers bounds and self-collision;
-        adjacent links would have to fold to an angle of pi, which a segment between valid end
-        points (|q_i| < pi) never reaches. A step that is not certified is split at its midpoint,
-        which is checked exactly; any invalid midpoint rejects the edge, and an edge still not
-        certified after ``max_depth`` halvings is rejected as well. Hence nothing slips between
-        checks: a True answer is a proof, a False answer may be a false positive only for edges
-        that pass within about D / 2**max_depth of a collision.
+        |dp/dt| <= sum_{i <= j} |b_i - a_i| |p - J_i| (turning joint i moves p on a circle of
+        radius |p - J_i| about the joint's pivot J_i). ``_motion_bounds`` bounds |p - J_i| along
+        the step by r_ij <= L_i + ... + L_j, using the arm's actual reach at both ends, so the
+        speed is at most D_j = sum_{i <= j} |b_i - a_i| r_ij: p(t) lies within D_j t of p(0) and
+        within D_j (1 - t) of p(1). If link j's clearance from the obstacles is c(a) at a and
+        c(b) at b, and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no
+        point of the link reaches an obstacle anywhere on the step, not merely at sampled
+        configurations and not merely along the joints' traces. The same argument with the
+        joints' distances to the (closed, convex) map border and with the distances between
+        non-adjacent links (whose relative motion only the joints between them cause) covers
+        bounds and self-collision; adjacent links would have to fold to an angle of pi, which a
+        segment between valid end points (|q_i| < pi) never reaches. A step that is not
+        certified is split at its midpoint, which is checked exactly (and its clearances
+        computed); any invalid midpoint rejects the edge, and an edge still not certified after
+        ``max_depth`` halvings is rejected as well. Hence nothing slips between checks: a True
+        answer is a proof, and a False answer is a false positive only for an edge that passes
+        within about D / 2**max_depth of a collision. All pending steps of all edges are
+        processed together, one batch per level.
         """
         valid, _ = self.edge_check_steps(q1, q2)
         return bool(valid[0]) if np.ndim(q1) == 1 and np.ndim(q2) == 1 else valid
