@@ -7,77 +7,12 @@ and answers in kind; the single-configuration call is the batch call on one row.
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from threeD.collision import SphereCollisionChecker, spheres_overlap
 from threeD.environment import Environment
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
-
-
-def spheres_overlap(a, radius_a, b, radius_b) -> np.ndarray:
-    """Whether spheres intersect: centre distance strictly below the sum of the radii.
-
-    Parameters
-    ----------
-    a, b : array_like, shape (..., 3)
-        Sphere centres, metres; broadcast against each other.
-    radius_a, radius_b : array_like
-        Radii, metres; broadcast against the centres' leading shape.
-
-    Returns
-    -------
-    ndarray of bool, the broadcast leading shape
-        True where the spheres intersect. Spheres that only touch (distance equal to the sum of
-        radii) do not intersect. Squared distances are compared, so no square root is taken.
-    """
-    diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-    reach = np.asarray(radius_a, dtype=float) + np.asarray(radius_b, dtype=float)
-    return squared_norm(diff, axis=-1) < reach * reach
-
-
-def squared_norm(v: np.ndarray, axis: int) -> np.ndarray:
-    """x^2 + y^2 + z^2 of 3-vectors along ``axis``, summed in that order everywhere."""
-    x, y, z = np.moveaxis(v, axis, 0)
-    return x * x + y * y + z * z
-
-
-def dot3(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Dot product of 3-vectors on the last axis, summed x, y, z in that order."""
-    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1] + u[..., 2] * v[..., 2]
-
-
-def segment_distance2(p1, d1, p2, d2) -> np.ndarray:
-    """Squared distance between segments p1 + s d1 and p2 + t d2, s, t in [0, 1].
-
-    Closest points of two segments after Ericson, *Real-Time Collision Detection* (2005),
-    section 5.1.9, vectorised; both segments must have positive length.
-
-    Parameters
-    ----------
-    p1, d1, p2, d2 : ndarray, shape (..., 3)
-        Start points and direction vectors (end - start), metres.
-
-    Returns
-    -------
-    ndarray, shape (...)
-        Squared distance, square metres.
-    """
-    r = p1 - p2
-    a, e, b = dot3(d1, d1), dot3(d2, d2), dot3(d1, d2)
-    c, f = dot3(d1, r), dot3(d2, r)
-    denom = a * e - b * b
-    # Parallel segments (denom ~ 0): every s has a closest t on the lines; start from s = 0.
-    parallel = denom <= 1e-12 * a * e
-    s = np.where(parallel, 0.0, np.clip((b * f - c * e) / np.where(parallel, 1.0, denom), 0, 1))
-    t = (b * s + f) / e
-    below, above = t < 0.0, t > 1.0
-    s = np.where(below, np.clip(-c / a, 0.0, 1.0), s)
-    s = np.where(above, np.clip((b - c) / a, 0.0, 1.0), s)
-    t = np.clip(t, 0.0, 1.0)
-    gap = r + s[..., None] * d1 - t[..., None] * d2
-    return dot3(gap, gap)
 
 
 class BuildingBlocks3D:
@@ -142,9 +77,6 @@ class BuildingBlocks3D:
         self.resolution = resolution
         self.p_bias = p_bias
         self.min_configs = min_configs
-        if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-            raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
-        self.chunk_size = chunk_size
         self.rng = np.random.default_rng(seed)
         self.limits = np.asarray(ur_params.mechanical_limits, dtype=float)
         self.metric_weights = np.asarray(ur_params.metric_weights, dtype=float)
@@ -158,10 +90,10 @@ class BuildingBlocks3D:
             )
         self.certify_margin = float(certify_margin)
         self.certify_edges = bool(certify_edges)
-        self._prepare_collision_model()
+        self.checker = SphereCollisionChecker(transform, env, chunk_size)
         # Finer margins (with denser configurations) retry the edges a coarser one cannot
         # certify, so that near-contact edges are not rejected for the margin alone.
-        self._margin_models = [self._sphere_model(self.certify_margin / 4**k) for k in range(3)]
+        self._margin_models = [self.checker.model(self.certify_margin / 4**k) for k in range(3)]
 
     # --- parameters -----------------------------------------------------------------------------
 
@@ -251,143 +183,6 @@ class BuildingBlocks3D:
 
     # --- collision checking ---------------------------------------------------------------------
 
-    def _prepare_collision_model(self) -> None:
-        """Index arrays of the segments and segment pairs to test, built once per robot and env."""
-        t, p = self.transform, self.ur_params
-        shoulder = p.ur_links.index("shoulder_link")
-        # The shoulder stands on the floor; every other link's spheres must stay above it.
-        self._floor_segments = np.flatnonzero(t.segment_link != shoulder)
-        link_of = {link: i for i, link in enumerate(p.ur_links)}
-        pairs = [
-            (ga, gb)
-            for link_a, link_b in p.self_collision_pairs
-            for ga in np.flatnonzero(t.segment_link == link_of[link_a])
-            for gb in np.flatnonzero(t.segment_link == link_of[link_b])
-        ]
-        self._pair_a = np.array([ga for ga, _ in pairs])
-        self._pair_b = np.array([gb for _, gb in pairs])
-        self._obstacles = np.asarray(self.env.obstacles, dtype=float).reshape(-1, 3)
-        self._obstacle_radius = float(self.env.radius)
-        if len(self._obstacles):
-            self._obstacle_tree = cKDTree(self._obstacles)
-            self._obstacle_lo = self._obstacles.min(axis=0)[:, None] - self._obstacle_radius
-            self._obstacle_hi = self._obstacles.max(axis=0)[:, None] + self._obstacle_radius
-        else:
-            self._obstacle_tree = None
-        self._model = self._sphere_model(0.0)
-
-    def _sphere_model(self, margin: float) -> SimpleNamespace:
-        """Radius-dependent thresholds of the collision rules, every arm sphere grown by margin [m].
-
-        ``radius`` (G,) per segment; ``floor`` (F, 1) for the segments that must clear the floor;
-        ``reach2`` (P,) squared sum of radii and ``bound2`` (P,) squared sum of bounding radii
-        (midpoint to farthest sphere surface) of each checked segment pair.
-        """
-        t = self.transform
-        radius = t.segment_radius + margin
-        reach = radius[self._pair_a] + radius[self._pair_b]
-        # A segment's spheres lie within half its length plus their radius of its midpoint.
-        length = (t.segment_count - 1) * np.linalg.norm(t.segment_step_local, axis=1)
-        bound = 0.5 * length + radius
-        return SimpleNamespace(
-            margin=margin,
-            radius=radius,
-            floor=radius[self._floor_segments][:, None],
-            reach2=reach * reach,
-            bound2=(bound[self._pair_a] + bound[self._pair_b]) ** 2,
-        )
-
-    def _segment_centres(self, start, step, g: int, cols) -> np.ndarray:
-        """Centres (n_g, 3, c) of segment g's spheres in the configurations ``cols``."""
-        k = np.arange(self.transform.segment_count[g])[:, None, None]
-        return start[g][None, :, cols] + k * step[g][None, :, cols]
-
-    def _self_collision(self, model, start, step, end) -> np.ndarray:
-        """Self-collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
-
-        Three exact filters, each on what the previous one kept: the bounding spheres of two
-        segments (midpoint, half length + radius) overlap; the segments themselves come closer
-        than the sum of radii; some pair of their spheres does. A small relative margin keeps
-        rounding in the two bounds from ruling out a pair that collides.
-        """
-        pa, pb = self._pair_a, self._pair_b
-        mid = 0.5 * (start + end)
-        gap = mid[pa] - mid[pb]  # (P, 3, n)
-        pair, col = np.nonzero(squared_norm(gap, axis=1) < model.bound2[:, None] * (1 + 1e-9))
-        hit = np.zeros(start.shape[2], dtype=bool)
-        if not len(pair):
-            return hit
-        n = start.shape[2]
-        # Rows (segment, configuration) of 3-vectors, gathered with one flat index each.
-        start_rows = start.transpose(0, 2, 1).reshape(-1, 3)
-        delta_rows = (end - start).transpose(0, 2, 1).reshape(-1, 3)
-        ia, ib = pa[pair] * n + col, pb[pair] * n + col
-        p1, p2 = start_rows[ia], start_rows[ib]  # (K, 3)
-        bound = segment_distance2(p1, delta_rows[ia], p2, delta_rows[ib])
-        keep = bound < model.reach2[pair] * (1 + 1e-9) + 1e-12
-        pair, col = pair[keep], col[keep]
-        for i in np.unique(pair):
-            cols = col[pair == i]
-            cols = cols[~hit[cols]]
-            if not len(cols):
-                continue
-            ca = self._segment_centres(start, step, pa[i], cols)[:, None]
-            cb = self._segment_centres(start, step, pb[i], cols)[None, :]
-            d2 = squared_norm(ca - cb, axis=2)  # (n_a, n_b, c)
-            hit[cols[np.any(d2 < model.reach2[i], axis=(0, 1))]] = True
-        return hit
-
-    def _collide_chunk(self, q: np.ndarray, model) -> np.ndarray:
-        """Collision verdicts of a batch (n, 6) of configurations under ``model``; True = colliding.
-
-        Cheap exact bounds decide most configurations; sphere pairs are compared one by one only
-        where a bound cannot rule a collision out: a segment's spheres all lie on the segment,
-        so they stay apart from another segment's spheres when the segments are further apart
-        than the sum of radii, and from the obstacles when the segment's box, grown by its
-        radius, misses the obstacles' box. Configurations already found colliding are skipped.
-        """
-        t = self.transform
-        start, step = t.segment_points(q)  # (G, 3, n)
-        end = start + (t.segment_count - 1)[:, None, None] * step
-        fl = self._floor_segments
-        # Centre heights along a segment are linear in k: the lowest is at one of its ends.
-        low = np.minimum(start[fl, 2], end[fl, 2])
-        hit = np.any(low < model.floor, axis=0)
-
-        for check in (self._self_collision, self._obstacle_collision):
-            alive = np.flatnonzero(~hit)
-            if len(alive):
-                sub = start[:, :, alive], step[:, :, alive], end[:, :, alive]
-                hit[alive[check(model, *sub)]] = True
-        return hit
-
-    def _obstacle_collision(self, model, start, step, end) -> np.ndarray:
-        """Obstacle collision verdicts (n,) from segment starts, steps and ends (G, 3, n).
-
-        A segment's spheres can reach an obstacle only if the segment's box, grown by its radius,
-        meets the obstacles' box grown by theirs; for those, each sphere's nearest obstacle
-        (KD-tree) decides with the same squared-distance rule as everywhere else.
-        """
-        hit = np.zeros(start.shape[2], dtype=bool)
-        if self._obstacle_tree is None:
-            return hit
-        r = model.radius[:, None, None]
-        lo, hi = np.minimum(start, end) - r, np.maximum(start, end) + r
-        near = np.all((lo < self._obstacle_hi) & (hi > self._obstacle_lo), axis=1)  # (G, n)
-        for g in np.flatnonzero(near.any(axis=1)):
-            cols = np.flatnonzero(near[g] & ~hit)
-            if not len(cols):
-                continue
-            centres = self._segment_centres(start, step, g, cols)  # (n_g, 3, c)
-            flat = centres.transpose(0, 2, 1).reshape(-1, 3)  # row k c + j: sphere k, cols[j]
-            reach = model.radius[g] + self._obstacle_radius
-            # Widened a little so that rounding in the tree cannot drop a colliding obstacle.
-            dist, idx = self._obstacle_tree.query(flat, distance_upper_bound=reach * (1 + 1e-9))
-            found = np.flatnonzero(np.isfinite(dist))
-            d2 = squared_norm(flat[found] - self._obstacles[idx[found]], axis=-1)
-            hit[cols[found[d2 < reach * reach] % len(cols)]] = True
-        return hit
-
     def is_in_collision(self, conf):
         """Whether configurations collide with the arm itself, the floor or an obstacle.
 
@@ -406,16 +201,8 @@ class BuildingBlocks3D:
             True where the configuration is in collision.
         """
         q, single = as_conf_batch(conf)
-        out = self._collide(q, self._model)
+        out = self.checker.collide(q)
         return bool(out[0]) if single else out
-
-    def _collide(self, q: np.ndarray, model) -> np.ndarray:
-        """Verdicts (N,) of configurations q (N, 6) under ``model``, chunk by chunk."""
-        out = np.empty(len(q), dtype=bool)
-        for start in range(0, len(q), self.chunk_size):
-            stop = start + self.chunk_size
-            out[start:stop] = self._collide_chunk(q[start:stop], model)
-        return out
 
     def config_validity_checker(self, conf):
         """``~is_in_collision(conf)``: True where a configuration (6,) or (N, 6) is valid."""
@@ -458,8 +245,9 @@ class BuildingBlocks3D:
             sl = t.link_slices[link]
             if link != "shoulder_link" and np.any(centres[sl, 2] < radius[sl]):
                 report["floor"].append(link)
-            if len(self._obstacles):
-                obstacles, obstacle_radius = self._obstacles[None], self._obstacle_radius
+            if len(self.checker.obstacles):
+                obstacles = self.checker.obstacles[None]
+                obstacle_radius = self.checker.obstacle_radius
                 hits = spheres_overlap(
                     centres[sl, None], radius[sl, None], obstacles, obstacle_radius
                 )
@@ -549,7 +337,7 @@ class BuildingBlocks3D:
         valid = np.empty(len(a), dtype=bool)
         for start, stop in self._edge_groups(counts, max_configs):
             configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
-            hit = self._collide(configs, self._model)
+            hit = self.checker.collide(configs)
             valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
         return bool(valid[0]) if single else valid
 
@@ -616,11 +404,11 @@ class BuildingBlocks3D:
         colliding = np.zeros(len(a), dtype=bool)
         for start, stop in self._edge_groups(counts, max_configs):
             configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
-            hit = self._collide(configs, model)
+            hit = self.checker.collide(configs, model)
             certified[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
             # Only configurations flagged with the margin can collide with the true radii.
             flagged = np.flatnonzero(hit)
-            truly = flagged[self._collide(configs[flagged], self._model)]
+            truly = flagged[self.checker.collide(configs[flagged])]
             colliding[start + edge[truly]] = True
         return certified, colliding
 

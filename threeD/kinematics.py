@@ -194,48 +194,13 @@ class UR5e_PARAMS:
         return np.concatenate(self.local_sphere_segments(link))
 
 
-def dh_matrices(q: np.ndarray, dh: np.ndarray) -> np.ndarray:
-    """Modified-DH transforms of each joint for a batch of configurations.
-
-    Parameters
-    ----------
-    q : ndarray, shape (N, 6)
-        Joint angles, radians.
-    dh : ndarray, shape (6, 4)
-        Rows (alpha_{i-1}, a_{i-1}, d_i, theta offset).
-
-    Returns
-    -------
-    ndarray, shape (N, 6, 4, 4)
-        Transform from frame i-1 to frame i for each joint i:
-        [[ct, -st, 0, a], [st ca, ct ca, -sa, -d sa], [st sa, ct sa, ca, d ca], [0, 0, 0, 1]].
-    """
-    alpha, a, d, offset = dh.T
-    theta = q + offset
-    ct, st = np.cos(theta), np.sin(theta)
-    ca, sa = np.cos(alpha), np.sin(alpha)
-    m = np.zeros((*q.shape, 4, 4))
-    m[..., 0, 0] = ct
-    m[..., 0, 1] = -st
-    m[..., 0, 3] = a
-    m[..., 1, 0] = st * ca
-    m[..., 1, 1] = ct * ca
-    m[..., 1, 2] = -sa
-    m[..., 1, 3] = -d * sa
-    m[..., 2, 0] = st * sa
-    m[..., 2, 1] = ct * sa
-    m[..., 2, 2] = ca
-    m[..., 2, 3] = d * ca
-    m[..., 3, 3] = 1.0
-    return m
-
-
 def link_frames(q: np.ndarray, dh: np.ndarray) -> np.ndarray:
     """Base-frame axes and origin of every link frame, by the product of the DH transforms.
 
-    The joint transform Rx(alpha) Tx(a) Rz(theta) Tz(d) is applied as its four factors to the
-    axes of the previous frame (each factor changes only two axes or the origin), which is the
-    matrix product of ``dh_matrices`` written out for speed.
+    The joint transform Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i), the matrix
+    [[ct, -st, 0, a], [st ca, ct ca, -sa, -d sa], [st sa, ct sa, ca, d ca], [0, 0, 0, 1]],
+    is applied as its four factors to the axes of the previous frame (each factor changes only
+    two axes or the origin): the chain of matrix products written out for speed.
 
     Parameters
     ----------

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from threeD.building_blocks import BuildingBlocks3D, segment_distance2, spheres_overlap
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.collision import segment_distance2, spheres_overlap
 from threeD.environment import Environment
 from threeD.kinematics import Transform, UR5e_PARAMS
 
