@@ -8,6 +8,11 @@ Figures per environment (0: floor and self-collision only; 1: a wall of 56 spher
   broadcasting), timed on the first LOOP_SAMPLES configurations and scaled to 100,000;
   both give the same verdicts on those configurations.
 The configurations are numpy.random.default_rng(0).uniform(-pi, pi, (100000, 6)), radians.
+
+Edge checks, env 1: EDGES edges between valid configurations, each a fifth of the way from one
+random valid configuration towards another: ``edge_validity_checker`` at resolution 0.1 (the
+local planner's configurations) and ``certified_edge_validity_checker`` (whole edges), with the
+mean number of configurations each checks per edge and the share of edges each accepts.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from threeD.kinematics import Transform, UR5e_PARAMS
 
 N_SAMPLES = 100_000
 LOOP_SAMPLES = 2_000
+EDGES = 2_000
 
 
 def loop_in_collision(transform: Transform, env: Environment, conf: np.ndarray) -> bool:
@@ -45,6 +51,11 @@ def loop_in_collision(transform: Transform, env: Environment, conf: np.ndarray) 
 
 
 def main() -> None:
+    bench_collision()
+    bench_edges()
+
+
+def bench_collision() -> None:
     q = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(N_SAMPLES, 6))
     params = UR5e_PARAMS()
     transform = Transform(params)
@@ -74,4 +85,31 @@ def main() -> None:
             f"{peak / 2**20:.0f} MiB, {verdicts.mean():.1%} colliding; "
             f"per-configuration loop {loop_s:.1f} s (timed on {LOOP_SAMPLES}, scaled), "
             f"speed-up {loop_s / min(times):.0f}x, verdicts agree: {agree}"
+        )
+
+
+def bench_edges() -> None:
+    params = UR5e_PARAMS()
+    transform = Transform(params)
+    bb = BuildingBlocks3D(transform, params, Environment(1), resolution=0.1)
+    q = np.random.default_rng(1).uniform(-np.pi, np.pi, size=(20 * EDGES, 6))
+    free = q[bb.config_validity_checker(q)][: 2 * EDGES]
+    a = free[:EDGES]
+    b = a + 0.2 * (free[EDGES:] - a)
+    length = np.linalg.norm(b - a, axis=1).mean()
+    print(f"edge checks, env 1, {EDGES} edges between valid configurations, mean {length:.2f} rad")
+    for name, check, counts in (
+        ("edge_validity_checker", bb.edge_validity_checker, bb._local_planner_counts(a, b)),
+        (
+            "certified_edge_validity_checker",
+            bb.certified_edge_validity_checker,
+            bb._certified_counts(a, b, bb.certify_margin),
+        ),
+    ):
+        t0 = time.perf_counter()
+        valid = check(a, b)
+        seconds = time.perf_counter() - t0
+        print(
+            f"{name}: {seconds:.3f} s ({EDGES / seconds:.0f} edges/s), "
+            f"{counts.mean():.0f} configurations per edge (first pass), {valid.mean():.1%} valid"
         )
