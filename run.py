@@ -323,8 +323,8 @@ COLLISION_DEMO = [
     ("inflation_3", [-0.694, -1.376, -2.212, -1.122, 1.570, -2.26], 0, 3.0),
     ("self_free", [0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0], 0, 1.0),
     ("self_collision", [0.0, -1.5708, 2.9, 0.6, 0.0, 0.0], 0, 1.0),
-    # conf2 of section 5.2.4, and the midpoint of conf1 -> conf2, which crosses the wall.
-    ("env1_free", [0.349066, -1.570796, 1.570796, -1.570796, -1.570796, -0.174533], 1, 1.0),
+    # Reaching in front of the wall (+x side); the midpoint of 5.2.4's conf1 -> conf2, in it.
+    ("env1_free", [1.9, -1.2, 1.4, -1.8, -1.5708, 0.0], 1, 1.0),
     ("env1_wall", [0.872665, -1.413717, 1.666789, -1.832596, -1.570796, -0.174533], 1, 1.0),
 ]
 
