@@ -142,10 +142,12 @@ class BuildingBlocks2D:
         """True where the arm does not collide with itself: (5, 2) -> bool; (N, 5, 2) -> (N,).
 
         ``positions`` are the joint positions including the base, map units. Non-adjacent links
-        (1-3, 1-4, 2-4) may not share any point (``segments_intersect``, collinear case exact).
-        Adjacent links always share their joint and overlap elsewhere only when folded back
-        (relative angle pi): the next link points back along the previous one, i.e. its end lies
-        within ``tol`` of the previous link's line and on the joint's near side.
+        (1-3, 1-4, 2-4) may not share any point: the orientation test of ``segments_intersect``
+        (touching counts, collinear links are compared by their projections, so the spec's
+        start with links 2-4 on one line is free). Adjacent links always share their joint and
+        overlap elsewhere only when folded back (relative angle pi): the next link's end lies
+        within ``tol`` of the previous link's line, behind the joint. All pairs of all
+        configurations are tested at once (``segments.chain_self_tests``).
         """
         pos = np.asarray(positions, dtype=float)
         single = pos.ndim == 2
