@@ -71,6 +71,16 @@ class BuildingBlocks3D:
         certify_margin: float = 0.01,
         certify_edges: bool = False,
     ):
+        tp = transform.ur_params
+        if (tp.inflation_factor, tp.tool_length) != (
+            ur_params.inflation_factor,
+            ur_params.tool_length,
+        ):
+            raise ValueError(
+                "ur_params must match transform.ur_params: inflation_factor "
+                f"{ur_params.inflation_factor} vs {tp.inflation_factor}, tool_length "
+                f"{ur_params.tool_length} vs {tp.tool_length}"
+            )
         self.transform = transform
         self.ur_params = ur_params
         self.env = env

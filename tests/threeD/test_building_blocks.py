@@ -235,3 +235,8 @@ def test_certified_spec_edge_is_invalid_and_a_clear_edge_valid():
 def test_bad_certify_margin_is_a_value_error(margin):
     with pytest.raises(ValueError, match="certify_margin"):
         make_bb(certify_margin=margin)
+
+
+def test_params_must_match_the_transform():
+    with pytest.raises(ValueError, match="inflation_factor"):
+        BuildingBlocks3D(Transform(UR5e_PARAMS(1.0)), UR5e_PARAMS(2.0), Environment(0))
