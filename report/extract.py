@@ -10,6 +10,7 @@ wrong PDF.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import defaultdict
 from collections.abc import Callable
@@ -199,6 +200,27 @@ PRM_RULES = {
 }
 
 
+def _mean_artefact(runs: list[dict], rules: list[str], ns: list[int]) -> str:
+    """A sentence on a rise of a mean cost with n caused by averaging only the successful seeds."""
+    for rule in rules:
+        stats = []
+        for n in ns:
+            group = [r for r in runs if r["k_rule"] == rule and int(r["n"]) == n]
+            costs = [r["cost"] for r in group if r["success"]]
+            stats.append((n, np.mean(costs) if costs else math.nan, len(costs), len(group)))
+        for (n0, c0, s0, g0), (n1, c1, _, _) in itertools.pairwise(stats):
+            if s0 < g0 and c1 > c0:
+                return (
+                    f"Yet the mean of {_rule_label(rule)} goes from {fixed(c0, 2)} at $n={n0}$ to "
+                    f"{fixed(c1, 2)} at $n={n1}$: at $n={n0}$ only {s0} of {g0} seeds found a "
+                    "path, and the mean covers the lucky ones."
+                )
+    return (
+        "So the means fall too; but where some seeds found no path, a mean covers only the lucky "
+        "ones."
+    )
+
+
 def _rule_key(rule: str) -> str:
     return PRM_RULES[rule][0] if rule in PRM_RULES else "".join(c for c in rule if c.isalnum())
 
@@ -277,6 +299,7 @@ def _prm_study(data, src: Source, v: Values) -> None:
                 v[f"{p}.median"] = fixed(np.median(costs), 2)
                 v[f"{p}.min"] = fixed(costs.min(), 2)
                 v[f"{p}.max"] = fixed(costs.max(), 2)
+                v[f"{p}.range"] = fixed(costs.max() - costs.min(), 2)
             mark = "" if len(costs) == len(group) else f"$^{{{len(costs)}/{len(group)}}}$"
             cells.append((fixed(mean, 2) if len(costs) else "--") + mark)
             tcells.append(sig(times.mean(), 2))
@@ -292,6 +315,20 @@ def _prm_study(data, src: Source, v: Values) -> None:
             v[f"prm.{key}.spread"] = fixed(ok.max() - ok.min(), 2)
         cost_rows.append(f"{_rule_label(rule)} & " + " & ".join(cells) + r" \\")
         time_rows.append(f"{_rule_label(rule)} & " + " & ".join(tcells) + r" \\")
+    # Steps of n at which one seed's path got costlier (an incremental roadmap never does).
+    rises = steps = 0
+    for rule in rules:
+        for seed in seeds:
+            mine = sorted(
+                (r for r in runs if r["k_rule"] == rule and int(r["seed"]) == seed),
+                key=lambda r: int(r["n"]),
+            )
+            c = np.array([r["cost"] for r in mine if r["success"]], dtype=float)
+            rises += int(np.sum(np.diff(c) > 1e-9))
+            steps += max(len(c) - 1, 0)
+    v["prm.artefact"] = _mean_artefact(runs, rules, ns)
+    v["prm.seedrises"] = integer(rises)
+    v["prm.seedsteps"] = integer(steps)
     v["prm.table.cols"] = "r" * len(ns)
     v["prm.table.head"] = " & ".join(f"$n={n}$" for n in ns)
     v["prm.table.cost.body"] = " ".join(cost_rows)
@@ -312,6 +349,16 @@ def _prm_study(data, src: Source, v: Values) -> None:
             v[f"prm.{name}.cost"] = fixed(done[rule][0], 2)
             v[f"prm.{name}.time"] = seconds(done[rule][1])
         v["prm.timeratio"] = sig(done[slowest][1] / done[fastest][1], 2)
+        # The fewest milestones with which the best rule beats the worst rule's largest roadmap.
+        worst_cost = done[worst][0]
+        for n in ns:
+            group = [r for r in runs if r["k_rule"] == best and int(r["n"]) == n]
+            costs = [r["cost"] for r in group if r["success"]]
+            if len(costs) == len(group) and np.mean(costs) < worst_cost:
+                v["prm.beat.n"] = str(n)
+                v["prm.beat.cost"] = fixed(np.mean(costs), 2)
+                v["prm.beat.time"] = seconds(np.mean([r["runtime_s"] for r in group]))
+                break
         v["prm.costratio"] = percent(1 - done[best][0] / done[worst][0], 0)
     # Pareto front of P2: the (rule, n) whose mean cost no faster run matches.
     front, best_cost = [], math.inf
@@ -320,6 +367,8 @@ def _prm_study(data, src: Source, v: Values) -> None:
             front.append(f"{_rule_label(rule)} at $n={n}$ ({fixed(c, 2)} in {seconds(t)})")
             best_cost = c
     v["prm.pareto"] = "; ".join(front)
+    if front:
+        v["prm.pareto.first"], v["prm.pareto.last"] = front[0], front[-1]
     v["prm.pareto.count"] = str(len(front))
     if points:
         # The fastest run whose mean cost is within 5% of the best mean cost of all runs.
