@@ -411,7 +411,10 @@ def cmd_local_planner(args) -> int:
 
         print("local-planner: animating conf1 -> conf2 ...", flush=True)
         gif, path = args.out / "local_planner.gif", np.stack([conf1, conf2])
-        written.append(visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=0.15))
+        check = bb.is_in_collision
+        written.append(
+            visualizer.save_path_gif(gif, bb.transform, bb.env, path, 0.15, is_in_collision=check)
+        )
     _done(*written)
     return 0
 

@@ -135,20 +135,27 @@ def interpolate_path(path, step: float = 0.1) -> np.ndarray:
     return np.concatenate(out)
 
 
-def save_path_gif(path, transform, env, conf_path, step: float = 0.1, fps: int = 8, dpi=70):
+def save_path_gif(
+    path, transform, env, conf_path, step: float = 0.1, fps: int = 8, dpi=70, is_in_collision=None
+):
     """Write a GIF of the arm moving along ``conf_path`` (m, 6) [rad] in ``env``; return path.
 
     The path is drawn at configurations at most ``step`` radians apart; the title of each frame
-    gives its index.
+    gives its index and, when ``is_in_collision`` (a batch collision checker, (k, 6) -> (k,))
+    is given, whether that configuration collides.
     """
     frames_q = interpolate_path(conf_path, step)
+    verdicts = None if is_in_collision is None else np.asarray(is_in_collision(frames_q))
     fig = plt.figure(figsize=(5, 4.6))
     images = []
     try:
         for i, conf in enumerate(frames_q):
             fig.clf()
             ax = fig.add_subplot(projection="3d")
-            draw_scene(ax, transform, env, conf, f"frame {i + 1}/{len(frames_q)}")
+            title = f"frame {i + 1}/{len(frames_q)}"
+            if verdicts is not None:
+                title += ": in collision" if verdicts[i] else ": collision free"
+            draw_scene(ax, transform, env, conf, title)
             fig.canvas.draw()
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     finally:
