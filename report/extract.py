@@ -408,8 +408,12 @@ def _sphere_cover(data, src: Source, v: Values) -> None:
         v[f"cover.{k}.covered"] = "all" if need(cover, "all_covered", src) else "not all"
         v[f"cover.{k}.shrunk"] = integer(need(cover, "shrunk_1pct_uncovered_random_points", src))
         v[f"cover.{k}.lateral"] = fixed(need(cover, "max_lateral_area_ratio", src), 3)
+        xs_short = [_times_r(x) for x in centres[:, 0]]
+        if len(xs_short) > 5:  # first two, dots, last: the spacing is plain
+            xs_short = [*xs_short[:2], r"\dots", xs_short[-1]]
+        short = f"\\ensuremath{{x \\in \\{{{', '.join(xs_short)}\\}}}}"
         rows.append(
-            rf"{k} & {v.text[f'cover.{k}.centres']} & ${sig(radius, 4)}\,r$ & "
+            rf"{k} & {short} & ${sig(radius, 4)}\,r$ & "
             rf"{sig(excess, 3)} & {v.text[f'cover.{k}.lateral']} & "
             rf"{v.text[f'cover.{k}.shrunk']} \\"
         )
