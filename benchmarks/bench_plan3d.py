@@ -1,0 +1,110 @@
+"""UR5e planning: the generic PRM and the goal-biased RRT, conf1 -> conf2 (section 5.2.4), env 1.
+
+Figures:
+- PRM (k by the k-PRM* rule, k = ceil(e (1 + 1/d) ln n)) for a few n over SEEDS seeds: success
+  rate, median wall time of ``run_PRM`` (sampling, connecting, query) and median path cost;
+- RRT (maximum step 0.5 in the UR5e metric, at most 20,000 samples) for p_bias 0.05 and 0.2 over
+  RRT_SEEDS seeds: success rate, median and worst time, median samples, median cost;
+- the batched edge check ``edge_validity_checker`` on EDGES random edges 1 rad long (11
+  configurations each at resolution 0.1): edges per second, next to ``local_planner`` called edge
+  by edge on the first LOOP_EDGES of them (the verdicts agree).
+Costs are in the UR5e metric sqrt(sum_i w_i dq_i^2), radians; the straight conf1 -> conf2 (blocked
+by the wall) would cost 0.709.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.environment import Environment
+from threeD.kinematics import Transform, UR5e_PARAMS
+from twoD.prm import PRMController, resolve_k
+from twoD.rrt import RRTPlanner
+
+CONF1 = np.deg2rad([80, -72, 101, -120, -90, -10])
+CONF2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+PRM_NS = (100, 200, 300, 500)
+SEEDS = 5
+RRT_P_BIAS = (0.05, 0.2)
+RRT_SEEDS = 10
+EDGES = 5_000
+LOOP_EDGES = 500
+
+
+def blocks(env_idx: int = 1, **kwargs) -> BuildingBlocks3D:
+    params = UR5e_PARAMS()
+    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
+
+
+def _median(values) -> str:
+    return f"{np.median(values):.3f}" if len(values) else "-"
+
+
+def bench_prm() -> None:
+    bb = blocks()
+    print(f"PRM, env 1, conf1 -> conf2, k-PRM* rule, seeds 0..{SEEDS - 1}:")
+    for n in PRM_NS:
+        k = resolve_k("kprm", n, bb.dof)
+        times, costs, edges = [], [], []
+        for seed in range(SEEDS):
+            prm = PRMController(CONF1, CONF2, bb, seed=seed)
+            path = prm.run_PRM(n, k)
+            times.append(prm.time)
+            edges.append(prm.edges)
+            if path is not None:
+                costs.append(prm.cost)
+        print(
+            f"  n = {n:4d}, k = {k}: success {len(costs)}/{SEEDS}, median time "
+            f"{_median(times)} s, median cost {_median(costs)}, median edges {np.median(edges):.0f}"
+        )
+
+
+def bench_rrt() -> None:
+    print(f"RRT, env 1, conf1 -> conf2, max step 0.5, seeds 0..{RRT_SEEDS - 1}:")
+    for p_bias in RRT_P_BIAS:
+        times, costs, samples = [], [], []
+        for seed in range(RRT_SEEDS):
+            bb = blocks(p_bias=p_bias, seed=seed)
+            result = RRTPlanner(bb, CONF1, CONF2, max_step=0.5, sampler=bb.sample).plan()
+            times.append(result.runtime_s)
+            samples.append(result.iterations)
+            if result.success:
+                costs.append(result.cost)
+        print(
+            f"  p_bias {p_bias:.2f}: success {len(costs)}/{RRT_SEEDS}, median time "
+            f"{_median(times)} s (worst {max(times):.3f} s), median samples "
+            f"{np.median(samples):.0f}, median cost {_median(costs)}"
+        )
+
+
+def bench_edges() -> None:
+    bb = blocks()
+    rng = np.random.default_rng(0)
+    a = rng.uniform(-np.pi, np.pi, size=(EDGES, 6))
+    direction = rng.normal(size=(EDGES, 6))
+    b = a + direction / np.linalg.norm(direction, axis=1, keepdims=True)
+    bb.edge_validity_checker(a[:100], b[:100])  # warm up
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        valid = bb.edge_validity_checker(a, b)
+        times.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    looped = [bb.local_planner(p, q) for p, q in zip(a[:LOOP_EDGES], b[:LOOP_EDGES], strict=True)]
+    loop_rate = LOOP_EDGES / (time.perf_counter() - t0)
+    configs = len(bb.local_planner_configs(a[0], b[0]))
+    print(
+        f"edge_validity_checker, env 1, {EDGES} random edges 1 rad long ({configs} "
+        f"configurations each): {EDGES / min(times):,.0f} edges/s (best of 3), "
+        f"{valid.mean():.1%} valid; local_planner edge by edge {loop_rate:,.0f} edges/s; "
+        f"verdicts agree: {np.array_equal(looped, valid[:LOOP_EDGES])}"
+    )
+
+
+def main() -> None:
+    bench_prm()
+    bench_rrt()
+    bench_edges()
