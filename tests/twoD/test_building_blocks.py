@@ -14,6 +14,7 @@ from twoD.environment import MapEnvironment
 from twoD.segments import EdgeSet, segments_intersect
 
 PI = math.pi
+BB = BuildingBlocks2D(MapEnvironment())  # for property tests, which cannot take fixtures
 
 
 @pytest.fixture(scope="module")
@@ -209,6 +210,18 @@ def test_chain_against_polygon_edges_matches_shapely(chain_pts, tri):
     assert bool(hits[0]) == any(link.intersects(boundary) for link in links)
     if not hits[0]:
         np.testing.assert_allclose(clear[0], [link.distance(boundary) for link in links])
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(point, min_size=5, max_size=5))
+def test_validate_robot_matches_shapely(pts):
+    # Small integer chains: collinear, touching and folded links are frequent and exact.
+    if any(pts[i] == pts[i + 1] for i in range(4)):
+        return
+    links = [shapely.LineString(pts[i : i + 2]) for i in range(4)]
+    crossing = any(links[a].intersects(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)])
+    folded = any(links[i].intersection(links[i + 1]).length > 0 for i in range(3))
+    assert BB.validate_robot(np.array(pts, dtype=float)) == (not (crossing or folded))
 
 
 # --- validity of configurations ------------------------------------------------------------
