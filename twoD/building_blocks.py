@@ -67,6 +67,13 @@ class BuildingBlocks2D:
         self.tol = 1e-9 * scale  # map units; see segments_intersect
 
         self.edges = EdgeSet(env.obstacles, self.tol)
+        if len(self.edges):
+            self._obstacle_box = np.array(
+                [
+                    self.edges.vertices.min(axis=0) - self.tol,
+                    self.edges.vertices.max(axis=0) + self.tol,
+                ]
+            )
         # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
         # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
         # done here once, replaces a per-configuration test.
@@ -189,23 +196,59 @@ class BuildingBlocks2D:
             inside = np.flatnonzero(ok)
             for start in range(0, len(inside), CHUNK):
                 idx = inside[start : start + CHUNK]
-                if len(self.edges):
-                    hits, obs = self.edges.chain_tests(pos[idx], unit[idx], self.links, clearance)
-                else:
-                    hits = np.zeros(len(idx), dtype=bool)
-                    obs = np.full((len(idx), self.dof), np.inf)
-                selfhit, pair = chain_self_tests(
-                    pos[idx], unit[idx], self.links, SELF_PAIRS, self.tol, clearance
-                )
-                bad = hits | selfhit
-                ok[idx[bad]] = False
                 if clearance:
-                    good = idx[~bad]
-                    clear[lo + good, : self.dof] = obs[~bad]
-                    clear[lo + good, self.dof : 2 * self.dof] = self._border_clearance(pos[good])
-                    clear[lo + good, 2 * self.dof : self._n_clear] = pair[~bad]
-                    clear[lo + good, self._n_clear :] = self._reaches(pos[good])
+                    bad, rows = self._collisions_and_clearances(pos[idx], unit[idx])
+                    clear[lo + idx[~bad]] = rows
+                else:
+                    bad = self._collisions(pos[idx], unit[idx])
+                ok[idx[bad]] = False
         return (valid, clear) if clearance else valid
+
+    def _collisions(self, pos: np.ndarray, unit: np.ndarray) -> np.ndarray:
+        """(N, 5, 2) joints, (N, 4, 2) link directions -> (N,) True where the arm touches an
+        obstacle or itself. Cheap filters first: only arms with a link reaching the obstacles'
+        bounding box get the obstacle test, only arms clear of the obstacles the self test."""
+        hit = np.zeros(len(pos), dtype=bool)
+        if len(self.edges):
+            near = np.flatnonzero(self._near_obstacles(pos))
+            hit[near] = self.edges.chain_tests(pos[near], unit[near], self.links, False)[0]
+        rest = np.flatnonzero(~hit)
+        hit[rest] = chain_self_tests(
+            pos[rest], unit[rest], self.links, SELF_PAIRS, self.tol, False
+        )[0]
+        return hit
+
+    def _collisions_and_clearances(self, pos: np.ndarray, unit: np.ndarray):
+        """Like ``_collisions``, plus the clearance rows (see ``_evaluate``) of the arms that are
+        free: returns bad (N,) and rows (number free, 17)."""
+        n = len(pos)
+        if len(self.edges):
+            hits, obs = self.edges.chain_tests(pos, unit, self.links, True)
+        else:
+            hits, obs = np.zeros(n, dtype=bool), np.full((n, self.dof), np.inf)
+        selfhit, pair = chain_self_tests(pos, unit, self.links, SELF_PAIRS, self.tol, True)
+        bad = hits | selfhit
+        free = ~bad
+        rows = np.concatenate(
+            [
+                obs[free],
+                self._border_clearance(pos[free]),
+                pair[free],
+                self._reaches(pos[free]),
+            ],
+            axis=1,
+        )
+        return bad, rows
+
+    def _near_obstacles(self, pos: np.ndarray) -> np.ndarray:
+        """(N, 5, 2) joint positions -> (N,) False where every link lies wholly on one side of
+        the obstacles' bounding box (grown by ``tol``), so that no link can touch them."""
+        (x0, y0), (x1, y1) = self._obstacle_box
+        x, y = pos[..., 0], pos[..., 1]
+        left, right, below, above = x < x0, x > x1, y < y0, y > y1
+        apart = (left[:, :-1] & left[:, 1:]) | (right[:, :-1] & right[:, 1:])
+        apart |= (below[:, :-1] & below[:, 1:]) | (above[:, :-1] & above[:, 1:])
+        return ~apart.all(axis=1)
 
     def _border_clearance(self, pos: np.ndarray) -> np.ndarray:
         """(N, 5, 2) joint positions -> (N, 4) distance of each moving joint to the map border."""
