@@ -53,8 +53,9 @@ def shapely_edge_valid(bb: BuildingBlocks2D, qa, qb) -> bool:
     return all(shapely_config_valid(bb, qa + (qb - qa) * (i / steps)) for i in range(steps + 1))
 
 
-def _rate(fn, items: int, repeats: int = 3) -> float:
-    """Items per second, best of ``repeats`` runs."""
+def _rate(fn, items: int, repeats: int = 5) -> float:
+    """Items per second, best of ``repeats`` runs (the best run is the least disturbed by other
+    work on the machine)."""
     best = math.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -79,7 +80,7 @@ def main() -> None:
     uniform = rng.uniform(-np.pi, np.pi, (1_000_000, 4))
     batch = _rate(lambda: bb.config_validity_checker(uniform), len(uniform))
     sub = uniform[:5000]
-    loop = _rate(lambda: [shapely_config_valid(bb, q) for q in sub], len(sub), repeats=1)
+    loop = _rate(lambda: [shapely_config_valid(bb, q) for q in sub], len(sub))
     valid = bb.config_validity_checker(uniform)
     _compare(f"uniform configurations ({valid.mean():.1%} valid)", batch, loop, "configs")
 
@@ -87,7 +88,7 @@ def main() -> None:
     inside = uniform[np.all(env.contains_points(pos), axis=1)][:40_000]
     batch = _rate(lambda: bb.config_validity_checker(inside), len(inside))
     sub = inside[:3000]
-    loop = _rate(lambda: [shapely_config_valid(bb, q) for q in sub], len(sub), repeats=1)
+    loop = _rate(lambda: [shapely_config_valid(bb, q) for q in sub], len(sub))
     share = bb.config_validity_checker(inside).mean()
     _compare(f"in-bounds configurations ({share:.1%} valid)", batch, loop, "configs")
 
