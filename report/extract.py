@@ -59,7 +59,8 @@ def figure(values: Values, key: str, name: str, src: Source) -> None:
 
 def vector(q, digits: int = 3) -> str:
     """A configuration as ``[a, b, ...]`` for the text."""
-    return r"\ensuremath{[" + ",\\ ".join(f"{x:.{digits}f}" for x in q) + "]}"
+    # \allowbreak: a long configuration may wrap after a comma.
+    return r"\ensuremath{[" + r",\allowbreak\ ".join(f"{x:.{digits}f}" for x in q) + "]}"
 
 
 # --- section 2 -----------------------------------------------------------------------------------
@@ -418,6 +419,8 @@ def _sphere_cover(data, src: Source, v: Values) -> None:
             rf"{v.text[f'cover.{k}.shrunk']} \\"
         )
     v["cover.table.body"] = " ".join(rows)
+    every = all(need(data, k, src).get("all_covered") is True for k in data)
+    v["cover.allcovered"] = "in every cover all are covered" if every else "not all are covered"
     figure(v, "cover", "sphere_cover.png", src)
 
 
@@ -621,6 +624,14 @@ def _inflation(data, src: Source, v: Values) -> None:
             for f in factor
         )
     envs = sorted(data, key=int)
+    total_fn = sum(int(np.sum(floats(need(data, e, src), "false_negatives", src))) for e in envs)
+    n = int(need(need(data, envs[0], src), "n_samples", src))
+    if total_fn == 0:
+        v["inflation.fn.head"] = "No false negatives were found"
+        v["inflation.fn.rate"] = f"not one of the {integer(n)} samples did, at any factor"
+    else:
+        v["inflation.fn.head"] = "False negatives were rare"
+        v["inflation.fn.rate"] = f"{integer(total_fn)} did, over all factors and environments"
     factors = [f"{f:.1f}" for f in floats(need(data, envs[0], src), "factor", src)]
     rows = []
     for f in factors:
