@@ -165,6 +165,7 @@ def test_report_pdf_builds_and_quotes_the_run(out, capsys):
         text = subprocess.run(
             ["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True
         ).stdout
+        text = " ".join(text.split())  # line breaks fall anywhere
         assert "cost 4.32" in text
         assert "61.3%" in text
         for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
