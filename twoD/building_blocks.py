@@ -64,7 +64,7 @@ class BuildingBlocks2D:
         self.vis_dist = VIS_DIST
         self.max_depth = int(max_depth)
         scale = max(env.xlimit[1], env.ylimit[1], self.links.sum())
-        self.tol = 1e-9 * scale  # map units; see segments_intersect
+        self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
 
         self.edges = EdgeSet(env.obstacles, self.tol)
         if len(self.edges):
@@ -149,7 +149,7 @@ class BuildingBlocks2D:
         """True where the arm does not collide with itself: (5, 2) -> bool; (N, 5, 2) -> (N,).
 
         ``positions`` are the joint positions including the base, map units. Non-adjacent links
-        (1-3, 1-4, 2-4) may not share any point: the orientation test of ``segments_intersect``
+        (1-3, 1-4, 2-4) may not share any point: the orientation test of ``twoD.segments``
         (touching counts, collinear links are compared by their projections, so the spec's
         start with links 2-4 on one line is free). Adjacent links always share their joint and
         overlap elsewhere only when folded back (relative angle pi): the next link's end lies

@@ -1,78 +1,25 @@
-"""Batched planar segment geometry: intersection, distances, and links against polygon edges."""
+"""Batched planar segment geometry: chains of segments (arms) against polygon edges and
+against themselves, contact and distance.
+
+The contact rule (closed segments ab and cd; touching counts). With g1, g2 the signed distances
+of c and d to the line of ab, and g3, g4 those of a and b to the line of cd: segments that meet
+cannot have c and d strictly on one side of line ab, nor a and b strictly on one side of line cd.
+"Strictly" means beyond a tolerance ``tol`` (a distance in map units, far above rounding error),
+so rounding can only turn near-touching into touching (a false positive closer than ``tol``),
+never the reverse. When all four points are within ``tol`` of the other segment's line the
+segments are collinear; the side test then says nothing, and they meet exactly when their
+positions along the line overlap. This keeps collinear links that do not overlap (the spec's
+start configuration has links 2, 3 and 4 on one line) free of collision.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
 
-def cross2(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """z component of the 2-D cross product over the last axis (size 2)."""
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-
 def dot2(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Dot product over the last axis (size 2)."""
     return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
-
-
-def segments_intersect(a, b, c, d, tol: float) -> np.ndarray:
-    """True where closed segments ab and cd share a point, touching included (broadcasts).
-
-    Parameters
-    ----------
-    a, b, c, d : arrays (..., 2), segment end points in map units; they broadcast together.
-    tol : distance in map units under which a point counts as lying on a line. It only turns
-        near-touching into touching (a false positive closer than about ``tol``), never the
-        reverse.
-
-    Notes
-    -----
-    With orientations o1 = (b - a) x (c - a), o2 = (b - a) x (d - a), o3 = (d - c) x (a - c),
-    o4 = (d - c) x (b - c): segments that meet cannot have c and d strictly on one side of line
-    ab, nor a and b strictly on one side of line cd. "Strictly" means beyond ``tol`` (|o| is the
-    segment length times the distance to the line), so rounding errors, which are far below
-    ``tol``, can only add hits. When all four points are within ``tol`` of the other segment's
-    line the segments are collinear: the side test says nothing, and the segments meet exactly
-    when their projections onto ab overlap. This keeps collinear links that do not overlap (the
-    spec's start configuration has links 2, 3 and 4 on one line) free of collision.
-    """
-    ab = b - a
-    cd = d - c
-    o1 = cross2(ab, c - a)
-    o2 = cross2(ab, d - a)
-    o3 = cross2(cd, a - c)
-    o4 = cross2(cd, b - c)
-    len_ab = np.hypot(ab[..., 0], ab[..., 1])
-    e1 = tol * len_ab
-    e2 = tol * np.hypot(cd[..., 0], cd[..., 1])
-    apart = ((o1 > e1) & (o2 > e1)) | ((o1 < -e1) & (o2 < -e1))
-    apart |= ((o3 > e2) & (o4 > e2)) | ((o3 < -e2) & (o4 < -e2))
-    collinear = (np.abs(o1) <= e1) & (np.abs(o2) <= e1) & (np.abs(o3) <= e2) & (np.abs(o4) <= e2)
-    tc = dot2(c - a, ab)
-    td = dot2(d - a, ab)
-    overlap = (np.maximum(tc, td) >= -e1) & (np.minimum(tc, td) <= len_ab**2 + e1)
-    return np.where(collinear, overlap, ~apart)
-
-
-def point_segment_distance(p, a, b) -> np.ndarray:
-    """Euclidean distance from points p to closed segments ab; arrays (..., 2) that broadcast."""
-    ab = b - a
-    ap = p - a
-    t = np.clip(dot2(ap, ab) / np.maximum(dot2(ab, ab), 1e-300), 0.0, 1.0)
-    diff = ap - t[..., None] * ab
-    return np.hypot(diff[..., 0], diff[..., 1])
-
-
-def segment_distance(a, b, c, d) -> np.ndarray:
-    """Distance between segments ab and cd that do not intersect (arrays (..., 2), broadcast).
-
-    For disjoint segments in the plane the closest pair of points includes an end point, so the
-    distance is the least of the four end-point-to-segment distances.
-    """
-    return np.minimum(
-        np.minimum(point_segment_distance(a, c, d), point_segment_distance(b, c, d)),
-        np.minimum(point_segment_distance(c, a, b), point_segment_distance(d, a, b)),
-    )
 
 
 def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -101,8 +48,8 @@ class EdgeSet:
     Parameters
     ----------
     polygons : list of (V_i, 2) vertex arrays (not repeated at the end), map units.
-    tol : distance in map units within which a point counts as on a line (see
-        ``segments_intersect``).
+    tol : distance in map units within which a point counts as on a line (the module's
+        contact rule).
     """
 
     def __init__(self, polygons: list[np.ndarray], tol: float) -> None:
@@ -140,9 +87,8 @@ class EdgeSet:
 
         Returns
         -------
-        hits : (N,) True where some segment touches or crosses some edge: the
-            ``segments_intersect`` rule written with signed distances, so ``tol`` is a plain
-            distance here.
+        hits : (N,) True where some segment touches or crosses some edge (the module's contact
+            rule).
         clear : (N, K) distance of each segment to the nearest edge (exact), or None. Only
             meaningful where there is no hit: for disjoint segments the distance is reached at an
             end point of one of them, so it is the least of joint-to-edge and vertex-to-segment
@@ -207,13 +153,13 @@ def chain_self_tests(
     unit : (N, K, 2) unit direction of each segment.
     lengths : (K,) or (N, K) segment lengths, all positive.
     pairs : non-adjacent segment pairs (a, c), a + 1 < c, that must not touch.
-    tol : distance within which a point counts as on a line (see ``segments_intersect``).
+    tol : distance within which a point counts as on a line (the module's contact rule).
     clearance : whether to return distances too.
 
     Returns
     -------
-    hits : (N,) True where a pair touches or crosses (the ``segments_intersect`` rule written in
-        signed distances g = unit_a x (J_k - J_a)) or where adjacent segments overlap beyond their
+    hits : (N,) True where a pair touches or crosses (the module's contact rule, with signed
+        distances g = unit_a x (J_k - J_a)) or where adjacent segments overlap beyond their
         shared joint: folded back, the next segment's end lies on the previous one's line
         (|g| <= tol) and behind the joint (its position along the line h < length).
     clear : (N, len(pairs)) distances between the paired segments, from the four end-point-to-

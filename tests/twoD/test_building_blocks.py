@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
 from twoD.environment import MapEnvironment
-from twoD.segments import EdgeSet, segments_intersect
+from twoD.segments import EdgeSet, points_in_polygon
 
 PI = math.pi
 BB = BuildingBlocks2D(MapEnvironment())  # for property tests, which cannot take fixtures
@@ -174,20 +174,10 @@ def test_validate_robot_rejects_bad_shape(bb):
         bb.validate_robot(np.zeros((4, 2)))
 
 
-# --- segment primitives against shapely (exact on small integer coordinates) ----------------
+# --- segment tests against shapely (exact on small integer coordinates) ---------------------
 
 coords = st.integers(0, 6)
 point = st.tuples(coords, coords)
-
-
-@settings(max_examples=400, deadline=None)
-@given(point, point, point, point)
-def test_segments_intersect_matches_shapely(a, b, c, d):
-    if a == b or c == d:
-        return
-    expected = shapely.LineString([a, b]).intersects(shapely.LineString([c, d]))
-    got = segments_intersect(*(np.array(p, dtype=float) for p in (a, b, c, d)), 1e-9)
-    assert bool(got) == expected
 
 
 @settings(max_examples=300, deadline=None)
@@ -222,6 +212,14 @@ def test_validate_robot_matches_shapely(pts):
     crossing = any(links[a].intersects(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)])
     folded = any(links[i].intersection(links[i + 1]).length > 0 for i in range(3))
     assert BB.validate_robot(np.array(pts, dtype=float)) == (not (crossing or folded))
+
+
+def test_points_in_polygon_matches_shapely(env):
+    pts = np.random.default_rng(9).uniform(0, 299, (5000, 2))
+    poly = env.obstacle_polygons[0]
+    expected = shapely.contains_xy(poly, pts[:, 0], pts[:, 1])
+    assert 500 < expected.sum() < 4500
+    np.testing.assert_array_equal(points_in_polygon(pts, env.obstacles[0]), expected)
 
 
 # --- validity of configurations ------------------------------------------------------------
