@@ -59,7 +59,8 @@ def cmd_arm(args) -> int:
     print(f"arm: end effector at ({x:.2f}, {y:.2f})")
     png = args.out / "arm.png"
     with atomic_path(png) as tmp:
-        visualizer.plot_arm(env, bb, q, tmp, title=f"q = {q}: {verdict}")
+        shown = ", ".join(f"{v:.3f}" for v in q)
+        visualizer.plot_arm(env, bb, q, tmp, title=f"q = [{shown}]: {verdict}")
     data = {
         "map": str(args.map),
         "q_rad": q,
@@ -447,6 +448,11 @@ def _ur5e_query(args):
     return start, goal
 
 
+def _ur5e_edge_options(args) -> dict:
+    """Keyword arguments of BuildingBlocks3D for the --edge-check and --resolution options."""
+    return {"resolution": args.resolution, "certify_edges": args.edge_check == "certified"}
+
+
 def _save_ur5e_key_frames(png, bb, path, title: str) -> None:
     """PNG of the arm at UR5E_KEY_FRAMES configurations evenly spaced along ``path`` (m, 6)."""
     import matplotlib
@@ -514,9 +520,12 @@ def cmd_ur5e_prm(args) -> int:
     from twoD.prm import PRMController, resolve_k
 
     start, goal = _ur5e_query(args)
-    bb = _ur5e_blocks(args.env, resolution=args.resolution)
+    bb = _ur5e_blocks(args.env, **_ur5e_edge_options(args))
     k = resolve_k(args.k, args.n, bb.dof)
-    print(f"ur5e-prm: env {args.env}, n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...")
+    print(
+        f"ur5e-prm: env {args.env}, n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...",
+        flush=True,
+    )
     prm = PRMController(start, goal, bb, seed=args.seed)
     path = prm.run_PRM(args.n, k)
     result = {
@@ -528,6 +537,7 @@ def cmd_ur5e_prm(args) -> int:
         "k_rule": str(args.k),
         "k": k,
         "seed": args.seed,
+        "edge_check": args.edge_check,
         "resolution": args.resolution,
         "success": path is not None,
         "path": None if path is None else path.tolist(),
@@ -544,7 +554,7 @@ def cmd_ur5e_rrt(args) -> int:
     from twoD.rrt import RRTPlanner
 
     start, goal = _ur5e_query(args)
-    bb = _ur5e_blocks(args.env, resolution=args.resolution, p_bias=args.p_bias, seed=args.seed)
+    bb = _ur5e_blocks(args.env, p_bias=args.p_bias, seed=args.seed, **_ur5e_edge_options(args))
     print(
         f"ur5e-rrt: env {args.env}, p_bias {args.p_bias:g}, max step {args.max_step:g}, "
         f"seed {args.seed} ...",
@@ -565,6 +575,7 @@ def cmd_ur5e_rrt(args) -> int:
         "max_step": args.max_step,
         "max_iterations": args.max_iterations,
         "seed": args.seed,
+        "edge_check": args.edge_check,
         "resolution": args.resolution,
         "success": res.success,
         "path": None if res.path is None else res.path.tolist(),
@@ -708,6 +719,13 @@ def build_parser() -> OneLineParser:
             "--goal", type=float, nargs=6, metavar="DEG", help="goal joint angles, degrees"
         )
         p.add_argument(
+            "--edge-check",
+            choices=("certified", "local-planner"),
+            default="certified",
+            help="certified: whole edges proven collision free (default); local-planner: "
+            "configurations --resolution apart (section 5.2.4)",
+        )
+        p.add_argument(
             "--resolution",
             type=float,
             default=0.1,
@@ -715,7 +733,7 @@ def build_parser() -> OneLineParser:
         )
         p.add_argument("--no-gif", action="store_true", help="skip the PNG and the GIF")
         if name == "ur5e-prm":
-            p.add_argument("--n", type=int, default=300, help="number of milestones (default 300)")
+            p.add_argument("--n", type=int, default=200, help="number of milestones (default 200)")
             p.add_argument(
                 "--k",
                 default="kprm",

@@ -100,6 +100,17 @@ def test_rrt_paths_are_collision_free_at_a_finer_step(env_idx, seed):
     assert result.cost > bb.compute_distance(start, goal)
 
 
+@pytest.mark.parametrize("planner", ["prm", "rrt"])
+def test_planning_with_certified_edges(planner):
+    bb = blocks(1, certify_edges=True, seed=1)
+    if planner == "prm":
+        path = PRMController(CONF1, CONF2, bb, seed=1).run_PRM(100, 10)
+    else:
+        path = RRTPlanner(bb, CONF1, CONF2, sampler=bb.sample).plan().path
+    assert_valid_path(path, 1, CONF1, CONF2)
+    assert np.all(bb.certified_edge_validity_checker(path[:-1], path[1:]))
+
+
 def test_ur5e_planning_is_reproducible():
     def rrt(seed):
         bb = blocks(1, seed=seed)
@@ -129,6 +140,7 @@ def test_subcommand_plans_conf1_to_conf2_and_writes_its_json(tmp_path, capsys, c
     data = read_json(tmp_path / f"{name}.json")
     assert {"path", "cost", "runtime_s", "nodes", "edges"} <= set(data)
     assert data["success"] is True and data["env"] == 1
+    assert data["edge_check"] == "certified"
     path = np.array(data["path"])
     assert_valid_path(path, 1, CONF1, CONF2)
     assert data["cost"] == pytest.approx(blocks(1).compute_path_cost(path))
@@ -153,8 +165,11 @@ def test_rrt_subcommand_writes_key_frames_and_gif(tmp_path):
 def test_subcommand_with_own_start_and_goal_in_env_2(tmp_path):
     start, goal = run.UR5E_QUERIES_DEG[2]
     argv = ["ur5e-rrt", "--env", "2", "--start", *map(str, goal), "--goal", *map(str, start)]
+    argv += ["--edge-check", "local-planner", "--resolution", "0.05"]
     assert run.main([*argv, "--no-gif", "--out", str(tmp_path)]) == 0
-    path = read_json(tmp_path / "ur5e_rrt.json")["path"]
+    data = read_json(tmp_path / "ur5e_rrt.json")
+    assert data["edge_check"] == "local-planner" and data["resolution"] == 0.05
+    path = data["path"]
     assert_valid_path(path, 2, np.deg2rad(goal), np.deg2rad(start))
 
 
