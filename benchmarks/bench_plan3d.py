@@ -1,13 +1,16 @@
 """UR5e planning: the generic PRM and the goal-biased RRT, conf1 -> conf2 (section 5.2.4), env 1.
 
 Figures:
-- PRM (k by the k-PRM* rule, k = ceil(e (1 + 1/d) ln n)) for a few n over SEEDS seeds: success
-  rate, median wall time of ``run_PRM`` (sampling, connecting, query) and median path cost;
-- RRT (maximum step 0.5 in the UR5e metric, at most 20,000 samples) for p_bias 0.05 and 0.2 over
-  RRT_SEEDS seeds: success rate, median and worst time, median samples, median cost;
+- PRM (k by the k-PRM* rule, k = ceil(e (1 + 1/d) ln n)) for a few n over SEEDS seeds, with the
+  local planner's edge check (configurations 0.1 rad apart) and with certified edges (whole edges
+  proven collision free, the default of ``run.py ur5e-prm``): success rate, median wall time of
+  ``run_PRM`` (sampling, connecting, query) and median path cost;
+- RRT (maximum step 0.5 in the UR5e metric, at most 20,000 samples, certified edges) for p_bias
+  0.05 and 0.2 over RRT_SEEDS seeds: success rate, median and worst time, median samples, median
+  cost;
 - the batched edge check ``edge_validity_checker`` on EDGES random edges 1 rad long (11
   configurations each at resolution 0.1): edges per second, next to ``local_planner`` called edge
-  by edge on the first LOOP_EDGES of them (the verdicts agree).
+  by edge on the first LOOP_EDGES of them (the verdicts agree), and the certified check.
 Costs are in the UR5e metric sqrt(sum_i w_i dq_i^2), radians; the straight conf1 -> conf2 (blocked
 by the wall) would cost 0.709.
 """
@@ -26,7 +29,7 @@ from twoD.rrt import RRTPlanner
 
 CONF1 = np.deg2rad([80, -72, 101, -120, -90, -10])
 CONF2 = np.deg2rad([20, -90, 90, -90, -90, -10])
-PRM_NS = (100, 200, 300, 500)
+PRM_NS = {"local planner": (100, 200, 300, 500), "certified": (100, 200)}
 SEEDS = 5
 RRT_P_BIAS = (0.05, 0.2)
 RRT_SEEDS = 10
@@ -43,10 +46,10 @@ def _median(values) -> str:
     return f"{np.median(values):.3f}" if len(values) else "-"
 
 
-def bench_prm() -> None:
-    bb = blocks()
-    print(f"PRM, env 1, conf1 -> conf2, k-PRM* rule, seeds 0..{SEEDS - 1}:")
-    for n in PRM_NS:
+def bench_prm(edges: str) -> None:
+    bb = blocks(certify_edges=edges == "certified")
+    print(f"PRM, env 1, conf1 -> conf2, k-PRM* rule, {edges} edges, seeds 0..{SEEDS - 1}:")
+    for n in PRM_NS[edges]:
         k = resolve_k("kprm", n, bb.dof)
         times, costs, edges = [], [], []
         for seed in range(SEEDS):
@@ -63,11 +66,11 @@ def bench_prm() -> None:
 
 
 def bench_rrt() -> None:
-    print(f"RRT, env 1, conf1 -> conf2, max step 0.5, seeds 0..{RRT_SEEDS - 1}:")
+    print(f"RRT, env 1, conf1 -> conf2, max step 0.5, certified edges, seeds 0..{RRT_SEEDS - 1}:")
     for p_bias in RRT_P_BIAS:
         times, costs, samples = [], [], []
         for seed in range(RRT_SEEDS):
-            bb = blocks(p_bias=p_bias, seed=seed)
+            bb = blocks(p_bias=p_bias, seed=seed, certify_edges=True)
             result = RRTPlanner(bb, CONF1, CONF2, max_step=0.5, sampler=bb.sample).plan()
             times.append(result.runtime_s)
             samples.append(result.iterations)
@@ -96,15 +99,24 @@ def bench_edges() -> None:
     looped = [bb.local_planner(p, q) for p, q in zip(a[:LOOP_EDGES], b[:LOOP_EDGES], strict=True)]
     loop_rate = LOOP_EDGES / (time.perf_counter() - t0)
     configs = len(bb.local_planner_configs(a[0], b[0]))
+    t0 = time.perf_counter()
+    certified = bb.certified_edge_validity_checker(a, b)
+    certified_rate = EDGES / (time.perf_counter() - t0)
     print(
         f"edge_validity_checker, env 1, {EDGES} random edges 1 rad long ({configs} "
         f"configurations each): {EDGES / min(times):,.0f} edges/s (best of 3), "
         f"{valid.mean():.1%} valid; local_planner edge by edge {loop_rate:,.0f} edges/s; "
         f"verdicts agree: {np.array_equal(looped, valid[:LOOP_EDGES])}"
     )
+    print(
+        f"certified_edge_validity_checker, the same edges: {certified_rate:,.0f} edges/s, "
+        f"{certified.mean():.1%} certified valid (all of them valid above: "
+        f"{bool(np.all(valid[certified]))})"
+    )
 
 
 def main() -> None:
-    bench_prm()
+    for edges in PRM_NS:
+        bench_prm(edges)
     bench_rrt()
     bench_edges()
