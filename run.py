@@ -431,7 +431,8 @@ UR5E_QUERIES_DEG = {
     2: ([20, -90, 90, -90, -90, -10], [140, -90, 90, -90, -90, -10]),
     3: ([27, -73, 89, 73, 90, -63], [77, -75, 92, -108, -90, 167]),
 }
-# Most frames of a UR5e path GIF, and of the key-frame PNG: rendering bounds their run time.
+# About how many frames a UR5e path GIF has (rendering sets its run time), and the key frames
+# its PNG shows.
 UR5E_GIF_FRAMES = 40
 UR5E_KEY_FRAMES = 6
 
