@@ -20,7 +20,7 @@ VIS_DIST = 60.0  # end-effector visibility distance, map units
 SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 
 # Batches are processed in chunks so that the work arrays stay in cache: FK and bounds over
-# FK_CHUNK configurations at a time, the (N, links, edges) obstacle tests over CHUNK.
+# FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK.
 FK_CHUNK = 8192
 CHUNK = 1024
 
@@ -187,21 +187,28 @@ class BuildingBlocks2D:
         valid = self._within_limits(q)
         cols = self._n_clear + len(self._rho_max)
         clear = np.full((len(q), cols), np.nan) if clearance else None
-        for lo in range(0, len(q), FK_CHUNK):
-            pos, unit = self._joints(q[lo : lo + FK_CHUNK])
-            ok = valid[lo : lo + FK_CHUNK]  # a view: updated in place
-            ok &= np.all(self.env.contains_points(pos[:, 1:]), axis=1)
+        # The first joint's position costs two sines; most uniform samples fail already there
+        # (the base sits in a corner), so the full kinematics runs only for the others.
+        first = self.links[0] * np.stack([np.cos(q[:, 0]), np.sin(q[:, 0])], axis=-1)
+        valid &= self.env.contains_points(first)
+        cand = np.flatnonzero(valid)
+        for lo in range(0, len(cand), FK_CHUNK):
+            rows = cand[lo : lo + FK_CHUNK]
+            pos, unit = self._joints(q[rows])
+            inb = np.all(self.env.contains_points(pos[:, 1:]), axis=1)
             if self._base_in_obstacle:
-                ok[:] = False
-            inside = np.flatnonzero(ok)
+                inb[:] = False
+            valid[rows[~inb]] = False
+            inside, pos, unit = rows[inb], pos[inb], unit[inb]
             for start in range(0, len(inside), CHUNK):
-                idx = inside[start : start + CHUNK]
+                sl = slice(start, start + CHUNK)
+                idx = inside[sl]
                 if clearance:
-                    bad, rows = self._collisions_and_clearances(pos[idx], unit[idx])
-                    clear[lo + idx[~bad]] = rows
+                    bad, found = self._collisions_and_clearances(pos[sl], unit[sl])
+                    clear[idx[~bad]] = found
                 else:
-                    bad = self._collisions(pos[idx], unit[idx])
-                ok[idx[bad]] = False
+                    bad = self._collisions(pos[sl], unit[sl])
+                valid[idx[bad]] = False
         return (valid, clear) if clearance else valid
 
     def _collisions(self, pos: np.ndarray, unit: np.ndarray) -> np.ndarray:
