@@ -218,7 +218,7 @@ def test_points_in_polygon_matches_shapely(env):
     pts = np.random.default_rng(9).uniform(0, 299, (5000, 2))
     poly = env.obstacle_polygons[0]
     expected = shapely.contains_xy(poly, pts[:, 0], pts[:, 1])
-    assert 300 < expected.sum() < 4700  # the ring covers about 8.5% of the map
+    assert 300 < expected.sum() < 4700  # the ring covers about 10% of the map
     np.testing.assert_array_equal(points_in_polygon(pts, env.obstacles[0]), expected)
 
 
