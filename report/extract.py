@@ -545,6 +545,11 @@ def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     v[f"{p}.edges"] = integer(need(data, "edges", src))
     v[f"{p}.waypoints"] = str(len(path))
     v[f"{p}.resolution"] = f"{float(need(data, 'resolution', src)):g}"
+    check = str(data.get("edge_check", "local-planner"))
+    v[f"{p}.edgecheck"] = {
+        "certified": "certified",
+        "local-planner": "local-planner",
+    }.get(check, rf"\texttt{{{check}}}")
     figure(v, p, Path(src.file).with_suffix(".png").name, src)
 
 
