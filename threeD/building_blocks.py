@@ -43,8 +43,10 @@ class BuildingBlocks3D:
         margin in between; edges it cannot certify are retried at a quarter and a sixteenth
         (default 0.01).
     certify_edges : bool
-        Whether ``edge_validity_checker`` certifies whole edges (default False: it checks the
-        local planner's configurations, as section 5.2.4 describes).
+        Whether ``edge_validity_checker``, the planners' edge test, certifies whole edges
+        (default True, so a planned path is collision free along its whole length). False makes
+        it check only the local planner's configurations, as section 5.2.4 describes, which is
+        faster but can miss a collision between two checked configurations.
 
     Attributes
     ----------
@@ -69,7 +71,7 @@ class BuildingBlocks3D:
         min_configs: int = 3,
         chunk_size: int = 16384,
         certify_margin: float = 0.01,
-        certify_edges: bool = False,
+        certify_edges: bool = True,
     ):
         tp = transform.ur_params
         if (tp.inflation_factor, tp.tool_length) != (
@@ -322,11 +324,11 @@ class BuildingBlocks3D:
     def edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
         """Whether straight joint-space edges are collision free, for a batch of edges.
 
-        By default each edge is checked at the configurations of ``local_planner_configs`` (the
-        section 5.2.4 rule at the planner's resolution), all edges at once: the same verdicts
-        as ``local_planner`` edge by edge, but collisions between two checked configurations
-        go unseen. With ``certify_edges`` the answer is ``certified_edge_validity_checker``,
-        which holds for every configuration of the edge.
+        With ``certify_edges`` (the default) the answer is ``certified_edge_validity_checker``,
+        which holds for every configuration of the edge. Without it each edge is checked at the
+        configurations of ``local_planner_configs`` (the section 5.2.4 rule at the planner's
+        resolution), all edges at once: the same verdicts as ``local_planner`` edge by edge, but
+        collisions between two checked configurations go unseen.
 
         Parameters
         ----------

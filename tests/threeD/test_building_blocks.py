@@ -90,7 +90,7 @@ def test_local_planner_configs_are_even_and_close():
 
 
 def test_edge_checker_matches_local_planner_and_reference():
-    bb = make_bb(3, resolution=0.2)
+    bb = make_bb(3, resolution=0.2, certify_edges=False)
     rng = np.random.default_rng(4)
     q = rng.uniform(-math.pi, math.pi, size=(4000, 6))
     free = q[bb.config_validity_checker(q)]
@@ -130,7 +130,7 @@ def test_collision_report_names_what_collides():
 def test_prm_plans_for_the_ur5e():
     from twoD.prm import PRMController
 
-    bb = make_bb(1, certify_edges=True)
+    bb = make_bb(1)
     prm = PRMController(CONF1, CONF2, bb, seed=0)
     path = prm.run_PRM(150, 10)
     assert path is not None
