@@ -590,18 +590,36 @@ def cmd_ur5e_rrt(args) -> int:
 
 
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
-ALL_STEPS: list[list[str]] = []
+ALL_STEPS: list[list[str]] = [
+    ["ball-volume"],
+    ["tether"],
+    ["arm", "0.78", "-0.78", "0", "0"],
+    ["prm"],
+    ["prm-study"],
+    ["sphere-cover"],
+    ["collision-demo"],
+    ["local-planner", "--gif"],
+    ["inflation-study"],
+    ["ur5e-prm"],
+    ["ur5e-rrt"],
+    ["report"],
+]
 
 
 def cmd_all(args) -> int:
-    """Run every step the writeup needs into one output folder."""
+    """Run every step the writeup needs into one output folder, in the spec's order."""
+    import time
+
     parser = build_parser()
-    for step in ALL_STEPS:
-        print(f"== run.py {' '.join(step)}", flush=True)
+    t0 = time.perf_counter()
+    for number, step in enumerate(ALL_STEPS, 1):
+        print(f"== [{number}/{len(ALL_STEPS)}] run.py {' '.join(step)}", flush=True)
         step_args = parser.parse_args([*step, "--out", str(args.out)])
         status = step_args.func(step_args)
         if status:
+            print(f"run.py all: step {' '.join(step)} failed", file=sys.stderr)
             return status
+    print(f"all: done in {time.perf_counter() - t0:.0f} s; everything is in {args.out}/")
     return 0
 
 
