@@ -230,6 +230,21 @@ def _rule_label(rule: str) -> str:
     return PRM_RULES[rule][1] if rule in PRM_RULES else rf"\texttt{{{_rule_key(rule)}}}"
 
 
+@extractor("arm.json", "arm 0.78 -0.78 0 0", "arm")
+def _arm(data, src: Source, v: Values) -> None:
+    joints = np.asarray(need(data, "joints", src), dtype=float)
+    if joints.shape != (4, 2):
+        raise Malformed(f"{src.file}: joints must be the 4 link ends [x, y]")
+    v["arm.q"] = vector(need(data, "q_rad", src), 2)
+    v["arm.joints"] = r",\ ".join(_point(np.round(p, 1)) for p in joints)
+    v["arm.ee"] = _point(np.round(joints[-1], 1))
+    reasons = need(data, "reasons", src)
+    v["arm.verdict"] = (
+        "valid" if need(data, "valid", src) else "invalid (" + ", ".join(reasons) + ")"
+    )
+    figure(v, "arm", need(data, "file", src), src)
+
+
 @extractor("prm.json", "prm", "path")
 def _prm_path(data, src: Source, v: Values) -> None:
     if not need(data, "success", src):

@@ -1,7 +1,7 @@
 """A small run for the writeup: tiny real runs where they are quick, stand-ins where they are not.
 
-Real (small) runs: ball-volume, sphere-cover, local-planner, collision-demo, ur5e-rrt and the
-tether maps. Stand-ins, in the shape the studies write them, for the long studies (prm-study,
+Real (small) runs: ball-volume, sphere-cover, local-planner, collision-demo, ur5e-rrt, arm and
+the tether maps. Stand-ins, in the shape the studies write them, for the long studies (prm-study,
 inflation-study), the planar PRM example and the UR5e PRM, and for the figures of those; their
 values are chosen here, so the tests know what the text must quote.
 """
@@ -126,6 +126,7 @@ def write_small_run(out: Path) -> None:
         ["local-planner"],
         ["collision-demo"],
         ["ur5e-rrt", "--no-gif"],
+        ["arm", "0.78", "-0.78", "0", "0"],
     ]
     for step in steps:
         assert run.main([*step, "--out", str(out)]) == 0, step

@@ -72,6 +72,10 @@ def test_numbers_are_the_results(small_run):
     assert v["prm.k5.n100.succ"] == "1/2"
     assert v["prm.fail"] == "1"
     assert v["prm.fail.where"] == "$n=100$"
+    # Planar forward kinematics at the spec's start (a real run): 80 (cos 0.78, sin 0.78), then
+    # links 2-4 along x.
+    x1, y1 = 80 * math.cos(0.78), 80 * math.sin(0.78)
+    assert v["arm.ee"] == rf"\ensuremath{{({x1 + 150:.1f}, {y1:.1f})}}"
     # Local planner (a real run): the joint-space distance of the spec's conf1 -> conf2.
     conf1, conf2 = (
         np.deg2rad([80, -72, 101, -120, -90, -10]),
