@@ -270,11 +270,8 @@ def cmd_inflation_study(args) -> int:
 def _ur5e_blocks(env_idx: int, inflation: float = 1.0, **kwargs):
     """Building blocks of the UR5e in environment ``env_idx`` at ``inflation``."""
     from threeD.building_blocks import BuildingBlocks3D
-    from threeD.environment import Environment
-    from threeD.kinematics import Transform, UR5e_PARAMS
 
-    params = UR5e_PARAMS(inflation_factor=inflation)
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
+    return BuildingBlocks3D.for_env(env_idx, inflation, **kwargs)
 
 
 def _describe_collisions(report: dict) -> list[str]:
@@ -369,9 +366,9 @@ def cmd_local_planner(args) -> int:
     import numpy as np
 
     from outputs import write_json
+    from threeD.environment import CONF1_DEG, CONF2_DEG
 
-    conf1_deg, conf2_deg = [80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]
-    conf1, conf2 = np.deg2rad(conf1_deg), np.deg2rad(conf2_deg)
+    conf1, conf2 = np.deg2rad(CONF1_DEG), np.deg2rad(CONF2_DEG)
     bb = _ur5e_blocks(1)
     distance = float(np.linalg.norm(conf2 - conf1))
     print(f"local-planner: conf1 -> conf2 in env 1, joint-space distance {distance:.4f} rad")
@@ -398,8 +395,8 @@ def cmd_local_planner(args) -> int:
                 f"{'valid (True)' if valid else f'invalid (False), colliding {colliding}'}"
             )
     data = {
-        "conf1_deg": conf1_deg,
-        "conf2_deg": conf2_deg,
+        "conf1_deg": list(CONF1_DEG),
+        "conf2_deg": list(CONF2_DEG),
         "env": 1,
         "joint_distance_rad": distance,
         "rule": "m = max(min_configs, ceil(||conf2 - conf1|| / resolution) + 1) evenly spaced "
@@ -420,17 +417,6 @@ def cmd_local_planner(args) -> int:
     return 0
 
 
-# Start and goal of the UR5e planning subcommands per environment, joint angles in degrees. Env 0
-# and 1: conf1 and conf2 of section 5.2.4. conf1 collides with the obstacles of env 2 and 3, which
-# get queries of their own: in env 2 the arm swings across the wall at x = 0 (base 20 -> 140 deg,
-# the straight motion hits the wall); in env 3 the gripper, pointing down, moves from 0.22 m above
-# the first box to 0.22 m above the second (the straight motion hits a box).
-UR5E_QUERIES_DEG = {
-    0: ([80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]),
-    1: ([80, -72, 101, -120, -90, -10], [20, -90, 90, -90, -90, -10]),
-    2: ([20, -90, 90, -90, -90, -10], [140, -90, 90, -90, -90, -10]),
-    3: ([27, -73, 89, 73, 90, -63], [77, -75, 92, -108, -90, 167]),
-}
 # About how many frames a UR5e path GIF has (rendering sets its run time), and the key frames
 # its PNG shows.
 UR5E_GIF_FRAMES = 40
@@ -438,51 +424,24 @@ UR5E_KEY_FRAMES = 6
 
 
 def _ur5e_query(args):
-    """Start and goal (6,) [rad] of a UR5e planning subcommand: --start/--goal or the table."""
+    """Start and goal (6,) [rad] of a UR5e planning subcommand: --start/--goal or the example."""
     import numpy as np
 
-    if args.env not in UR5E_QUERIES_DEG:
-        raise ValueError(f"--env must be one of {sorted(UR5E_QUERIES_DEG)}, got {args.env}")
-    start_deg, goal_deg = UR5E_QUERIES_DEG[args.env]
-    start = np.deg2rad(start_deg if args.start is None else args.start)
-    goal = np.deg2rad(goal_deg if args.goal is None else args.goal)
+    from threeD.environment import QUERIES_DEG, query
+
+    if args.env not in QUERIES_DEG:
+        raise ValueError(f"--env must be one of {sorted(QUERIES_DEG)}, got {args.env}")
+    start, goal = query(args.env)
+    if args.start is not None:
+        start = np.deg2rad(args.start)
+    if args.goal is not None:
+        goal = np.deg2rad(args.goal)
     return start, goal
 
 
 def _ur5e_edge_options(args) -> dict:
     """Keyword arguments of BuildingBlocks3D for the --edge-check and --resolution options."""
     return {"resolution": args.resolution, "certify_edges": args.edge_check == "certified"}
-
-
-def _save_ur5e_key_frames(png, bb, path, title: str) -> None:
-    """PNG of the arm at UR5E_KEY_FRAMES configurations evenly spaced along ``path`` (m, 6)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from outputs import atomic_path
-    from threeD import visualizer
-
-    dense = visualizer.interpolate_path(path, 0.02)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-    picks = np.searchsorted(arc, np.linspace(0, arc[-1], UR5E_KEY_FRAMES))
-    picks = np.minimum(picks, len(dense) - 1)
-    cols = 3
-    rows = -(-len(picks) // cols)
-    fig = plt.figure(figsize=(4 * cols, 3.8 * rows))
-    try:
-        for i, j in enumerate(picks):
-            ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
-            share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
-            visualizer.draw_scene(ax, bb.transform, bb.env, dense[j], f"{share:.0%} of the way")
-        fig.suptitle(title, fontsize=10)
-        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.92, wspace=0.05)
-        with atomic_path(png) as tmp:
-            fig.savefig(tmp, dpi=70)
-    finally:
-        plt.close(fig)
 
 
 def _write_ur5e_plan(args, name: str, bb, path, result: dict) -> int:
@@ -507,7 +466,7 @@ def _write_ur5e_plan(args, name: str, bb, path, result: dict) -> int:
         title = f"{result['command']}, env {args.env}: cost {result['cost']:.3f}"
         png, gif = args.out / f"{name}.png", args.out / f"{name}.gif"
         print(f"{result['command']}: drawing key frames and the GIF ...", flush=True)
-        _save_ur5e_key_frames(png, bb, path, title)
+        visualizer.save_key_frames(png, bb.transform, bb.env, path, title, UR5E_KEY_FRAMES)
         length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
         step = max(0.1, length / UR5E_GIF_FRAMES)
         visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=step)

@@ -22,13 +22,11 @@ import time
 import numpy as np
 
 from threeD.building_blocks import BuildingBlocks3D
-from threeD.environment import Environment
-from threeD.kinematics import Transform, UR5e_PARAMS
+from threeD.environment import query
 from twoD.prm import PRMController, resolve_k
 from twoD.rrt import RRTPlanner
 
-CONF1 = np.deg2rad([80, -72, 101, -120, -90, -10])
-CONF2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+CONF1, CONF2 = query(1)
 PRM_NS = {"local planner": (100, 200, 300, 500), "certified": (100, 200)}
 SEEDS = 5
 RRT_P_BIAS = (0.05, 0.2)
@@ -38,8 +36,7 @@ LOOP_EDGES = 500
 
 
 def blocks(env_idx: int = 1, **kwargs) -> BuildingBlocks3D:
-    params = UR5e_PARAMS()
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
+    return BuildingBlocks3D.for_env(env_idx, **kwargs)
 
 
 def _median(values) -> str:

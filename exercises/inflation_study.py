@@ -89,11 +89,8 @@ def random_samples(n: int = N_SAMPLES, cache: str | Path | None = CACHE) -> np.n
 def make_checker(env_idx: int, factor: float):
     """The UR5e's ``BuildingBlocks3D``, spheres inflated by ``factor``, in env ``env_idx``."""
     from threeD.building_blocks import BuildingBlocks3D
-    from threeD.environment import Environment
-    from threeD.kinematics import Transform, UR5e_PARAMS
 
-    params = UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH)
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx))
+    return BuildingBlocks3D.for_env(env_idx, factor, TOOL_LENGTH)
 
 
 def spheres_per_link(factor: float) -> dict[str, int]:

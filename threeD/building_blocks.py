@@ -107,6 +107,18 @@ class BuildingBlocks3D:
         # certify, so that near-contact edges are not rejected for the margin alone.
         self._margin_models = [self.checker.model(self.certify_margin / 4**k) for k in range(3)]
 
+    @classmethod
+    def for_env(
+        cls, env_idx: int = 1, inflation_factor: float = 1.0, tool_length: float = 0.135, **kwargs
+    ) -> BuildingBlocks3D:
+        """The UR5e with its own parameters and transform in ``Environment(env_idx)``.
+
+        ``inflation_factor`` scales the minimum sphere radii, ``tool_length`` [m] is the
+        gripper's; other keyword arguments go to the constructor.
+        """
+        params = UR5e_PARAMS(inflation_factor=inflation_factor, tool_length=tool_length)
+        return cls(Transform(params), params, Environment(env_idx), **kwargs)
+
     # --- parameters -----------------------------------------------------------------------------
 
     @property

@@ -12,6 +12,29 @@ import numpy as np
 
 ENV_IDS = (0, 1, 2, 3)
 
+# Section 5.2.4's transition, joint angles in degrees (the spec's "numpy.rad2deg" means deg2rad).
+CONF1_DEG = (80, -72, 101, -120, -90, -10)
+CONF2_DEG = (20, -90, 90, -90, -90, -10)
+# Start and goal of the planning examples per environment, degrees. Env 0 and 1: conf1 -> conf2.
+# conf1 collides with the obstacles of env 2 and 3, which get queries of their own: in env 2 the
+# arm swings across the wall at x = 0 (base 20 -> 140 deg, the straight motion hits the wall); in
+# env 3 the gripper, pointing down, moves from 0.22 m above the first box to 0.22 m above the
+# second (the straight motion hits a box).
+QUERIES_DEG = {
+    0: (CONF1_DEG, CONF2_DEG),
+    1: (CONF1_DEG, CONF2_DEG),
+    2: ((20, -90, 90, -90, -90, -10), (140, -90, 90, -90, -90, -10)),
+    3: ((27, -73, 89, 73, 90, -63), (77, -75, 92, -108, -90, 167)),
+}
+
+
+def query(env_idx: int) -> tuple[np.ndarray, np.ndarray]:
+    """Start and goal (6,) of the planning example of environment ``env_idx``, radians."""
+    if env_idx not in QUERIES_DEG:
+        raise ValueError(f"env_idx must be one of {sorted(QUERIES_DEG)}, got {env_idx!r}")
+    start, goal = QUERIES_DEG[env_idx]
+    return np.deg2rad(start), np.deg2rad(goal)
+
 
 def wall_spheres(x, y, z, radius: float) -> np.ndarray:
     """Centres of a wall of spheres of ``radius``.

@@ -124,6 +124,32 @@ def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int
     return path
 
 
+def save_key_frames(
+    path, transform, env, conf_path, title: str | None = None, frames: int = 6, dpi: int = 70
+):
+    """Write a PNG of the arm at ``frames`` configurations evenly spaced (by joint-space arc
+    length) along ``conf_path`` (m, 6) [rad], three to a row; return the path."""
+    dense = interpolate_path(conf_path, 0.02)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    picks = np.minimum(np.searchsorted(arc, np.linspace(0, arc[-1], frames)), len(dense) - 1)
+    cols = 3
+    rows = -(-len(picks) // cols)
+    fig = plt.figure(figsize=(4 * cols, 3.8 * rows))
+    try:
+        for i, j in enumerate(picks):
+            ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
+            share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
+            draw_scene(ax, transform, env, dense[j], f"{share:.0%} of the way")
+        if title:
+            fig.suptitle(title, fontsize=10)
+        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.92, wspace=0.05)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi)
+    finally:
+        plt.close(fig)
+    return path
+
+
 def interpolate_path(path, step: float = 0.1) -> np.ndarray:
     """Configurations along a joint-space path (m, 6) [rad], at most ``step`` apart (norm)."""
     q, _ = as_conf_batch(path, name="path")

@@ -15,8 +15,7 @@ WEIGHTS = [0.4, 0.3, 0.2, 0.1, 0.07, 0.05]
 
 
 def make_bb(env_idx=1, **kwargs):
-    params = UR5e_PARAMS()
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
+    return BuildingBlocks3D.for_env(env_idx, **kwargs)
 
 
 def test_planner_interface_members():

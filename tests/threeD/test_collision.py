@@ -47,8 +47,7 @@ def reference_in_collision(transform, env, q):
 
 
 def make_bb(env_idx, inflation=1.0):
-    params = UR5e_PARAMS(inflation_factor=inflation)
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx))
+    return BuildingBlocks3D.for_env(env_idx, inflation)
 
 
 def test_the_checked_pairs_are_the_nine_of_the_model():

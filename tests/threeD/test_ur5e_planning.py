@@ -7,8 +7,7 @@ import pytest
 
 import run
 from threeD.building_blocks import BuildingBlocks3D
-from threeD.environment import Environment
-from threeD.kinematics import Transform, UR5e_PARAMS
+from threeD.environment import QUERIES_DEG, query
 from twoD.prm import PRMController
 from twoD.rrt import RRTPlanner
 
@@ -19,13 +18,7 @@ RESOLUTION = 0.1  # radians, the planners' local-planner step
 
 
 def blocks(env_idx, **kwargs):
-    params = UR5e_PARAMS()
-    return BuildingBlocks3D(Transform(params), params, Environment(env_idx), **kwargs)
-
-
-def query(env_idx):
-    start, goal = run.UR5E_QUERIES_DEG[env_idx]
-    return np.deg2rad(start), np.deg2rad(goal)
+    return BuildingBlocks3D.for_env(env_idx, **kwargs)
 
 
 def first_colliding_segment(path, env_idx):
@@ -163,7 +156,7 @@ def test_rrt_subcommand_writes_key_frames_and_gif(tmp_path):
 
 
 def test_subcommand_with_own_start_and_goal_in_env_2(tmp_path):
-    start, goal = run.UR5E_QUERIES_DEG[2]
+    start, goal = QUERIES_DEG[2]
     argv = ["ur5e-rrt", "--env", "2", "--start", *map(str, goal), "--goal", *map(str, start)]
     argv += ["--edge-check", "local-planner", "--resolution", "0.05"]
     assert run.main([*argv, "--no-gif", "--out", str(tmp_path)]) == 0
