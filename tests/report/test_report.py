@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import subprocess
 import zipfile
@@ -18,6 +19,10 @@ from report.extract import generate, write_numbers
 from report.values import fixed, integer, percent, sci, seconds, sig, word
 
 HAVE_LATEXMK = shutil.which("latexmk") is not None
+# CI installs LaTeX (.ci/run), so there the PDF tests must run: skipping them is not allowed.
+NEEDS_LATEXMK = pytest.mark.skipif(
+    not HAVE_LATEXMK and not os.environ.get("CI"), reason="latexmk is not installed"
+)
 
 
 @pytest.fixture
@@ -157,7 +162,7 @@ def test_without_latexmk_numbers_are_written_and_packages_named(out, monkeypatch
 # --- the PDF ---------------------------------------------------------------------------------
 
 
-@pytest.mark.skipif(not HAVE_LATEXMK, reason="latexmk is not installed (CI installs it)")
+@NEEDS_LATEXMK
 def test_report_pdf_builds_and_quotes_the_run(out, capsys):
     edit_json(out / "prm.json", lambda d: d.update(cost=4.321))
     assert run.main(["report", "--out", str(out)]) == 0
@@ -176,7 +181,7 @@ def test_report_pdf_builds_and_quotes_the_run(out, capsys):
             assert title in text
 
 
-@pytest.mark.skipif(not HAVE_LATEXMK, reason="latexmk is not installed (CI installs it)")
+@NEEDS_LATEXMK
 def test_latex_error_is_one_line_and_keeps_the_log(out, capsys):
     edit_json(out / "tether.json", lambda d: d["example"].update(map="\\nosuchmacro"))
     assert run.main(["report", "--out", str(out)]) == 1
@@ -208,3 +213,8 @@ def test_submission_without_pdf_says_how_to_build_it(tmp_path):
     with pytest.raises(FileNotFoundError, match=r"python run\.py report"):
         submission.pack(tmp_path)
     assert not (tmp_path / "submission.zip").exists()
+
+
+def test_ci_installs_the_tex_packages_the_report_names():
+    script = (Path(__file__).resolve().parents[2] / ".ci" / "run").read_text()
+    assert all(package in script.split() for package in build.TEX_PACKAGES.split())
