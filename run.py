@@ -37,6 +37,67 @@ def _done(*paths) -> None:
 # Each handler takes the parsed arguments and returns an exit status (None means 0).
 
 
+def cmd_ball_volume(args) -> int:
+    """eta_d(eps) near the unit ball's surface, Monte-Carlo check, PRM* radius material."""
+    from exercises import ball_volume
+
+    print(f"ball volume: formula and {args.samples} Monte-Carlo samples per d ...", flush=True)
+    study = ball_volume.compute(n_samples=args.samples, seed=args.seed)
+    figure, connection = args.out / "ball_volume.png", args.out / "ball_volume_connection.png"
+    ball_volume.draw(study, figure)
+    ball_volume.draw_connection(study, connection)
+    ball_volume.write(study, args.out / "ball_volume.json")
+    _done(figure, connection, args.out / "ball_volume.json")
+    return 0
+
+
+def cmd_tether(args) -> int:
+    """Tethered robot: G_h and a query on a map (PNG, GIF), sizes and times on a second map."""
+    from outputs import write_json
+    from twoD import tether, tether_visualizer
+
+    summaries, solved = {}, {}
+    for name, map_path, L in (("example", args.map, args.L), ("many", args.many, None)):
+        tmap = tether.load_tether_map(map_path)
+        print(f"tether: {map_path.name}: building G_h, L = {L or tmap.L:g} ...", flush=True)
+        planner, result, summary = tether.solve_map(tmap, L)
+        summaries[name] = summary
+        print(
+            f"tether: {map_path.name}: visibility graph {planner.n_visibility_vertices} vertices, "
+            f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
+            f"{planner.build_seconds:.3f} s; query {result.seconds * 1e3:.1f} ms"
+        )
+        print(f"tether: {map_path.name}: {summary['classes_at_target']} classes at the target")
+        if result.reachable:
+            print(
+                f"tether: {map_path.name}: answer {result.length:.3f} through "
+                f"{len(result.path)} points, target word {list(result.target_word)}, "
+                f"cable {result.target.length:.3f}, retracting {result.retract} cable segments"
+            )
+        else:
+            print(f"tether: {map_path.name}: {result.reason}")
+        solved[name] = (tmap, planner, result)
+    tmap = solved["many"][0]
+    lengths = [0.75 * tmap.L, 0.875 * tmap.L, tmap.L]
+    print(f"tether: {tmap.path.name}: G_h for L = {lengths} ...", flush=True)
+    summaries["many"]["gh_nodes_by_L"] = tether.gh_growth(tmap, lengths)
+    written = []
+    for name, stem in (("example", "tether"), ("many", "tether_many")):
+        tmap, planner, result = solved[name]
+        bounds = (tmap.env.xlimit, tmap.env.ylimit)
+        png = args.out / f"{stem}.png"
+        written.append(tether_visualizer.draw_tether_query(planner, result, png, bounds))
+    tmap, planner, result = solved["example"]
+    bounds = (tmap.env.xlimit, tmap.env.ylimit)
+    if result.reachable:
+        print("tether: animating the motion ...", flush=True)
+        gif = args.out / "tether.gif"
+        written.append(tether_visualizer.animate_tether_query(planner, result, gif, bounds=bounds))
+    written.append(write_json(args.out / "tether.json", summaries))
+    _done(*written)
+    return 0
+
+
 def cmd_arm(args) -> int:
     """Validity of one planar-arm configuration and why not; PNG of the arm on the map."""
     import math
@@ -70,48 +131,6 @@ def cmd_arm(args) -> int:
         "file": png.name,
     }
     _done(png, write_json(args.out / "arm.json", data))
-    return 0
-
-
-def cmd_ball_volume(args) -> int:
-    """eta_d(eps) near the unit ball's surface, Monte-Carlo check, PRM* radius material."""
-    from exercises import ball_volume
-
-    print(f"ball volume: formula and {args.samples} Monte-Carlo samples per d ...", flush=True)
-    study = ball_volume.compute(n_samples=args.samples, seed=args.seed)
-    figure, connection = args.out / "ball_volume.png", args.out / "ball_volume_connection.png"
-    ball_volume.draw(study, figure)
-    ball_volume.draw_connection(study, connection)
-    ball_volume.write(study, args.out / "ball_volume.json")
-    _done(figure, connection, args.out / "ball_volume.json")
-    return 0
-
-
-def cmd_report(args) -> int:
-    """numbers.tex from the results in --out, and report.pdf when latexmk is installed."""
-    from report import build
-
-    print(f"report: numbers and figures from {args.out}, compiling with latexmk ...", flush=True)
-    try:
-        numbers, pdf = build.build(args.out)
-    except RuntimeError as exc:
-        print(f"run.py report: error: {exc}", file=sys.stderr)
-        return 1
-    _done(numbers)
-    if pdf is None:
-        print(f"report: latexmk not found; for the PDF: apt-get install {build.TEX_PACKAGES}")
-    else:
-        _done(pdf)
-    return 0
-
-
-def cmd_submission(args) -> int:
-    """A zip of the tracked code and the PDF writeup."""
-    from report import submission
-
-    path, count = submission.pack(args.out)
-    print(f"submission: {count} tracked files and report.pdf")
-    _done(path)
     return 0
 
 
@@ -201,68 +220,6 @@ def cmd_sphere_cover(args) -> int:
     figure, data = args.out / "sphere_cover.png", args.out / "sphere_cover.json"
     sphere_cover.draw(results, figure)
     sphere_cover.write(results, data, seed=args.seed)
-    _done(figure, data)
-    return 0
-
-
-def cmd_tether(args) -> int:
-    """Tethered robot: G_h and a query on a map (PNG, GIF), sizes and times on a second map."""
-    from outputs import write_json
-    from twoD import tether, tether_visualizer
-
-    summaries, solved = {}, {}
-    for name, map_path, L in (("example", args.map, args.L), ("many", args.many, None)):
-        tmap = tether.load_tether_map(map_path)
-        print(f"tether: {map_path.name}: building G_h, L = {L or tmap.L:g} ...", flush=True)
-        planner, result, summary = tether.solve_map(tmap, L)
-        summaries[name] = summary
-        print(
-            f"tether: {map_path.name}: visibility graph {planner.n_visibility_vertices} vertices, "
-            f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
-            f"{planner.build_seconds:.3f} s; query {result.seconds * 1e3:.1f} ms"
-        )
-        print(f"tether: {map_path.name}: {summary['classes_at_target']} classes at the target")
-        if result.reachable:
-            print(
-                f"tether: {map_path.name}: answer {result.length:.3f} through "
-                f"{len(result.path)} points, target word {list(result.target_word)}, "
-                f"cable {result.target.length:.3f}, retracting {result.retract} cable segments"
-            )
-        else:
-            print(f"tether: {map_path.name}: {result.reason}")
-        solved[name] = (tmap, planner, result)
-    tmap = solved["many"][0]
-    lengths = [0.75 * tmap.L, 0.875 * tmap.L, tmap.L]
-    print(f"tether: {tmap.path.name}: G_h for L = {lengths} ...", flush=True)
-    summaries["many"]["gh_nodes_by_L"] = tether.gh_growth(tmap, lengths)
-    written = []
-    for name, stem in (("example", "tether"), ("many", "tether_many")):
-        tmap, planner, result = solved[name]
-        bounds = (tmap.env.xlimit, tmap.env.ylimit)
-        png = args.out / f"{stem}.png"
-        written.append(tether_visualizer.draw_tether_query(planner, result, png, bounds))
-    tmap, planner, result = solved["example"]
-    bounds = (tmap.env.xlimit, tmap.env.ylimit)
-    if result.reachable:
-        print("tether: animating the motion ...", flush=True)
-        gif = args.out / "tether.gif"
-        written.append(tether_visualizer.animate_tether_query(planner, result, gif, bounds=bounds))
-    written.append(write_json(args.out / "tether.json", summaries))
-    _done(*written)
-    return 0
-
-
-def cmd_inflation_study(args) -> int:
-    """Time, false negatives and false positives of the UR5e sphere model per inflation factor."""
-    from exercises import inflation_study
-
-    samples = inflation_study.random_samples(args.samples)
-    print(f"inflation study: {len(samples)} samples, envs {args.envs}, 9 factors ...", flush=True)
-    study = inflation_study.compute(samples, envs=args.envs, progress=print)
-    print(f"checked everything in {study.total_time_s:.1f} s", flush=True)
-    figure, data = args.out / "inflation_study.png", args.out / "inflation_study.json"
-    inflation_study.draw(study, figure)
-    inflation_study.write(study, data)
     _done(figure, data)
     return 0
 
@@ -417,6 +374,21 @@ def cmd_local_planner(args) -> int:
     return 0
 
 
+def cmd_inflation_study(args) -> int:
+    """Time, false negatives and false positives of the UR5e sphere model per inflation factor."""
+    from exercises import inflation_study
+
+    samples = inflation_study.random_samples(args.samples)
+    print(f"inflation study: {len(samples)} samples, envs {args.envs}, 9 factors ...", flush=True)
+    study = inflation_study.compute(samples, envs=args.envs, progress=print)
+    print(f"checked everything in {study.total_time_s:.1f} s", flush=True)
+    figure, data = args.out / "inflation_study.png", args.out / "inflation_study.json"
+    inflation_study.draw(study, figure)
+    inflation_study.write(study, data)
+    _done(figure, data)
+    return 0
+
+
 # About how many frames a UR5e path GIF has (rendering sets its run time), and the key frames
 # its PNG shows.
 UR5E_GIF_FRAMES = 40
@@ -548,6 +520,34 @@ def cmd_ur5e_rrt(args) -> int:
     return _write_ur5e_plan(args, "ur5e_rrt", bb, res.path, result)
 
 
+def cmd_report(args) -> int:
+    """numbers.tex from the results in --out, and report.pdf when latexmk is installed."""
+    from report import build
+
+    print(f"report: numbers and figures from {args.out}, compiling with latexmk ...", flush=True)
+    try:
+        numbers, pdf = build.build(args.out)
+    except RuntimeError as exc:
+        print(f"run.py report: error: {exc}", file=sys.stderr)
+        return 1
+    _done(numbers)
+    if pdf is None:
+        print(f"report: latexmk not found; for the PDF: apt-get install {build.TEX_PACKAGES}")
+    else:
+        _done(pdf)
+    return 0
+
+
+def cmd_submission(args) -> int:
+    """A zip of the tracked code and the PDF writeup."""
+    from report import submission
+
+    path, count = submission.pack(args.out)
+    print(f"submission: {count} tracked files and report.pdf")
+    _done(path)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out).
 ALL_STEPS: list[list[str]] = [
     ["ball-volume"],
@@ -598,13 +598,26 @@ def build_parser() -> OneLineParser:
     _add_out(p)
     p.set_defaults(func=cmd_ball_volume)
 
-    p = sub.add_parser("report", help="the LaTeX writeup from the results in --out (report.pdf)")
+    p = sub.add_parser("tether", help="tethered robot: G_h, shortest tethered path (section 3)")
+    p.add_argument(
+        "--map", type=Path, default=ROOT / "twoD" / "map_tether.json", help="tether map JSON"
+    )
+    p.add_argument("--L", type=float, default=None, help="cable length (default: the map's L)")
+    p.add_argument(
+        "--many",
+        type=Path,
+        default=ROOT / "twoD" / "map_tether_many.json",
+        help="second map, for sizes and times (default: 12 obstacles)",
+    )
     _add_out(p)
-    p.set_defaults(func=cmd_report)
+    p.set_defaults(func=cmd_tether)
 
-    p = sub.add_parser("submission", help="zip of the tracked code and report.pdf")
+    p = sub.add_parser("arm", help="is a planar-arm configuration valid, and why not; PNG (4.2)")
+    for i in range(1, 5):
+        p.add_argument(f"q{i}", type=float, metavar=f"Q{i}", help=f"joint {i} angle, radians")
+    p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
     _add_out(p)
-    p.set_defaults(func=cmd_submission)
+    p.set_defaults(func=cmd_arm)
 
     p = sub.add_parser("prm", help="PRM path of the planar arm, with PNG and GIF (section 4.3)")
     p.add_argument("--n", type=int, default=700, help="number of milestones (default 700)")
@@ -631,28 +644,6 @@ def build_parser() -> OneLineParser:
     _add_out(p)
     p.set_defaults(func=cmd_sphere_cover)
 
-    p = sub.add_parser("tether", help="tethered robot: G_h, shortest tethered path (section 3)")
-    p.add_argument(
-        "--map", type=Path, default=ROOT / "twoD" / "map_tether.json", help="tether map JSON"
-    )
-    p.add_argument("--L", type=float, default=None, help="cable length (default: the map's L)")
-    p.add_argument(
-        "--many",
-        type=Path,
-        default=ROOT / "twoD" / "map_tether_many.json",
-        help="second map, for sizes and times (default: 12 obstacles)",
-    )
-    _add_out(p)
-    p.set_defaults(func=cmd_tether)
-
-    p = sub.add_parser("inflation-study", help="inflation factor vs time and errors (5.2.5)")
-    p.add_argument(
-        "--samples", type=int, default=100_000, help="first N of the 100k samples (default all)"
-    )
-    p.add_argument("--envs", type=int, nargs="+", default=[0, 1], help="environments (0 1)")
-    _add_out(p)
-    p.set_defaults(func=cmd_inflation_study)
-
     p = sub.add_parser("ur5e", help="UR5e collision verdict and snapshot of one configuration")
     p.add_argument("q", type=float, nargs=6, metavar="Q", help="six joint angles (radians)")
     p.add_argument("--deg", action="store_true", help="the angles are in degrees")
@@ -677,12 +668,13 @@ def build_parser() -> OneLineParser:
     _add_out(p)
     p.set_defaults(func=cmd_local_planner)
 
-    p = sub.add_parser("arm", help="is a planar-arm configuration valid, and why not; PNG (4.2)")
-    for i in range(1, 5):
-        p.add_argument(f"q{i}", type=float, metavar=f"Q{i}", help=f"joint {i} angle, radians")
-    p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
+    p = sub.add_parser("inflation-study", help="inflation factor vs time and errors (5.2.5)")
+    p.add_argument(
+        "--samples", type=int, default=100_000, help="first N of the 100k samples (default all)"
+    )
+    p.add_argument("--envs", type=int, nargs="+", default=[0, 1], help="environments (0 1)")
     _add_out(p)
-    p.set_defaults(func=cmd_arm)
+    p.set_defaults(func=cmd_inflation_study)
 
     for name, planner in (("ur5e-prm", "PRM"), ("ur5e-rrt", "goal-biased RRT")):
         p = sub.add_parser(
@@ -733,6 +725,14 @@ def build_parser() -> OneLineParser:
             )
             p.set_defaults(func=cmd_ur5e_rrt)
         _add_out(p)
+
+    p = sub.add_parser("report", help="the LaTeX writeup from the results in --out (report.pdf)")
+    _add_out(p)
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("submission", help="zip of the tracked code and report.pdf")
+    _add_out(p)
+    p.set_defaults(func=cmd_submission)
 
     p = sub.add_parser("all", help="run every study and build the report")
     _add_out(p)
