@@ -1,4 +1,4 @@
-"""Tethered point robot: h-signatures, the homotopy-augmented visibility graph, shortest queries.
+"""Tethered point robot: the homotopy-augmented visibility graph G_h and shortest queries.
 
 A point robot moves in the plane among pairwise disjoint polygonal obstacles; a taut elastic cable
 of length at most ``L`` joins it to a fixed base ``p_b``. Obstacle boundaries are free (the robot
@@ -25,9 +25,9 @@ and the cable may graze them); obstacle interiors are not. All lengths are in ma
    ``-(i + 1)`` from right to left (1-based so that the sign is never lost). Adjacent inverse pairs
    cancel (free-group reduction); equal neighbours do not merge (``(1, 1)`` circles twice). Two
    curves with the same end points are homotopic exactly when their reduced words are equal, so
-   a class is a tuple of signed obstacle numbers. A point on a ray's line counts as left of it
-   (``x <= X``), the same as moving the ray right by an infinitesimal, so a base or query point
-   on a ray needs no nudging. Cost: O(n) per straight segment for n obstacles.
+   a class is a tuple of signed obstacle numbers. A point on a ray's line counts as left of it,
+   so a base or query point on a ray needs no nudging (conventions and code: `twoD.homotopy`).
+   Cost: O(n) per straight segment for n obstacles.
 3. G_h, the homotopy-augmented visibility graph. G is the visibility graph of the obstacle
    vertices plus ``p_b``; c(u, v) is the word of edge u -> v (c(v, u) is its inverse). A node of
    G_h is (vertex, reduced word). Dijkstra from (p_b, ()) with priority g = cable length: pop
@@ -72,140 +72,56 @@ from twoD.environment import (
     as_polygon,
     as_vector,
 )
+from twoD.homotopy import (
+    Word,
+    as_word,
+    concat,
+    invert,
+    reference_points,
+    segment_free,
+    segment_word,
+    segment_words,
+    segments_free,
+)
 
-Word = tuple[int, ...]
-
-
-# --- words ---------------------------------------------------------------------------------------
-
-
-def reduce_word(word) -> Word:
-    """Free-group reduction of ``word`` (signed obstacle numbers): cancel adjacent ``x, -x``."""
-    out: list[int] = []
-    for letter in word:
-        if out and out[-1] == -letter:
-            out.pop()
-        else:
-            out.append(letter)
-    return tuple(out)
+Key = tuple[int, Word]  # a placement: (vertex id, reduced word of the cable)
 
 
-def concat(w: Word, c: Word) -> Word:
-    """Reduced product ``w + c`` of two reduced words (only the seam can cancel)."""
-    k, n = 0, min(len(w), len(c))
-    while k < n and w[-1 - k] == -c[k]:
-        k += 1
-    return w[: len(w) - k] + c[k:]
+# --- search --------------------------------------------------------------------------------------
 
 
-def invert(w: Word) -> Word:
-    """The inverse word: the same curve walked backwards."""
-    return tuple(-x for x in reversed(w))
+def _dijkstra(source: Key, edges, stop=None):
+    """Dijkstra over placements from ``source``.
 
-
-def as_word(value, name: str, n_obstacles: int) -> Word:
-    """``value`` as a reduced word over obstacles ``1..n_obstacles``; ValueError naming ``name``."""
-    if not isinstance(value, (list, tuple)):
-        raise ValueError(f"{name} must be a list of signed obstacle numbers, got {value!r}")
-    for x in value:
-        if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or x == 0:
-            raise ValueError(f"{name} must hold nonzero integers, got {value!r}")
-        if abs(x) > n_obstacles:
-            raise ValueError(
-                f"{name} has letter {x}; expected +-1..+-{n_obstacles} (one per obstacle)"
-            )
-    return reduce_word(int(x) for x in value)
-
-
-# --- geometry ------------------------------------------------------------------------------------
-
-
-def reference_points(obstacles: list[np.ndarray], avoid_x=()) -> np.ndarray:
-    """One point inside each obstacle, shape (n, 2), whose upward rays define the h-signature.
-
-    Each x is the middle of the widest gap between the x coordinates of all vertices, the
-    ``avoid_x`` values and the references already chosen, within the obstacle's x range; y is the
-    middle of the longest piece of that vertical line inside the obstacle. So no two rays share
-    an x and no ray passes through a vertex.
+    ``edges(key, d)`` yields (next key, edge length) for a key settled at distance ``d`` (so it
+    can drop edges past a bound before building their keys). The search ends when ``stop(key)``
+    is True for a settled key, or when the heap is empty. Returns (distance, parent) of the
+    settled keys and the key that stopped it (None if none did). Ties pop in push order.
     """
-    taken = np.concatenate([p[:, 0] for p in obstacles] + [np.asarray(avoid_x, float)])
-    refs = []
-    for pts in obstacles:
-        lo, hi = pts[:, 0].min(), pts[:, 0].max()
-        xs = np.unique(np.concatenate([taken[(taken >= lo) & (taken <= hi)], [lo, hi]]))
-        k = int(np.argmax(np.diff(xs)))
-        x = 0.5 * (xs[k] + xs[k + 1])
-        y0, y1 = pts[:, 1].min() - 1.0, pts[:, 1].max() + 1.0
-        cut = shapely.intersection(shapely.Polygon(pts), shapely.LineString([(x, y0), (x, y1)]))
-        piece = max(shapely.get_parts(cut), key=lambda g: g.length)
-        ys = shapely.get_coordinates(piece)[:, 1]
-        refs.append((x, 0.5 * (ys.min() + ys.max())))
-        taken = np.append(taken, x)
-    return np.array(refs, dtype=float).reshape(-1, 2)
+    dist: dict[Key, float] = {}
+    parent: dict[Key, Key | None] = {}
+    tie = itertools.count()
+    heap = [(0.0, next(tie), source, None)]
+    while heap:
+        d, _, key, par = heapq.heappop(heap)
+        if key in dist:
+            continue
+        dist[key], parent[key] = d, par
+        if stop is not None and stop(key):
+            return dist, parent, key
+        for nk, length in edges(key, d):
+            if nk not in dist:
+                heapq.heappush(heap, (d + length, next(tie), nk, key))
+    return dist, parent, None
 
 
-def segment_words(a: np.ndarray, b: np.ndarray, refs: np.ndarray) -> list[Word]:
-    """Crossing words of the straight segments a -> b, shape (M, 2) each, with the upward rays.
-
-    Letters are ordered along each segment. A point with x <= X lies left of the ray at X.
-    """
-    a = np.asarray(a, dtype=float).reshape(-1, 2)
-    b = np.asarray(b, dtype=float).reshape(-1, 2)
-    X, Y = refs[:, 0][None], refs[:, 1][None]
-    right_a, right_b = a[:, :1] > X, b[:, :1] > X
-    cross = right_a != right_b
-    dx = b[:, :1] - a[:, :1]  # nonzero wherever a segment crosses a ray's line
-    t = np.where(cross, (X - a[:, :1]) / np.where(dx == 0, 1.0, dx), 0.0)
-    y = a[:, 1:] + t * (b[:, 1:] - a[:, 1:])
-    cross &= y > Y
-    letters = np.where(right_b, 1, -1) * np.arange(1, refs.shape[0] + 1)[None]
-    order = np.argsort(np.where(cross, t, np.inf), axis=1, kind="stable")
-    letters = np.take_along_axis(letters, order, axis=1)
-    counts = cross.sum(axis=1)
-    return [tuple(row[:k].tolist()) for row, k in zip(letters, counts, strict=True)]
-
-
-def segment_word(a, b, refs: np.ndarray) -> Word:
-    """Crossing word of one segment a -> b; see `segment_words`."""
-    return segment_words(np.reshape(a, (1, 2)), np.reshape(b, (1, 2)), refs)[0]
-
-
-def polyline_word(points: np.ndarray, refs: np.ndarray, start: Word = ()) -> Word:
-    """Reduced word of the polyline ``points`` (K, 2), appended to the reduced word ``start``."""
-    points = np.asarray(points, dtype=float)
-    word = start
-    for c in segment_words(points[:-1], points[1:], refs):
-        word = concat(word, c)
-    return word
-
-
-def segments_free(a: np.ndarray, b: np.ndarray, polygons, tree=None) -> np.ndarray:
-    """True where the segment a -> b (M, 2 each) misses the interior of every polygon.
-
-    Grazing a boundary (along an edge or through a vertex) is free. A zero-length segment is free
-    when its point is not inside a polygon.
-    """
-    a = np.asarray(a, dtype=float).reshape(-1, 2)
-    b = np.asarray(b, dtype=float).reshape(-1, 2)
-    tree = shapely.STRtree(polygons) if tree is None else tree
-    polygons = tree.geometries
-    free = np.ones(len(a), dtype=bool)
-    point = np.all(a == b, axis=1)
-    if point.any():
-        hit, _ = tree.query(shapely.points(a[point]), predicate="within")
-        free[np.flatnonzero(point)[np.unique(hit)]] = False
-    idx = np.flatnonzero(~point)
-    if idx.size:
-        lines = shapely.linestrings(np.stack([a[idx], b[idx]], axis=1))
-        li, pi = tree.query(lines, predicate="intersects")
-        blocked = ~shapely.touches(lines[li], polygons[pi])
-        free[idx[np.unique(li[blocked])]] = False
-    return free
-
-
-def segment_free(a, b, polygons) -> bool:
-    """True when one segment a -> b misses every polygon interior; see `segments_free`."""
-    return bool(segments_free(np.reshape(a, (1, 2)), np.reshape(b, (1, 2)), polygons)[0])
+def _chain(parent: dict[Key, Key | None], key: Key) -> list[Key]:
+    """The keys from the search's source to ``key``, following ``parent``."""
+    keys = []
+    while key is not None:
+        keys.append(key)
+        key = parent[key]
+    return keys[::-1]
 
 
 # --- results -------------------------------------------------------------------------------------
@@ -287,6 +203,7 @@ class TetherPlanner:
             self.refs = self._check_refs(refs)
         self.adjacency = self._visibility_graph()
         self.visibility_seconds = time.perf_counter() - started
+        self._trees = {0.0: self.tree}  # obstacle trees by shrink tolerance, see `_sight`
         self.g, self.parent = self._build_gh()
         self.by_vertex: dict[int, list[tuple[Word, float]]] = {}
         for (v, w), g in self.g.items():
@@ -336,7 +253,7 @@ class TetherPlanner:
         n = len(self.vertices)
         i, j = np.triu_indices(n, k=1)
         a, b = self.vertices[i], self.vertices[j]
-        free = segments_free(a, b, self.polygons, self.tree)
+        free = segments_free(a, b, self.tree)
         i, j, a, b = i[free], j[free], a[free], b[free]
         lengths = np.linalg.norm(b - a, axis=1).tolist()
         words = segment_words(a, b, self.refs)
@@ -348,30 +265,13 @@ class TetherPlanner:
 
     def _build_gh(self):
         """Dijkstra over (vertex, reduced word) from (base, ()), priority cable length, cut at L."""
-        g: dict[tuple[int, Word], float] = {}
-        parent: dict[tuple[int, Word], tuple[int, Word] | None] = {}
-        tie = itertools.count()
-        heap = [(0.0, next(tie), (self.base_index, ()), None)]
-        while heap:
-            d, _, key, par = heapq.heappop(heap)
-            if key in g:
-                continue
-            g[key], parent[key] = d, par
-            v, w = key
-            for u, length, c in self.adjacency[v]:
-                nd = d + length
-                if nd <= self.L:
-                    nk = (u, concat(w, c))
-                    if nk not in g:
-                        heapq.heappush(heap, (nd, next(tie), nk, key))
-        return g, parent
 
-    def _chain(self, key) -> list[tuple[int, Word]]:
-        keys = []
-        while key is not None:
-            keys.append(key)
-            key = self.parent[key]
-        return keys[::-1]
+        def edges(key, d):
+            v, w = key
+            return (((u, concat(w, c)), n) for u, n, c in self.adjacency[v] if d + n <= self.L)
+
+        g, parent, _ = _dijkstra((self.base_index, ()), edges)
+        return g, parent
 
     def _sight(self, point: np.ndarray, tolerance: float = 0.0):
         """Vertices seen from ``point``: indices, distances and words of the segments u -> point.
@@ -379,14 +279,11 @@ class TetherPlanner:
         ``tolerance`` > 0 shrinks the obstacles by that much: used only for points sampled on a
         path that grazes a boundary, where rounding may put the point a hair inside.
         """
-        tree = self.tree
-        if tolerance > 0:
-            if getattr(self, "_shrunk", (None,))[0] != tolerance:
-                shrunk = shapely.buffer(self.polygons, -tolerance, join_style="mitre")
-                self._shrunk = (tolerance, shapely.STRtree(shrunk))
-            tree = self._shrunk[1]
+        if tolerance not in self._trees:
+            shrunk = shapely.buffer(self.polygons, -tolerance, join_style="mitre")
+            self._trees[tolerance] = shapely.STRtree(shrunk)
         ends = np.broadcast_to(point, self.vertices.shape)
-        seen = np.flatnonzero(segments_free(self.vertices, ends, None, tree))
+        seen = np.flatnonzero(segments_free(self.vertices, ends, self._trees[tolerance]))
         dist = np.linalg.norm(self.vertices[seen] - point, axis=1)
         words = segment_words(self.vertices[seen], ends[seen], self.refs)
         return seen.tolist(), dist.tolist(), words
@@ -414,7 +311,7 @@ class TetherPlanner:
         best, key = self._last_contact(point, tuple(word), tolerance)
         if best > self.L:
             return None
-        return TetherClass(tuple(word), best, self._polyline(self._chain(key), point))
+        return TetherClass(tuple(word), best, self._polyline(_chain(self.parent, key), point))
 
     def classes_at(self, point) -> list[TetherClass]:
         """Every admissible placement at ``point``: (word, cable length <= L, cable), by length."""
@@ -429,7 +326,7 @@ class TetherPlanner:
                     if word not in best or total < best[word][0]:
                         best[word] = (total, (u, w))
         out = [
-            TetherClass(word, total, self._polyline(self._chain(key), point))
+            TetherClass(word, total, self._polyline(_chain(self.parent, key), point))
             for word, (total, key) in best.items()
         ]
         return sorted(out, key=lambda k: (k.length, len(k.word), k.word))
@@ -482,47 +379,37 @@ class TetherPlanner:
         """Dijkstra over placements from (p_s, w_s), cost = robot travel, until p_t pops."""
         S, T = -1, -2  # vertex ids of p_s and p_t, outside the graph's range
         from_s = [(u, d, invert(c)) for u, d, c in zip(*self._sight(result.p_s), strict=True)]
-        if segment_free(result.p_s, result.p_t, self.polygons):
+        if segment_free(result.p_s, result.p_t, self.tree):
             from_s.append(
                 (T, float(np.linalg.norm(result.p_t - result.p_s)),
                  segment_word(result.p_s, result.p_t, self.refs))
             )  # fmt: skip
         into_t = {u: (T, d, c) for u, d, c in zip(*self._sight(result.p_t), strict=True)}
-        done: dict[tuple[int, Word], tuple[int, Word] | None] = {}
-        tie = itertools.count()
-        heap = [(0.0, next(tie), (S, result.start.word), None)]
-        while heap:
-            d, _, key, par = heapq.heappop(heap)
-            if key in done:
-                continue
-            done[key] = par
+
+        def edges(key, _):
             v, w = key
-            if v == T:
-                break
-            edges = from_s if v == S else self.adjacency[v]
+            out = from_s if v == S else self.adjacency[v]
             if v in into_t:
-                edges = [*edges, into_t[v]]
-            for u, length, c in edges:
+                out = [*out, into_t[v]]
+            for u, length, c in out:
                 nk = (u, concat(w, c))
-                if nk not in done and (nk in self.g if u != T else nk[1] in targets):
-                    heapq.heappush(heap, (d + length, next(tie), nk, key))
-        else:
+                if nk[1] in targets if u == T else nk in self.g:  # admissible placements only
+                    yield nk, length
+
+        dist, parent, end = _dijkstra((S, result.start.word), edges, stop=lambda k: k[0] == T)
+        if end is None:
             return
-        keys = []
-        while key is not None:
-            keys.append(key)
-            key = done[key]
-        keys.reverse()
+        keys = _chain(parent, end)
         points = {S: result.p_s, T: result.p_t}
         result.path = np.array([points.get(v, self.vertices[v]) for v, _ in keys])
-        result.length, result.reachable = d, True
-        result.target = targets[keys[-1][1]]
+        result.length, result.reachable = dist[end], True
+        result.target = targets[end[1]]
+        # the motion retracts the cable while it walks the start cable's vertices backwards
         _, last = self._last_contact(result.p_s, result.start.word)
-        cable_back = [(S, result.start.word), *self._chain(last)[::-1]]
-        while (
-            result.retract + 1 < min(len(keys), len(cable_back))
-            and keys[result.retract + 1] == cable_back[result.retract + 1]
-        ):
+        cable_back = [(S, result.start.word), *_chain(self.parent, last)[::-1]]
+        for here, back in zip(keys[1:], cable_back[1:], strict=False):
+            if here != back:
+                break
             result.retract += 1
 
     def cables_along(self, path, start_word, samples: int = 100):
@@ -538,9 +425,11 @@ class TetherPlanner:
         k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
         frac = np.where(seg[k] > 0, (s - cum[k]) / np.where(seg[k] > 0, seg[k], 1.0), 0.0)
         points = path[k] + frac[:, None] * (path[k + 1] - path[k])
-        vertex_words = [tuple(start_word)]
-        for c in segment_words(path[:-1], path[1:], self.refs):
-            vertex_words.append(concat(vertex_words[-1], c))
+        vertex_words = list(
+            itertools.accumulate(
+                segment_words(path[:-1], path[1:], self.refs), concat, initial=tuple(start_word)
+            )
+        )
         partial = segment_words(path[k], points, self.refs)
         tolerance = 1e-9 * max(1.0, float(np.abs(self.vertices).max()))
         out = []
