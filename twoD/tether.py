@@ -191,6 +191,7 @@ class TetherPlanner:
         ]
         self.polygons = np.array([shapely.Polygon(p) for p in self.obstacles], dtype=object)
         self.tree = shapely.STRtree(self.polygons)
+        self._trees = {0.0: self.tree}  # obstacle trees by shrink tolerance, see `_sight`
         self.L = as_number(L, "L", positive=True)
         self.base = as_vector(base, "base", 2)
         self._check_disjoint()
@@ -203,7 +204,6 @@ class TetherPlanner:
             self.refs = self._check_refs(refs)
         self.adjacency = self._visibility_graph()
         self.visibility_seconds = time.perf_counter() - started
-        self._trees = {0.0: self.tree}  # obstacle trees by shrink tolerance, see `_sight`
         self.g, self.parent = self._build_gh()
         self.by_vertex: dict[int, list[tuple[Word, float]]] = {}
         for (v, w), g in self.g.items():
@@ -288,9 +288,9 @@ class TetherPlanner:
         words = segment_words(self.vertices[seen], ends[seen], self.refs)
         return seen.tolist(), dist.tolist(), words
 
-    def _polyline(self, keys, point=None) -> np.ndarray:
-        pts = self.vertices[[v for v, _ in keys]]
-        return pts if point is None else np.vstack([pts, point])
+    def _cable_points(self, key: Key, point: np.ndarray) -> np.ndarray:
+        """The cable (K, 2): p_b, the vertices of the G_h chain to ``key``, then ``point``."""
+        return np.vstack([self.vertices[[v for v, _ in _chain(self.parent, key)]], point])
 
     def _last_contact(self, point, word: Word, tolerance: float = 0.0):
         """(cable length, G_h node of the cable's last vertex) at ``point`` in class ``word``."""
@@ -311,13 +311,13 @@ class TetherPlanner:
         best, key = self._last_contact(point, tuple(word), tolerance)
         if best > self.L:
             return None
-        return TetherClass(tuple(word), best, self._polyline(_chain(self.parent, key), point))
+        return TetherClass(tuple(word), best, self._cable_points(key, point))
 
     def classes_at(self, point) -> list[TetherClass]:
         """Every admissible placement at ``point``: (word, cable length <= L, cable), by length."""
         point = as_vector(point, "point", 2)
         self._check_free(point, "point")
-        best: dict[Word, tuple[float, tuple[int, Word]]] = {}
+        best: dict[Word, tuple[float, Key]] = {}
         for u, d, c in zip(*self._sight(point), strict=True):
             for w, g in self.by_vertex.get(u, ()):
                 total = g + d
@@ -326,7 +326,7 @@ class TetherPlanner:
                     if word not in best or total < best[word][0]:
                         best[word] = (total, (u, w))
         out = [
-            TetherClass(word, total, self._polyline(_chain(self.parent, key), point))
+            TetherClass(word, total, self._cable_points(key, point))
             for word, (total, key) in best.items()
         ]
         return sorted(out, key=lambda k: (k.length, len(k.word), k.word))
