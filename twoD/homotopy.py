@@ -6,10 +6,10 @@ curve's word lists the rays it crosses, in the order it meets them: letter ``+(i
 crosses ray i from left to right (x increasing), ``-(i + 1)`` from right to left. Letters are
 1-based so that the sign of obstacle 0 is never lost. Adjacent inverse pairs ``x, -x`` cancel
 (free-group reduction); equal neighbours do not merge: ``(1, 1)`` circles obstacle 0 twice. Two
-curves with the same end points are homotopic exactly when their reduced words are equal, since
-the rays cut the free space into a simply connected piece and each crossing is a generator of its
-fundamental group (a free group on n generators). The word of a concatenation is the reduced
-product of the words; the word of the reversed curve is the inverse word.
+curves with the same end points are homotopic exactly when their reduced words are equal: the
+free space minus the rays is simply connected, so a closed curve is determined up to homotopy by
+its crossings, and the fundamental group is free on the n loops "once around obstacle i". The word
+of a concatenation is the reduced product of the words; the reversed curve has the inverse word.
 
 Conventions. The rays have pairwise distinct x and pass through no obstacle vertex
 (`reference_points` chooses them so). A point on a ray's line counts as left of it (``x <= X``),
