@@ -23,6 +23,7 @@ SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 # FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK.
 FK_CHUNK = 8192
 CHUNK = 1024
+EDGE_CHUNK = 1024  # edges bisected together
 
 
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
@@ -33,6 +34,57 @@ def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     if arr.ndim == 2 and arr.shape[1] == dof:
         return arr, False
     raise ValueError(f"{name} must have shape ({dof},) or (N, {dof}), got {arr.shape}")
+
+
+def _split_joint_terms(links, rates, radii, targets, reach=None):
+    """Coefficients of the split-joint speed bounds of ``BuildingBlocks2D._motion_bounds``.
+
+    For each target (a, j), the points of link j seen in the frame of link a (a = -1: the map's
+    frame), and each split joint m, a < m <= j, one bound
+    sum_{a < l < m} |w_l - w_a| L_l + |w_m - w_a| r_mj + sum_{m < i <= j} |dq_i| r_ij (r_jj = L_j),
+    a linear form in the rates |w_l - w_a| (``rates``: their (a, l), where (i - 1, i) is |dq_i|)
+    and in products of a rate with a radius r_ij (``radii``: their (i, j), i < j). With ``reach``
+    given, the radii are the constants reach[i, j] and the forms are linear.
+
+    Returns
+    -------
+    linear : (F, B * T) coefficients of the F rates in the bounds, T = len(targets): column
+        b * T + t is split number b of target t; targets with fewer than B splits repeat their
+        first one, so that the least bound of target t is the minimum over b.
+    prod_rate, prod_radius : (P,) rate and radius of each product needed.
+    prod : (P, B * T) coefficients of the products.
+    """
+    rate_index = {r: f for f, r in enumerate(rates)}
+    radius_index = {r: g for g, r in enumerate(radii)}
+    splits = max(j - a for a, j in targets)
+    linear = np.zeros((len(rates), splits, len(targets)))
+    prod = {}  # (rate, radius) -> (splits, T) coefficients
+    for t, (a, j) in enumerate(targets):
+        for b in range(splits):
+            m = a + 1 + b if a + 1 + b <= j else a + 1  # padding repeats the first split
+            for i in range(a + 1, m):  # links before the split turn rigidly
+                linear[rate_index[(a, i)], b, t] += links[i]
+            for rate, i in [((a, m), m)] + [((i - 1, i), i) for i in range(m + 1, j + 1)]:
+                if i == j or reach is not None:
+                    linear[rate_index[rate], b, t] += links[j] if i == j else reach[i, j]
+                else:
+                    key = (rate_index[rate], radius_index[(i, j)])
+                    prod.setdefault(key, np.zeros((splits, len(targets))))[b, t] += 1.0
+    keys = sorted(prod)
+    return (
+        linear.reshape(len(rates), -1),
+        np.array([f for f, _ in keys], dtype=int),
+        np.array([g for _, g in keys], dtype=int),
+        np.array([prod[key].ravel() for key in keys]).reshape(len(keys), linear[0].size),
+    )
+
+
+def _least_split(terms: np.ndarray, targets: int) -> np.ndarray:
+    """(S, B * T) split bounds (``_split_joint_terms`` layout) -> (S, T) least over the splits."""
+    least = terms[:, :targets].copy()
+    for b in range(targets, terms.shape[1], targets):
+        np.minimum(least, terms[:, b : b + targets], out=least)
+    return least
 
 
 class BuildingBlocks2D:
@@ -91,19 +143,17 @@ class BuildingBlocks2D:
         self._rho_pivot = np.array([i for i, _ in pairs])
         self._rho_link = np.array([j for _, j in pairs])
         self._rho_max = self._reach[self._rho_pivot, self._rho_link]
-        # rho_ij changes only through joints i+1..j: rate <= sum_{i < l <= j} |dq_l| reach[l, j].
-        self._rho_rate = np.zeros((n, len(pairs)))
-        self._rho_to_link = np.zeros((len(pairs), n))
-        for p, (i, j) in enumerate(pairs):
-            self._rho_rate[i + 1 : j + 1, p] = self._reach[i + 1 : j + 1, j]
-            self._rho_to_link[p, j] = 1.0
-        # Link c relative to link a moves through joints a+1..c only.
-        self._rho_to_pair = np.zeros((len(pairs), len(SELF_PAIRS)))
-        self._own_to_pair = np.zeros((n, len(SELF_PAIRS)))
-        for k, (a, c) in enumerate(SELF_PAIRS):
-            self._own_to_pair[c, k] = self.links[c]
-            for i in range(a + 1, c):
-                self._rho_to_pair[pairs.index((i, c)), k] = 1.0
+        # Angular rates |w_c - w_a| of link c in the frame of link a (a = -1: the map's frame).
+        rates = [(a, c) for a in range(-1, n - 1) for c in range(a + 1, n)]
+        self._rate_frame = np.array([a + 1 for a, _ in rates])
+        self._rate_link = np.array([c + 1 for _, c in rates])
+        # Speed bounds of the points of link j in the frame of link a (see _motion_bounds): of
+        # rho_ij, j in frame i, with reaches as radii; then of the links and of the link pairs,
+        # with the radii r_ij from the reaches at the step's ends.
+        self._rho_terms = _split_joint_terms(self.links, rates, pairs, pairs, self._reach)
+        self._move_terms = _split_joint_terms(
+            self.links, rates, pairs, [(-1, j) for j in range(n)] + list(SELF_PAIRS), None
+        )
         self._n_clear = 2 * n + len(SELF_PAIRS)  # clearance columns before the reaches
 
     # --- distance ------------------------------------------------------------------------------
@@ -307,20 +357,32 @@ class BuildingBlocks2D:
         """Motion bounds of steps dq (S, 4) between configurations with reaches rho_a, rho_b
         (S, 6): (S, 4 + 4 + 3), matching the clearance columns, map units.
 
-        A point p of link j moves at speed <= sum_{i <= j} |dq_i| |p - J_i| (joint i turns p
-        about pivot J_i). |p - J_i| <= rho_ij, and rho_ij changes only through joints i+1..j, at
-        rate <= S_ij = sum_{i < l <= j} |dq_l| reach[l, j]; so along the step
+        Along the step, link l turns at the constant absolute rate w_l = dq_1 + ... + dq_l, and
+        a point p of link j, seen in the frame of link a (a = 0: the map's frame, w_0 = 0), moves
+        with velocity v = sum_{a < i <= j} dq_i perp(p - J_i) (joint i turns p about its pivot
+        J_i). Writing p - J_i = l_i + ... + l_{m-1} + (p - J_m) for i < m, with the link vectors
+        l_i of length L_i, gives v = perp(sum_{a < i < m} (w_i - w_a) l_i + (w_m - w_a) (p - J_m)
+        + sum_{m < i <= j} dq_i (p - J_i)) for every split joint m, a < m <= j, hence
+        |v| <= sum_{a < i < m} |w_i - w_a| L_i + |w_m - w_a| |p - J_m| + sum_{m < i <= j} |dq_i|
+        |p - J_i|; each bound is the least of these over m (m = a + 1 turns each joint about its
+        pivot, m = j turns each link rigidly). The radii: |p - J_i| <= rho_ij, which changes only
+        through the motion of link j in the frame of link i, at a rate S_ij bounded as above with
+        the reaches L_i + ... + L_j as radii; so along the step
         rho_ij(t) <= min(rho_ij(0) + S_ij t, rho_ij(1) + S_ij (1 - t), reach[i, j])
         <= min((rho_ij(0) + rho_ij(1) + S_ij) / 2, reach[i, j]) =: r_ij, and r_jj = L_j. Hence:
-        link j moves at most D_j = sum_{i <= j} |dq_i| r_ij; its end joint likewise; link c
-        moves relative to link a at most sum_{a < i <= c} |dq_i| r_ic.
+        link j moves (path length over the step) at most D_j, the bound in the map's frame; its
+        end joint likewise; link c moves relative to link a at most the bound in a's frame.
         """
-        adq = np.abs(dq)
-        rho = np.minimum(self._rho_max, 0.5 * (rho_a + rho_b + adq @ self._rho_rate))
-        w = adq[:, self._rho_pivot] * rho
-        link = adq * self.links + w @ self._rho_to_link
-        pair = adq @ self._own_to_pair + w @ self._rho_to_pair
-        return np.concatenate([link, link, pair], axis=1)
+        n = self.dof
+        w = np.zeros((len(dq), n + 1))
+        np.cumsum(dq, axis=1, out=w[:, 1:])
+        rate = np.abs(w[:, self._rate_link] - w[:, self._rate_frame])  # (S, F)
+        speed = _least_split(rate @ self._rho_terms[0], len(self._rho_max))
+        rho = np.minimum(self._rho_max, 0.5 * (rho_a + rho_b + speed))
+        linear, prod_rate, prod_radius, prod = self._move_terms
+        terms = rate @ linear + (rate[:, prod_rate] * rho[:, prod_radius]) @ prod
+        bound = _least_split(terms, n + len(SELF_PAIRS))
+        return np.concatenate([bound[:, :n], bound], axis=1)
 
     def _bounds(self, qa, qb, ca, cb) -> np.ndarray:
         k = self._n_clear
@@ -346,10 +408,12 @@ class BuildingBlocks2D:
         Step rule (adaptive bisection with a certified motion bound). Along the segment
         q(t) = a + t (b - a), t in [0, 1], a point p of link j moves with speed
         |dp/dt| <= sum_{i <= j} |b_i - a_i| |p - J_i| (turning joint i moves p on a circle of
-        radius |p - J_i| about the joint's pivot J_i). ``_motion_bounds`` bounds |p - J_i| along
-        the step by r_ij <= L_i + ... + L_j, using the arm's actual reach at both ends, so the
-        speed is at most D_j = sum_{i <= j} |b_i - a_i| r_ij: p(t) lies within D_j t of p(0) and
-        within D_j (1 - t) of p(1). If link j's clearance from the obstacles is c(a) at a and
+        radius |p - J_i| about the joint's pivot J_i), and likewise with the joints before any
+        split joint replaced by the rigid turns of their links (``_motion_bounds``, which takes
+        the least of these bounds and bounds |p - J_i| along the step by r_ij <= L_i + ... + L_j,
+        using the arm's actual reach at both ends). So the speed is at most a constant D_j, and
+        p(t) lies within D_j t of p(0) and within D_j (1 - t) of p(1). If link j's clearance
+        from the obstacles is c(a) at a and
         c(b) at b, and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no
         point of the link reaches an obstacle anywhere on the step, not merely at sampled
         configurations and not merely along the joints' traces. The same argument with the
@@ -380,8 +444,8 @@ class BuildingBlocks2D:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
         ok = np.zeros(len(a), dtype=bool)
         steps = np.ones(len(a), dtype=np.int64)
-        for lo in range(0, len(a), CHUNK):
-            sl = slice(lo, lo + CHUNK)  # bisection work grows with the number of edges
+        for lo in range(0, len(a), EDGE_CHUNK):
+            sl = slice(lo, lo + EDGE_CHUNK)  # bisection work grows with the number of edges
             ok[sl], steps[sl] = self._edges_valid(a[sl], b[sl])
         return ok, steps
 

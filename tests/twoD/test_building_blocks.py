@@ -308,6 +308,19 @@ def test_motion_bounds_hold(bb):
             assert np.all(moved <= bound[:, 8 + k] + 1e-9)
 
 
+def test_motion_bounds_of_a_rigid_turn(bb):
+    """q = (0.3, 0, 0, 0) -> (1.3, -1, 0, 0): link 1 turns 1 rad, links 2-4 keep their absolute
+    angle, so every point of links 2-4 travels exactly 80 (an arc of radius 80), link 1's end
+    too; in link 1's frame the straight links 2-4 turn rigidly by -1 rad about joint 2, so
+    link 3 travels at most 70 + 40 = 110 and link 4 at most 150 there; links 2 and 4 keep their
+    relative pose. The per-joint rule alone would give 230 + 150 = 380 for link 4."""
+    q = np.array([[0.3, 0.0, 0.0, 0.0]])
+    dq = np.array([[1.0, -1.0, 0.0, 0.0]])
+    ends = [with_base(bb, x[0])[None] for x in (q, q + dq)]
+    bound = bb._motion_bounds(dq, bb._reaches(ends[0]), bb._reaches(ends[1]))
+    np.testing.assert_allclose(bound[0], [80] * 8 + [110, 150, 0], atol=1e-9)
+
+
 def test_edge_through_the_ring_is_rejected(bb):
     qa, qb = np.array([0.2, 0, 0, 0]), np.array([1.4, 0, 0, 0])
     assert bb.config_validity_checker(qa) and bb.config_validity_checker(qb)
