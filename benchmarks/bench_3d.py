@@ -91,7 +91,7 @@ def bench_collision() -> None:
 def bench_edges() -> None:
     params = UR5e_PARAMS()
     transform = Transform(params)
-    bb = BuildingBlocks3D(transform, params, Environment(1), resolution=0.1)
+    bb = BuildingBlocks3D(transform, params, Environment(1), resolution=0.1, certify_edges=False)
     q = np.random.default_rng(1).uniform(-np.pi, np.pi, size=(20 * EDGES, 6))
     free = q[bb.config_validity_checker(q)][: 2 * EDGES]
     a = free[:EDGES]
@@ -99,7 +99,11 @@ def bench_edges() -> None:
     length = np.linalg.norm(b - a, axis=1).mean()
     print(f"edge checks, env 1, {EDGES} edges between valid configurations, mean {length:.2f} rad")
     for name, check, counts in (
-        ("edge_validity_checker", bb.edge_validity_checker, bb._local_planner_counts(a, b)),
+        (
+            "edge_validity_checker, local planner mode",
+            bb.edge_validity_checker,
+            bb._local_planner_counts(a, b),
+        ),
         (
             "certified_edge_validity_checker",
             bb.certified_edge_validity_checker,

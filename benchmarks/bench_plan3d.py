@@ -81,7 +81,7 @@ def bench_rrt() -> None:
 
 
 def bench_edges() -> None:
-    bb = blocks()
+    bb = blocks(certify_edges=False)  # the local planner's configurations, batched
     rng = np.random.default_rng(0)
     a = rng.uniform(-np.pi, np.pi, size=(EDGES, 6))
     direction = rng.normal(size=(EDGES, 6))
@@ -100,8 +100,8 @@ def bench_edges() -> None:
     certified = bb.certified_edge_validity_checker(a, b)
     certified_rate = EDGES / (time.perf_counter() - t0)
     print(
-        f"edge_validity_checker, env 1, {EDGES} random edges 1 rad long ({configs} "
-        f"configurations each): {EDGES / min(times):,.0f} edges/s (best of 3), "
+        f"edge_validity_checker (local planner mode), env 1, {EDGES} random edges 1 rad "
+        f"long ({configs} configurations each): {EDGES / min(times):,.0f} edges/s (best of 3), "
         f"{valid.mean():.1%} valid; local_planner edge by edge {loop_rate:,.0f} edges/s; "
         f"verdicts agree: {np.array_equal(looped, valid[:LOOP_EDGES])}"
     )
