@@ -401,7 +401,7 @@ class TetherPlanner:
             return
         keys = _chain(parent, end)
         points = {S: result.p_s, T: result.p_t}
-        result.path = np.array([points.get(v, self.vertices[v]) for v, _ in keys])
+        result.path = np.array([points[v] if v in points else self.vertices[v] for v, _ in keys])
         result.length, result.reachable = dist[end], True
         result.target = targets[end[1]]
         # the motion retracts the cable while it walks the start cable's vertices backwards

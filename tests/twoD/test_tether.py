@@ -72,6 +72,14 @@ def test_query_to_the_start_point_stays_put():
     assert result.target.length == pytest.approx(4 + 2 * R2)
 
 
+def test_free_plane_without_obstacles_is_a_straight_motion():
+    result = TetherPlanner([], (0, 0), 10.0).query((3, 4), (6, 8), ())
+    assert result.reachable and result.target_word == ()
+    assert result.length == pytest.approx(5.0)
+    np.testing.assert_allclose(result.path, [[3, 4], [6, 8]])
+    assert result.target.length == pytest.approx(10.0)
+
+
 def test_unreachable_target_is_reported_with_L():
     result = TetherPlanner([RECT], (-1, 1), 6.0).query((-1, 2), (8, 1), ())
     assert not result.reachable and result.path is None and math.isinf(result.length)
