@@ -253,7 +253,10 @@ def cmd_ur5e(args) -> int:
     bb = _ur5e_blocks(args.env, args.inflation)
     colliding = bb.is_in_collision(conf)
     report = bb.collision_report(conf)
+    within = bb.within_limits(conf)
     verdict = "in collision" if colliding else "collision free"
+    if not within:
+        verdict += ", outside the joint limits [-pi, pi]"
     print(f"ur5e: {np.round(conf, 4).tolist()} rad, env {args.env}, inflation {args.inflation:g}:")
     print(f"ur5e: {verdict}")
     for line in _describe_collisions(report):
@@ -265,6 +268,7 @@ def cmd_ur5e(args) -> int:
         "env": args.env,
         "inflation": args.inflation,
         "in_collision": colliding,
+        "within_limits": within,
         "collisions": report,
         "file": png.name,
     }

@@ -228,10 +228,19 @@ class BuildingBlocks3D:
         out = self.checker.collide(q)
         return bool(out[0]) if single else out
 
+    def within_limits(self, conf):
+        """True where every joint of a configuration (6,) or (N, 6) is within ``limits``."""
+        q, single = as_conf_batch(conf)
+        inside = np.all((q >= self.limits[:, 0]) & (q <= self.limits[:, 1]), axis=1)
+        return bool(inside[0]) if single else inside
+
     def config_validity_checker(self, conf):
-        """``~is_in_collision(conf)``: True where a configuration (6,) or (N, 6) is valid."""
-        hit = self.is_in_collision(conf)
-        return not hit if isinstance(hit, bool) else ~hit
+        """True where a configuration (6,) or (N, 6) is valid: within the mechanical limits and
+        not ``is_in_collision``."""
+        q, single = as_conf_batch(conf)
+        valid = self.within_limits(q)
+        valid[valid] = ~self.checker.collide(q[valid])
+        return bool(valid[0]) if single else valid
 
     def collision_report(self, conf) -> dict:
         """What one configuration collides with: link pairs, links on the floor, obstacles.

@@ -25,6 +25,17 @@ def test_planner_interface_members():
     assert np.array_equal(bb.metric_weights, WEIGHTS)
 
 
+def test_validity_requires_the_joint_limits():
+    bb = make_bb(0)
+    upright = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
+    turned = upright + [2 * math.pi, 0, 0, 0, 0, 0]  # the same arm, base joint beyond pi
+    assert not bb.is_in_collision(turned)  # the spheres do not see the joint angle
+    assert bb.config_validity_checker(upright) is True
+    assert bb.config_validity_checker(turned) is False
+    assert np.array_equal(bb.config_validity_checker(np.stack([upright, turned])), [True, False])
+    assert np.array_equal(bb.within_limits(np.stack([upright, turned])), [True, False])
+
+
 def test_sample_within_limits_reproducible_and_goal_biased():
     goal = np.full(6, 0.25)
     bb = make_bb(p_bias=0.3, seed=5)
