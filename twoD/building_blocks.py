@@ -126,6 +126,10 @@ class BuildingBlocks2D:
                     self.edges.vertices.max(axis=0) + self.tol,
                 ]
             )
+            (x0, y0), (x1, y1) = self._obstacle_box
+            self._box_edges = EdgeSet(
+                [np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])], self.tol
+            )
         # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
         # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
         # done here once, replaces a per-configuration test.
@@ -230,9 +234,11 @@ class BuildingBlocks2D:
         """Validity of (N, 4) configurations, cheapest tests first, in chunks.
 
         Returns valid (N,) and, if asked, clearances (N, 17) in map units, filled for valid rows
-        only: columns 0-3 distance of each link to the obstacles, 4-7 distance of each moving
-        joint to the map border, 8-10 distance between the links of each non-adjacent pair,
-        11-16 the reaches rho_ij of ``_reaches`` (for ``_motion_bounds``).
+        only: columns 0-3 distance of each link to the obstacles (to their bounding box, a
+        lower bound, for arms wholly outside it; see ``_collisions_and_clearances``), 4-7
+        distance of each moving joint to the map border, 8-10 distance between the links of
+        each non-adjacent pair, 11-16 the reaches rho_ij of ``_reaches`` (for
+        ``_motion_bounds``).
         """
         valid = self._within_limits(q)
         cols = self._n_clear + len(self._rho_max)
@@ -279,10 +285,21 @@ class BuildingBlocks2D:
         """Like ``_collisions``, plus the clearance rows (see ``_evaluate``) of the arms that are
         free: returns bad (N,) and rows (number free, 17)."""
         n = len(pos)
+        hits, obs = np.zeros(n, dtype=bool), np.full((n, self.dof), np.inf)
         if len(self.edges):
-            hits, obs = self.edges.chain_tests(pos, unit, self.links, True)
-        else:
-            hits, obs = np.zeros(n, dtype=bool), np.full((n, self.dof), np.inf)
+            near = self._near_obstacles(pos)
+            rows = np.flatnonzero(near)
+            if len(rows):
+                hits[rows], obs[rows] = self.edges.chain_tests(
+                    pos[rows], unit[rows], self.links, True
+                )
+            # The obstacles lie inside their bounding box, so an arm wholly outside it touches
+            # none and each link's distance to the box is a lower bound of its clearance: three
+            # times cheaper with the box's four edges, and equal wherever the box's nearest
+            # point is an obstacle's.
+            rows = np.flatnonzero(~near)
+            if len(rows):
+                obs[rows] = self._box_edges.chain_clearance(pos[rows], unit[rows], self.links)
         selfhit, pair = chain_self_tests(pos, unit, self.links, SELF_PAIRS, self.tol, True)
         bad = hits | selfhit
         free = ~bad
@@ -413,8 +430,8 @@ class BuildingBlocks2D:
         the least of these bounds and bounds |p - J_i| along the step by r_ij <= L_i + ... + L_j,
         using the arm's actual reach at both ends). So the speed is at most a constant D_j, and
         p(t) lies within D_j t of p(0) and within D_j (1 - t) of p(1). If link j's clearance
-        from the obstacles is c(a) at a and
-        c(b) at b, and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no
+        from the obstacles is at least c(a) at a and at least c(b) at b (``_evaluate``'s lower
+        bounds), and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no
         point of the link reaches an obstacle anywhere on the step, not merely at sampled
         configurations and not merely along the joints' traces. The same argument with the
         joints' distances to the (closed, convex) map border and with the distances between

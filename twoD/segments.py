@@ -94,20 +94,8 @@ class EdgeSet:
             end point of one of them, so it is the least of joint-to-edge and vertex-to-segment
             distances.
         """
-        n, k1, _ = joints.shape
-        k, m, tol = k1 - 1, len(self), self.tol
-        # Arrays are laid out edges first, (M, N, ...), so that minima and "any" over the edges
-        # reduce along the leading axis, which numpy does at full vector speed.
-        flat_t = joints.reshape(-1, 2).T  # (2, N * (K + 1))
-        # s[e, i, j]: signed distance of joint j of chain i to the line of edge e.
-        s = (self._normal @ flat_t - self._normal_off[:, None]).reshape(m, n, k1)
-        normal = np.empty_like(unit)
-        normal[..., 0] = -unit[..., 1]
-        normal[..., 1] = unit[..., 0]
-        start = joints[:, :-1]
-        # t[v, i, j]: signed distance of vertex v to the line of segment j of chain i.
-        t = (self.vertices @ normal.reshape(-1, 2).T).reshape(m, n, k) - dot2(normal, start)
-
+        tol = self.tol
+        s, t, start = self._signed_distances(joints, unit)
         side_s = (s > tol).view(np.int8) - (s < -tol).view(np.int8)  # -1, 0, +1
         side_t = (t > tol).view(np.int8) - (t < -tol).view(np.int8)
         side_t_next = side_t[self.next]  # the other end of each edge
@@ -116,7 +104,7 @@ class EdgeSet:
         hit = ~apart  # (M, N, K)
         u = None
         if (side_s == 0).any():  # some joint on an edge's line: resolve collinear pairs
-            u = (self.vertices @ unit.reshape(-1, 2).T).reshape(m, n, k) - dot2(unit, start)
+            u = self._positions_along(unit, start)
             collinear = hit & (side_s[..., :-1] == 0) & (side_s[..., 1:] == 0)
             collinear &= (side_t == 0) & (side_t_next == 0)
             ei, ni, ji = np.nonzero(collinear)
@@ -126,15 +114,46 @@ class EdgeSet:
         hits = hit.any(axis=0).any(axis=1)
         if not clearance:
             return hits, None
-        p = (self._unit @ flat_t - self._unit_off[:, None]).reshape(m, n, k1)
-        out = np.maximum(np.maximum(-p, p - self.length[:, None, None]), 0.0)
+        return hits, self._distances(joints, unit, lengths, s, t, start, u)
+
+    def chain_clearance(self, joints: np.ndarray, unit: np.ndarray, lengths: np.ndarray):
+        """(N, K) distance of each segment to the nearest edge, for chains known to touch no
+        edge (``chain_tests``' clearance without its contact test); arguments as there."""
+        s, t, start = self._signed_distances(joints, unit)
+        return self._distances(joints, unit, lengths, s, t, start, None)
+
+    def _signed_distances(self, joints: np.ndarray, unit: np.ndarray):
+        """s (M, N, K + 1): signed distance of each joint to the line of each edge; t (M, N, K):
+        signed distance of each vertex to the line of each segment; the segments' starts."""
+        n, k1, _ = joints.shape
+        m = len(self)
+        # Arrays are laid out edges first, (M, N, ...), so that minima and "any" over the edges
+        # reduce along the leading axis, which numpy does at full vector speed.
+        flat_t = joints.reshape(-1, 2).T  # (2, N * (K + 1))
+        s = (self._normal @ flat_t - self._normal_off[:, None]).reshape(m, n, k1)
+        normal = np.empty_like(unit)
+        normal[..., 0] = -unit[..., 1]
+        normal[..., 1] = unit[..., 0]
+        start = joints[:, :-1]
+        t = (self.vertices @ normal.reshape(-1, 2).T).reshape(m, n, k1 - 1) - dot2(normal, start)
+        return s, t, start
+
+    def _positions_along(self, unit: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """(M, N, K) position of each vertex along each segment, from the segment's start."""
+        n, k, _ = unit.shape
+        return (self.vertices @ unit.reshape(-1, 2).T).reshape(len(self), n, k) - dot2(unit, start)
+
+    def _distances(self, joints, unit, lengths, s, t, start, u) -> np.ndarray:
+        """(N, K) segment-to-edges distances from the signed distances (see ``chain_tests``)."""
+        n, k1, _ = joints.shape
+        p = (self._unit @ joints.reshape(-1, 2).T - self._unit_off[:, None]).reshape(-1, n, k1)
+        out = p - np.clip(p, 0.0, self.length[:, None, None])  # beyond the edge's ends
         joint2 = np.min(s * s + out * out, axis=0)  # (N, K + 1) squared joint-to-edge distance
         if u is None:
-            u = (self.vertices @ unit.reshape(-1, 2).T).reshape(m, n, k) - dot2(unit, start)
-        out = np.maximum(np.maximum(-u, u - lengths), 0.0)
+            u = self._positions_along(unit, start)
+        out = u - np.clip(u, 0.0, lengths)
         vert2 = np.min(t * t + out * out, axis=0)  # (N, K) squared vertex-to-segment distance
-        clear = np.sqrt(np.minimum(np.minimum(joint2[:, :-1], joint2[:, 1:]), vert2))
-        return hits, clear
+        return np.sqrt(np.minimum(np.minimum(joint2[:, :-1], joint2[:, 1:]), vert2))
 
 
 def chain_self_tests(
