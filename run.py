@@ -747,11 +747,18 @@ def build_parser() -> OneLineParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    out = getattr(args, "out", None)
+    if out is not None and out.exists() and not out.is_dir():
+        print(f"run.py {args.command}: error: --out {out} is a file, not a folder", file=sys.stderr)
+        return 2
     try:
         return args.func(args) or 0
     except (ValueError, FileNotFoundError) as exc:
         print(f"run.py {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # the output folder cannot be written, the disk is full, ...
+        print(f"run.py {args.command}: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

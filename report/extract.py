@@ -688,7 +688,15 @@ def generate(out_dir: Path, files: list[str] | None = None) -> Values:
     loaded = read_sources(Path(out_dir), [src for src, _ in chosen])
     values = Values()
     for src, fn in chosen:
-        fn(loaded[src.file], src, values)
+        try:
+            fn(loaded[src.file], src, values)
+        except (TypeError, IndexError, KeyError, AttributeError, ValueError) as exc:
+            if isinstance(exc, ValueError) and src.file in str(exc):
+                raise  # already names the file and what is missing
+            raise ValueError(
+                f"{src.file} is malformed ({type(exc).__name__}: {exc}); "
+                f"rerun python run.py {src.command}"
+            ) from None
     _combine(values)
     return values
 

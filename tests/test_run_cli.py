@@ -133,6 +133,14 @@ def test_bad_map_in_a_real_process(tmp_path):
     assert "Traceback" not in proc.stderr and proc.stdout == ""
 
 
+def test_out_that_is_a_file_is_one_line_and_exit_2(tmp_path, capsys):
+    blocker = write(tmp_path, "out.txt", "not a folder")
+    assert run.main(["ball-volume", "--samples", "10", "--out", blocker]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "is a file, not a folder" in err
+    assert Path(blocker).read_text() == "not a folder"
+
+
 def test_help_lists_arm():
     proc = subprocess.run(
         [sys.executable, str(ROOT / "run.py"), "--help"], capture_output=True, text=True, timeout=60

@@ -133,6 +133,14 @@ def test_missing_key_names_the_file_and_subcommand(out):
         generate(out)
 
 
+def test_malformed_value_names_the_file_and_subcommand(out, capsys):
+    edit_json(out / "collision_demo.json", lambda d: d.update(snapshots=[{"name": 3}]))
+    with pytest.raises(ValueError, match=r"collision_demo\.json.*run\.py collision-demo"):
+        generate(out)
+    assert run.main(["report", "--out", str(out)]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
 def test_missing_figure_names_the_subcommand(out):
     (out / "collision_env1_wall.png").unlink()
     with pytest.raises(FileNotFoundError, match=r"collision_env1_wall\.png \(python run\.py "
