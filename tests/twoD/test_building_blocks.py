@@ -321,6 +321,34 @@ def test_motion_bounds_of_a_rigid_turn(bb):
     np.testing.assert_allclose(bound[0], [80] * 8 + [110, 150, 0], atol=1e-9)
 
 
+def test_clearances_bound_the_shapely_distances(bb, env):
+    """The clearance columns of valid configurations: link-to-obstacle distances between the
+    distances to the obstacles' bounding box and to the obstacles (shapely), exact for arms
+    reaching into the box; map-border and link-pair distances exact."""
+    q = mixed_configurations(np.random.default_rng(10), 15000)
+    valid, clear = bb._evaluate(q, clearance=True)
+    q, clear = q[valid], clear[valid]
+    ring = env.obstacle_polygons[0]
+    (x0, y0), (x1, y1) = ring.bounds[:2], ring.bounds[2:]
+    box = shapely.box(x0 - bb.tol, y0 - bb.tol, x1 + bb.tol, y1 + bb.tol)  # grown by tol
+    inside = below = 0
+    for qi, row in zip(q, clear, strict=True):
+        pts = reference_joints(qi)
+        links = [shapely.LineString(pts[i : i + 2]) for i in range(4)]
+        exact = np.array([link.distance(ring) for link in links])
+        to_box = np.array([link.distance(box) for link in links])
+        assert np.all(row[:4] <= exact + 1e-9) and np.all(row[:4] >= to_box - 1e-9)
+        if np.any(to_box == 0):  # reaches into the box: exact
+            inside += 1
+            np.testing.assert_allclose(row[:4], exact, atol=1e-9)
+        below += np.any(row[:4] < exact - 1e-3)
+        border = [min(x, y, 299 - x, 299 - y) for x, y in pts[1:]]
+        np.testing.assert_allclose(row[4:8], border, atol=1e-9)
+        pairs = [links[a].distance(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)]]
+        np.testing.assert_allclose(row[8:11], pairs, atol=1e-9)
+    assert inside > 100 and below > 100  # both kinds well represented
+
+
 def test_edge_through_the_ring_is_rejected(bb):
     qa, qb = np.array([0.2, 0, 0, 0]), np.array([1.4, 0, 0, 0])
     assert bb.config_validity_checker(qa) and bb.config_validity_checker(qb)
