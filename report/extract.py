@@ -614,9 +614,6 @@ def _inflation(data, src: Source, v: Values) -> None:
         v[f"{p}.time.min"] = seconds(time_s.min())
         v[f"{p}.time.max"] = seconds(time_s.max())
         v[f"{p}.time.ratio"] = sig(time_s.max() / time_s.min(), 2)
-        v[f"{p}.time.first"] = seconds(time_s[0])
-        v[f"{p}.time.last"] = seconds(time_s[-1])
-        v[f"{p}.time.trend"] = "falls" if time_s[-1] < time_s[0] else "rises"
         n = int(need(study, "n_samples", src))
         v["inflation.samples"] = integer(n)
         v[f"{p}.hits.base"] = integer(hits[0])
