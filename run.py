@@ -543,11 +543,17 @@ def cmd_report(args) -> int:
 
 
 def cmd_submission(args) -> int:
-    """A zip of the tracked code and the PDF writeup."""
+    """A zip of the committed code and the PDF writeup."""
     from report import submission
 
-    path, count = submission.pack(args.out)
-    print(f"submission: {count} tracked files and report.pdf")
+    path, count, changes = submission.pack(args.out)
+    print(f"submission: {count} committed files and report.pdf")
+    if changes:
+        print(
+            f"submission: warning: {len(changes)} uncommitted changes are not in the zip "
+            "(git status shows them); commit them first to include them",
+            file=sys.stderr,
+        )
     _done(path)
     return 0
 

@@ -1,4 +1,4 @@
-"""Pack what the homework asks to hand in: the code (the files git tracks) and the PDF writeup."""
+"""Pack what the homework asks to hand in: the committed code and the PDF writeup."""
 
 from __future__ import annotations
 
@@ -13,35 +13,40 @@ ROOT = Path(__file__).resolve().parent.parent
 ZIP_NAME = "submission.zip"
 
 
-def tracked_files(root: Path = ROOT) -> list[str]:
-    """Paths (relative to ``root``, sorted) of the files git tracks that exist in the tree.
-
-    Raises
-    ------
-    FileNotFoundError
-        When git is not installed.
-    ValueError
-        When ``root`` is not inside a git working tree.
-    """
+def _git(args: list[str], root: Path) -> str:
+    """Output of ``git <args>`` in ``root``; FileNotFoundError without git, ValueError outside a
+    repository with commits."""
     try:
-        run = subprocess.run(
-            ["git", "ls-files", "-z"], cwd=root, capture_output=True, text=True, check=False
-        )
+        run = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True, check=False)
     except FileNotFoundError:
         raise FileNotFoundError("git is not installed; it lists the files to pack") from None
     if run.returncode != 0:
-        raise ValueError(f"{root} is not a git working tree: {run.stderr.strip()}")
-    # A tracked file deleted from the tree but not yet from the index is not part of the code.
-    return sorted(p for p in run.stdout.split("\0") if p and (root / p).is_file())
+        raise ValueError(f"{root} is not a git repository with commits: {run.stderr.strip()}")
+    return run.stdout
 
 
-def pack(out_dir: Path, root: Path = ROOT) -> tuple[Path, int]:
-    """Write ``out_dir/submission.zip``: every tracked file under its path, and ``report.pdf``.
+def committed_files(root: Path = ROOT) -> list[str]:
+    """Paths (relative to ``root``, sorted) of the files of the last commit (HEAD)."""
+    return sorted(
+        p for p in _git(["ls-tree", "-r", "-z", "--name-only", "HEAD"], root).split("\0") if p
+    )
+
+
+def uncommitted_changes(root: Path = ROOT) -> list[str]:
+    """``git status --porcelain`` lines: changes in the tree that the zip does not contain."""
+    return [line for line in _git(["status", "--porcelain"], root).splitlines() if line]
+
+
+def pack(out_dir: Path, root: Path = ROOT) -> tuple[Path, int, list[str]]:
+    """Write ``out_dir/submission.zip``: the files of the last commit and ``report.pdf``.
+
+    The code is taken from the commit (``git archive HEAD``), not from the working tree, so the zip
+    holds exactly what is committed; uncommitted changes are returned so the caller can warn.
 
     Returns
     -------
-    (path, count) : (Path, int)
-        The zip file and the number of code files in it.
+    (path, count, changes) : (Path, int, list of str)
+        The zip file, the number of code files in it, and the uncommitted changes left out.
 
     Raises
     ------
@@ -55,10 +60,10 @@ def pack(out_dir: Path, root: Path = ROOT) -> tuple[Path, int]:
             f"{pdf} not found: build it with `python run.py report --out {out_dir}` "
             f"(needs LaTeX: apt-get install {TEX_PACKAGES})"
         )
-    files = tracked_files(root)
+    files = committed_files(root)
     target = out_dir / ZIP_NAME
-    with atomic_path(target) as part, zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as zf:
-        for name in files:
-            zf.write(root / name, name)
-        zf.write(pdf, "report.pdf")
-    return target, len(files)
+    with atomic_path(target) as part:
+        _git(["archive", "--format=zip", "-o", str(part.resolve()), "HEAD"], root)
+        with zipfile.ZipFile(part, "a", zipfile.ZIP_DEFLATED) as zf:
+            zf.write(pdf, "report.pdf")
+    return target, len(files), uncommitted_changes(root)

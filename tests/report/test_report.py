@@ -202,19 +202,43 @@ def test_latex_error_is_one_line_and_keeps_the_log(out, capsys):
 # --- the submission --------------------------------------------------------------------------
 
 
-def test_submission_zips_the_tracked_files_and_the_pdf(tmp_path):
+def test_submission_zips_the_committed_files_and_the_pdf(tmp_path):
     (tmp_path / "report.pdf").write_bytes(b"%PDF-1.5 stand-in")
     assert run.main(["submission", "--out", str(tmp_path)]) == 0
-    listed = subprocess.run(
-        ["git", "ls-files"], cwd=run.ROOT, capture_output=True, text=True, check=True
-    ).stdout.split()
-    expected = {p for p in listed if (run.ROOT / p).is_file()}
+
+    def git(*args):
+        return subprocess.run(["git", *args], cwd=run.ROOT, capture_output=True, check=True).stdout
+
+    committed = set(git("ls-tree", "-r", "--name-only", "HEAD").decode().split())
     with zipfile.ZipFile(tmp_path / "submission.zip") as zf:
-        names = set(zf.namelist())
-        assert names == expected | {"report.pdf"}
+        names = {n for n in zf.namelist() if not n.endswith("/")}
+        assert names == committed | {"report.pdf"}
         assert zf.read("report.pdf") == b"%PDF-1.5 stand-in"
-        assert zf.read("run.py") == (run.ROOT / "run.py").read_bytes()
-    assert "run.py" in expected and "report/report.tex" in expected
+        assert zf.read("run.py") == git("show", "HEAD:run.py")
+    assert "run.py" in committed and "report/report.tex" in committed
+
+
+def test_submission_leaves_out_and_reports_uncommitted_work(tmp_path):
+    repo = tmp_path / "repo"
+    repo.mkdir()
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=repo, capture_output=True, check=True)
+
+    git("init", "-q")
+    (repo / "a.py").write_text("x = 1\n")
+    git("add", "a.py")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "a")
+    (repo / "a.py").write_text("x = 2\n")
+    (repo / "new.py").write_text("y = 1\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "report.pdf").write_bytes(b"%PDF")
+    path, count, changes = submission.pack(out, root=repo)
+    with zipfile.ZipFile(path) as zf:
+        assert sorted(zf.namelist()) == ["a.py", "report.pdf"]
+        assert zf.read("a.py") == b"x = 1\n"
+    assert count == 1 and len(changes) == 2
 
 
 def test_submission_without_pdf_says_how_to_build_it(tmp_path):
