@@ -149,8 +149,8 @@ class BuildingBlocks2D:
         self._rho_max = self._reach[self._rho_pivot, self._rho_link]
         # Angular rates |w_c - w_a| of link c in the frame of link a (a = -1: the map's frame).
         rates = [(a, c) for a in range(-1, n - 1) for c in range(a + 1, n)]
-        self._rate_frame = np.array([a + 1 for a, _ in rates])
-        self._rate_link = np.array([c + 1 for _, c in rates])
+        # w_c - w_a = dq_{a+1} + ... + dq_c: (S, 4) steps @ (4, F) -> (S, F) rates.
+        self._rate_matrix = np.array([[a < i <= c for a, c in rates] for i in range(n)], float)
         # Speed bounds of the points of link j in the frame of link a (see _motion_bounds): of
         # rho_ij, j in frame i, with reaches as radii; then of the links and of the link pairs,
         # with the radii r_ij from the reaches at the step's ends.
@@ -391,9 +391,7 @@ class BuildingBlocks2D:
         end joint likewise; link c moves relative to link a at most the bound in a's frame.
         """
         n = self.dof
-        w = np.zeros((len(dq), n + 1))
-        np.cumsum(dq, axis=1, out=w[:, 1:])
-        rate = np.abs(w[:, self._rate_link] - w[:, self._rate_frame])  # (S, F)
+        rate = np.abs(dq @ self._rate_matrix)  # (S, F)
         speed = _least_split(rate @ self._rho_terms[0], len(self._rho_max))
         rho = np.minimum(self._rho_max, 0.5 * (rho_a + rho_b + speed))
         linear, prod_rate, prod_radius, prod = self._move_terms
