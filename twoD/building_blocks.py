@@ -20,10 +20,11 @@ VIS_DIST = 60.0  # end-effector visibility distance, map units
 SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 
 # Batches are processed in chunks so that the work arrays stay in cache: FK and bounds over
-# FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK.
+# FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK, the
+# bisection of edges over EDGE_CHUNK edges together.
 FK_CHUNK = 8192
 CHUNK = 1024
-EDGE_CHUNK = 1024  # edges bisected together
+EDGE_CHUNK = 1024
 
 
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
