@@ -32,7 +32,6 @@ class RRTTree:
     """
 
     def __init__(self, bb, capacity: int = 1024):
-        self.bb = bb
         self.dof = int(bb.dof)
         weights = np.asarray(bb.metric_weights, dtype=float)
         if weights.shape != (self.dof,) or not np.all(weights > 0):
@@ -49,28 +48,23 @@ class RRTTree:
     def __len__(self) -> int:
         return self._n
 
+    def _view(self, array: np.ndarray) -> np.ndarray:
+        view = array[: self._n]
+        view.flags.writeable = False
+        return view
+
     @property
     def vertices(self) -> np.ndarray:
         """(n, dof) configurations of the vertices, by id (a read-only view)."""
-        view = self._configs[: self._n]
-        view.flags.writeable = False
-        return view
+        return self._view(self._configs)
 
     @property
     def parents(self) -> np.ndarray:
-        view = self._parents[: self._n]
-        view.flags.writeable = False
-        return view
+        return self._view(self._parents)
 
     @property
     def costs(self) -> np.ndarray:
-        view = self._costs[: self._n]
-        view.flags.writeable = False
-        return view
-
-    def get_root_id(self) -> int:
-        """Id of the root vertex (always 0)."""
-        return 0
+        return self._view(self._costs)
 
     def _as_config(self, config) -> np.ndarray:
         q = np.asarray(config, dtype=float)
@@ -114,29 +108,24 @@ class RRTTree:
             new[: len(old)] = old
             setattr(self, name, new)
 
-    def distances_to(self, config) -> np.ndarray:
-        """(n,) distances, in the building blocks' metric, from every vertex to ``config``."""
-        q = self._as_config(config)
-        diff = self._configs[: self._n] - q
-        return np.sqrt((diff * diff) @ self.weights)
+    def get_nearest_config(self, config) -> tuple[int, np.ndarray, float]:
+        """The vertex nearest to ``config`` ((dof,), radians) in the building blocks' metric.
 
-    def get_nearest_config(self, config) -> tuple[int, np.ndarray]:
-        """Id and configuration of the vertex nearest to ``config`` (ties: the lowest id)."""
+        Returns
+        -------
+        vid : int
+            Its id (ties: the lowest id).
+        conf : ndarray, shape (dof,)
+            A copy of its configuration, radians.
+        distance : float
+            Its distance to ``config``, weighted radians.
+        """
         if self._n == 0:
             raise ValueError("the tree is empty: add the root vertex first")
-        vid = int(np.argmin(self.distances_to(config)))
-        return vid, self._configs[vid].copy()
-
-    def get_k_nearest_neighbors(self, config, k: int) -> tuple[np.ndarray, np.ndarray]:
-        """Ids ((m,), nearest first, m = min(k, n)) and configurations ((m, dof)) of the vertices
-        nearest to ``config``."""
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
-            raise ValueError(f"k must be a positive integer, got {k!r}")
-        dist = self.distances_to(config)
-        k = min(int(k), self._n)
-        ids = np.argpartition(dist, k - 1)[:k] if k < self._n else np.arange(self._n)
-        ids = ids[np.lexsort((ids, dist[ids]))]
-        return ids, self._configs[ids].copy()
+        diff = self._configs[: self._n] - self._as_config(config)
+        dist = np.sqrt((diff * diff) @ self.weights)
+        vid = int(np.argmin(dist))
+        return vid, self._configs[vid].copy(), float(dist[vid])
 
     def path_to(self, vid: int) -> np.ndarray:
         """(m, dof) configurations along the tree from the root to vertex ``vid``."""

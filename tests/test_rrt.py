@@ -60,7 +60,7 @@ FULL_WALL = [(4, 0, 6, 10)]
 
 def test_tree_costs_parents_and_path_by_hand():
     tree = RRTTree(PointBlocks())
-    assert tree.add_vertex([0, 0]) == tree.get_root_id() == 0
+    assert tree.add_vertex([0, 0]) == 0
     assert tree.add_vertex([3, 4], parent_id=0, edge_cost=5.0) == 1
     assert tree.add_vertex([3, 6], parent_id=1, edge_cost=2.0) == 2
     assert tree.add_vertex([1, 0], parent_id=0, edge_cost=1.0) == 3
@@ -68,9 +68,10 @@ def test_tree_costs_parents_and_path_by_hand():
     np.testing.assert_array_equal(tree.costs, [0.0, 5.0, 7.0, 1.0])
     np.testing.assert_array_equal(tree.path_to(2), [[0, 0], [3, 4], [3, 6]])
     np.testing.assert_array_equal(tree.path_to(0), [[0, 0]])
-    vid, conf = tree.get_nearest_config([2.9, 5.8])
+    vid, conf, dist = tree.get_nearest_config([2.9, 5.8])
     assert vid == 2
     np.testing.assert_array_equal(conf, [3, 6])
+    assert dist == pytest.approx(math.hypot(0.1, 0.2))
 
 
 def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
@@ -85,7 +86,7 @@ def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
     assert len(tree.path_to(99)) == 100
 
 
-def test_nearest_and_k_nearest_match_a_brute_force_loop_in_a_weighted_metric():
+def test_nearest_matches_a_brute_force_loop_in_a_weighted_metric():
     rng = np.random.default_rng(2)
     bb = PointBlocks(weights=(0.3, 2.5))
     tree = RRTTree(bb)
@@ -95,16 +96,10 @@ def test_nearest_and_k_nearest_match_a_brute_force_loop_in_a_weighted_metric():
         tree.add_vertex(v, parent_id=0, edge_cost=0.0)
     for query in rng.uniform(0, 10, size=(1000, 2)):
         dists = [loop_distance(bb.metric_weights, v, query) for v in vertices]
-        vid, conf = tree.get_nearest_config(query)
+        vid, conf, dist = tree.get_nearest_config(query)
         assert dists[vid] == pytest.approx(min(dists), abs=1e-12)
+        assert dist == pytest.approx(dists[vid], abs=1e-12)
         np.testing.assert_array_equal(conf, vertices[vid])
-    for query in rng.uniform(0, 10, size=(200, 2)):
-        dists = np.array([loop_distance(bb.metric_weights, v, query) for v in vertices])
-        ids, confs = tree.get_k_nearest_neighbors(query, 7)
-        np.testing.assert_allclose(dists[ids], np.sort(dists)[:7], atol=1e-12)
-        np.testing.assert_array_equal(confs, vertices[ids])
-    ids, _ = tree.get_k_nearest_neighbors([5, 5], 1000)
-    assert sorted(ids.tolist()) == list(range(300))
 
 
 def test_tree_rejects_bad_input():
@@ -122,8 +117,8 @@ def test_tree_rejects_bad_input():
         tree.add_vertex([1, 1, 1], parent_id=0)
     with pytest.raises(ValueError, match="finite"):
         tree.add_vertex([np.nan, 1], parent_id=0)
-    with pytest.raises(ValueError, match="k must"):
-        tree.get_k_nearest_neighbors([1, 1], 0)
+    with pytest.raises(ValueError, match="shape"):
+        tree.get_nearest_config([1, 1, 1])
     with pytest.raises(ValueError, match="metric_weights"):
         RRTTree(PointBlocks(weights=(1.0, 0.0)))
 
@@ -150,6 +145,10 @@ def test_default_sampler_bias_limits_and_seed():
     assert all(np.array_equal(always(goal), goal) for _ in range(100))
     with pytest.raises(ValueError, match="p_bias"):
         goal_biased_sampler(limits, 1.5)
+    with pytest.raises(ValueError, match="limits"):
+        goal_biased_sampler([[1.0, 0.0], [3.0, 4.0]], 0.2)
+    with pytest.raises(ValueError, match="limits"):
+        goal_biased_sampler([0.0, 1.0], 0.2)
 
 
 # --- the planner ----------------------------------------------------------------------------------

@@ -2,8 +2,9 @@
 
 The modified-DH chain of ``threeD.kinematics`` ends in the same wrist_3 frame as the classic
 (standard-DH) UR table d = (d1, 0, 0, d4, d5, d6), a = (0, a2, a3, 0, 0, 0),
-alpha = (pi/2, 0, 0, pi/2, -pi/2, 0); the solution below is written in that table, after
-K. P. Hawkins, "Analytic Inverse Kinematics for the Universal Robots UR-5/UR-10 Arms" (2013).
+alpha = (pi/2, 0, 0, pi/2, -pi/2, 0), its numbers read from ``UR5e_PARAMS.ur_dh``. The solution
+below is written in that table, after K. P. Hawkins, "Analytic Inverse Kinematics for the
+Universal Robots UR-5/UR-10 Arms" (2013).
 The end effector is the wrist_3 frame moved ``tool_length`` along its z axis; poses are 4x4
 homogeneous transforms in the base_link frame, metres and radians.
 """
@@ -16,10 +17,17 @@ import numpy as np
 
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
 
-D1, A2, A3, D4, D5, D6 = 0.1625, -0.425, -0.3922, 0.133, 0.0997, 0.0996
-_STD_D = (D1, 0.0, 0.0, D4, D5, D6)
-_STD_A = (0.0, A2, A3, 0.0, 0.0, 0.0)
-_STD_ALPHA = (math.pi / 2, 0.0, 0.0, math.pi / 2, -math.pi / 2, 0.0)
+# The standard-DH table of the same chain: the modified rows (alpha_{i-1}, a_{i-1}, d_i) regroup
+# into standard rows (d_i, a_i, alpha_i) by shifting a and alpha up one joint, because the first
+# modified row has alpha_0 = a_0 = 0 and the last standard row has a_6 = alpha_6 = 0. The theta
+# offsets are zero, so the joint angles of both tables agree.
+_ARM = Transform(UR5e_PARAMS())
+_DH = _ARM.ur_params.ur_dh
+_STD_D = _DH[:, 2]
+_STD_A = np.append(_DH[1:, 1], 0.0)
+_STD_ALPHA = np.append(_DH[1:, 0], 0.0)
+A2, A3 = float(_STD_A[1]), float(_STD_A[2])
+D4, D6 = float(_STD_D[3]), float(_STD_D[5])
 
 
 def _tool_offset(tool_length: float) -> np.ndarray:
@@ -46,7 +54,7 @@ def forward_kinematics(q, tool_length: float = 0.135) -> np.ndarray:
         Homogeneous transform from the end-effector frame to the base_link frame.
     """
     conf, single = as_conf_batch(q, name="q")
-    wrist_3 = Transform(UR5e_PARAMS()).link_transforms(conf)[:, 5]
+    wrist_3 = _ARM.link_transforms(conf)[:, 5]
     pose = wrist_3 @ _tool_offset(tool_length)
     return pose[0] if single else pose
 
@@ -113,6 +121,7 @@ def inverse_kinematics(pose, tool_length: float = 0.135, tol: float = 1e-7) -> n
     phi, psi = math.atan2(p05[1], p05[0]), math.acos(min(1.0, D4 / r05))
     p06 = flange[:3, 3]
     inv_flange = np.linalg.inv(flange)
+    x, y = inv_flange[:3, 0], inv_flange[:3, 1]
     for q1 in (phi + psi + math.pi / 2, phi - psi + math.pi / 2):
         s1, c1 = math.sin(q1), math.cos(q1)
         cos5 = (p06[0] * s1 - p06[1] * c1 - D4) / D6
@@ -121,7 +130,6 @@ def inverse_kinematics(pose, tool_length: float = 0.135, tol: float = 1e-7) -> n
         acos5 = math.acos(max(-1.0, min(1.0, cos5)))
         for q5 in (acos5, -acos5):
             s5 = math.sin(q5)
-            x, y = inv_flange[:3, 0], inv_flange[:3, 1]
             if abs(s5) < 1e-10:
                 q6 = 0.0
             else:

@@ -39,9 +39,10 @@ def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
     limits = np.asarray(limits, dtype=float)
     if limits.ndim != 2 or limits.shape[1] != 2 or not np.all(limits[:, 0] <= limits[:, 1]):
         raise ValueError(f"limits must be a (dof, 2) array of [low, high] rows, got {limits!r}")
-    p_bias = _check_p_bias(p_bias)
+    if isinstance(p_bias, bool) or not isinstance(p_bias, (int, float)) or not 0 <= p_bias <= 1:
+        raise ValueError(f"p_bias must be a number in [0, 1], got {p_bias!r}")
     rng = np.random.default_rng(seed)
-    low, high = limits[:, 0], limits[:, 1]
+    low, high = limits.T
 
     def sample(goal_conf) -> np.ndarray:
         if rng.random() < p_bias:
@@ -49,12 +50,6 @@ def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
         return rng.uniform(low, high)
 
     return sample
-
-
-def _check_p_bias(p_bias) -> float:
-    if isinstance(p_bias, bool) or not isinstance(p_bias, (int, float)) or not 0 <= p_bias <= 1:
-        raise ValueError(f"p_bias must be a number in [0, 1], got {p_bias!r}")
-    return float(p_bias)
 
 
 @dataclass
@@ -154,41 +149,38 @@ class RRTPlanner:
         # The metric is a weighted norm, so scaling the joint-space step scales its length.
         return near + (target - near) * (self.max_step / distance)
 
+    def _join_goal(self, tree: RRTTree, vid: int) -> int | None:
+        """Add the goal as a child of vertex ``vid`` when it is at most ``max_step`` away and the
+        segment to it is valid; return the goal's id, or None."""
+        near = tree.vertices[vid]
+        to_goal = float(self.bb.compute_distance(near, self.goal))
+        if to_goal <= self.max_step and self.bb.edge_validity_checker(near, self.goal):
+            return tree.add_vertex(self.goal, vid, to_goal)
+        return None
+
     def plan(self, progress: Callable[[int, int], None] | None = None) -> RRTResult:
         """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn.
 
         ``progress(iterations, nodes)``, when given, is called every ``PROGRESS_EVERY`` samples.
         """
         t0 = time.perf_counter()
-        bb, goal = self.bb, self.goal
-        tree = RRTTree(bb)
-        tree.add_vertex(self.start)
-        goal_id = None
-        start_to_goal = float(bb.compute_distance(self.start, goal))
-        if start_to_goal <= self.max_step and bb.edge_validity_checker(self.start, goal):
-            goal_id = tree.add_vertex(goal, 0, start_to_goal)
+        goal = self.goal
+        tree = RRTTree(self.bb)
+        goal_id = self._join_goal(tree, tree.add_vertex(self.start))
         iterations = 0
         while goal_id is None and iterations < self.max_iterations:
             iterations += 1
             if progress is not None and iterations % PROGRESS_EVERY == 0:
                 progress(iterations, len(tree))
             target = np.asarray(self.sampler(goal), dtype=float)
-            dist = tree.distances_to(target)
-            near_id = int(np.argmin(dist))
-            if dist[near_id] == 0:
+            near_id, near, dist = tree.get_nearest_config(target)
+            if dist == 0:
                 continue
-            near = tree.vertices[near_id]
-            new = self.extend(near, target, float(dist[near_id]))
-            if not bb.edge_validity_checker(near, new):
+            new = self.extend(near, target, dist)
+            if not self.bb.edge_validity_checker(near, new):
                 continue
-            new_id = tree.add_vertex(new, near_id, float(bb.compute_distance(near, new)))
-            if np.array_equal(new, goal):
-                goal_id = new_id
-                break
-            # Close enough to finish: join the goal directly when that segment is valid.
-            to_goal = float(bb.compute_distance(new, goal))
-            if to_goal <= self.max_step and bb.edge_validity_checker(new, goal):
-                goal_id = tree.add_vertex(goal, new_id, to_goal)
+            new_id = tree.add_vertex(new, near_id, float(self.bb.compute_distance(near, new)))
+            goal_id = new_id if np.array_equal(new, goal) else self._join_goal(tree, new_id)
         path = cost = None
         if goal_id is not None:
             path = tree.path_to(goal_id)

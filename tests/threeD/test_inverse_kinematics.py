@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from threeD import inverse_kinematics as ik
 from threeD.inverse_kinematics import forward_kinematics, inverse_kinematics
 
 
@@ -33,6 +34,16 @@ def test_batch_pose_equals_single():
     q = np.random.default_rng(0).uniform(-math.pi, math.pi, size=(30, 6))
     batch = forward_kinematics(q)
     assert np.array_equal(batch, np.stack([forward_kinematics(row) for row in q]))
+
+
+def test_standard_table_gives_the_modified_chain_pose():
+    # The IK works in the standard-DH table it derives from UR5e_PARAMS.ur_dh; its chain of joint
+    # transforms must end in the wrist_3 frame of the modified-DH chain.
+    for conf in np.random.default_rng(3).uniform(-math.pi, math.pi, size=(200, 6)):
+        chain = np.eye(4)
+        for i, theta in enumerate(conf):
+            chain = chain @ ik._std_dh(i, theta)
+        np.testing.assert_allclose(chain, forward_kinematics(conf, tool_length=0.0), atol=1e-12)
 
 
 @pytest.mark.parametrize("tool_length", [0.135, 0.0])
