@@ -1,4 +1,8 @@
-"""PRM on the planar arm: run_PRM(700, k = ceil(10 ln n)) per seed, and the whole P1/P2 study."""
+"""PRM on the planar arm: the fresh run at n = 700, k = ceil(10 ln n) per seed, and the P1/P2 study.
+
+The single runs are the study's points at n = 700 (the same milestones, sampled in chunks of 100,
+and the same roadmap as ``run_PRM(700, k)`` builds on them), so their median cost is the study's.
+"""
 
 from __future__ import annotations
 
@@ -8,32 +12,36 @@ import time
 from exercises import prm_study
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
-from twoD.prm import PRMController, resolve_k
+from twoD.prm import PRMController
 
 SEEDS = range(5)
 N = 700
+RULE = "10logn"
 
 
 def main() -> None:
     env = MapEnvironment()
     bb = BuildingBlocks2D(env)
-    k = resolve_k("10logn", N, bb.dof)
     times, costs = [], []
     for seed in SEEDS:
-        prm = PRMController(env.start, env.goal, bb, seed=seed)
-        path = prm.run_PRM(N, k)
-        times.append(prm.time)
-        costs.append(prm.cost)
-        shown = "no path" if path is None else f"cost {prm.cost:.3f} rad"
+        milestones, sample_s = prm_study.sample_milestones(
+            bb, prm_study.START, prm_study.GOAL, prm_study.NS, seed
+        )
+        prm = PRMController(prm_study.START, prm_study.GOAL, bb)
+        run = prm_study.fresh_run(prm, milestones, sample_s, N, RULE, seed)
+        times.append(run["runtime_s"])
+        costs.append(run["cost"])
+        shown = "no path" if run["cost"] is None else f"cost {run['cost']:.3f} rad"
         print(
-            f"run_PRM({N}, k={k}) seed {seed}: {prm.time:.3f} s, "
-            f"{prm.nodes} nodes, {prm.edges} edges, {shown}",
+            f"PRM n = {N}, k = {run['k']} seed {seed}: {run['runtime_s']:.3f} s "
+            f"(sampling {sample_s[:, 1].sum():.3f} s), {prm.nodes} nodes, {run['edges']} edges, "
+            f"{shown}",
             flush=True,
         )
     found = [c for c in costs if c is not None]
     quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
     print(
-        f"run_PRM({N}, k=ceil(10 ln n)={k}): median {statistics.median(times):.3f} s, "
+        f"PRM n = {N}, k = ceil(10 ln n): median {statistics.median(times):.3f} s, "
         f"best {min(times):.3f} s over {len(times)} seeds; {quality} "
         f"({len(found)}/{len(costs)} found)"
     )
@@ -42,11 +50,11 @@ def main() -> None:
     runs = prm_study.run_study(bb, seeds=SEEDS)
     total = time.perf_counter() - t0
     summary = prm_study.summarise(runs)
-    median = prm_study.median_cost(summary)
+    median = prm_study.median_cost(summary, RULE, N)
     shown = "no path" if median is None else f"{median:.3f} rad"
     ok = sum(r["success"] for r in runs)
     print(
         f"prm study ({len(prm_study.NS)} n x {len(prm_study.RULES)} k rules x {len(SEEDS)} seeds "
-        f"= {len(runs)} runs, {ok} found a path): {total:.1f} s; median cost at n = 700, "
+        f"= {len(runs)} fresh runs, {ok} found a path): {total:.1f} s; median cost at n = {N}, "
         f"k = ceil(10 ln n): {shown}"
     )

@@ -1,19 +1,17 @@
 """P1/P2 of spec 4.3: PRM path cost against the number of milestones n and against runtime.
 
-For every seed, rule for k and n = 100, 200, ..., 700 one PRM run is made between the spec's
-start and goal. Following the spec's TIP, a run grows its roadmap 100 milestones at a time: the
-milestones of a seed are sampled once, in timed chunks of 100, and the roadmap of (n, rule) is the
-one of (n - 100, rule) plus the next chunk, each new milestone joined to its k(n) nearest nodes
-(``PRMController.add_to_graph``). The roadmap at n is thus an incremental PRM with n milestones, in
-which every milestone found its neighbours when it arrived; one roadmap per (seed, rule) serves all
-seven n.
+Every point (n, k rule, seed), n = 100, 200, ..., 700, is a fresh PRM run between the spec's start
+and goal, the roadmap ``PRMController.run_PRM(n, k(n))`` builds: the symmetric k-nearest-neighbour
+graph of n milestones, made by one ``add_to_graph`` call after ``reset``, then a query. Following
+the spec's TIP, the samples are drawn in advance: per seed, the milestones are sampled once, in
+timed chunks of 100, and the run at n uses the first n of them, so the runs of one seed are nested
+in their milestones (not in their edges: k changes with n for most rules, and every run connects
+from scratch).
 
-Timing (``runtime_s``) is the full cost of the run that produced the roadmap at n, nothing shared
-left out: the time to sample its n milestones (the sum of the timed chunks it uses, so every rule
-pays for the sampling, although the samples are drawn once per seed), plus the time of every
-``add_to_graph`` call that grew its roadmap from the first chunk up to n (the controller's
-construction included), plus its query at n. Only the queries at smaller n are not counted: they
-are not part of the run at n.
+Timing (``runtime_s``) is the full cost of that one run: the time to sample its n milestones (the
+sum of the timed chunks it uses, so every rule pays for the sampling, although the samples are
+drawn once per seed), plus the time to reset the roadmap and connect the n milestones, plus its
+query.
 """
 
 from __future__ import annotations
@@ -46,9 +44,9 @@ RULE_LABELS = {
 }
 TIMING_DOC = (
     "runtime_s of (n, k_rule, seed) = time to sample its n milestones (sum of the timed chunks of "
-    "100 it uses) + time of every add_to_graph call that grew its roadmap up to n (construction "
-    "included) + time of its query at n; the roadmap at n is incremental: milestones arrive 100 at "
-    "a time and each is joined to its k(n) nearest nodes present after its chunk"
+    "100 it uses) + time to reset the roadmap and connect those n milestones in one add_to_graph "
+    "call (the symmetric k(n)-nearest-neighbour graph run_PRM builds) + time of its query; every "
+    "point is a fresh run on the first n milestones of its seed"
 )
 
 
@@ -57,6 +55,77 @@ def _check_ns(ns: Sequence[int]) -> list[int]:
     if not ns or ns[0] <= 0 or any(b <= a for a, b in itertools.pairwise(ns)):
         raise ValueError(f"ns must be increasing positive integers, got {ns}")
     return ns
+
+
+def sample_milestones(bb, start, goal, ns: Sequence[int], seed) -> tuple[np.ndarray, np.ndarray]:
+    """The milestones of one seed, drawn in timed chunks that end at each n of ``ns``.
+
+    Parameters
+    ----------
+    bb : building blocks (the planner interface of ``twoD.prm``)
+    start, goal : (dof,) array_like, query configurations (radians)
+    ns : increasing positive ints; chunk i holds milestones ns[i-1] .. ns[i] - 1
+    seed : int or np.random.Generator, source of the samples
+
+    Returns
+    -------
+    milestones : (ns[-1], dof) array
+        Valid configurations, in the order drawn (``PRMController.gen_coords``).
+    sample_s : (len(ns), 2) array
+        Row i: ns[i] and the seconds taken to sample chunk i; the sampling time of the first n
+        milestones is the sum of the rows with ns[i] <= n.
+    """
+    ns = _check_ns(ns)
+    sampler = PRMController(start, goal, bb, seed=seed)
+    chunks, sample_s = [], []
+    for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
+        t0 = time.perf_counter()
+        chunks.append(sampler.gen_coords(hi - lo))
+        sample_s.append((hi, time.perf_counter() - t0))
+    return np.concatenate(chunks), np.array(sample_s, dtype=float)
+
+
+def fresh_run(
+    prm: PRMController, milestones: np.ndarray, sample_s: np.ndarray, n: int, rule, seed
+) -> dict:
+    """One study point: ``run_PRM(n, k(n))`` on the first n of a seed's pre-sampled milestones.
+
+    The roadmap of ``prm`` is reset, the n milestones are connected by one ``add_to_graph`` call
+    (the symmetric k-nearest-neighbour graph of ``run_PRM``) and the start-goal query is solved.
+
+    Parameters
+    ----------
+    prm : PRMController
+        Controller for the study's start and goal; its roadmap is replaced.
+    milestones, sample_s : the output of ``sample_milestones`` for ``seed``
+    n : int, the number of milestones, one of the ends of the sampled chunks
+    rule : k rule understood by ``twoD.prm.resolve_k``
+    seed : int, recorded in the result
+
+    Returns
+    -------
+    dict
+        n, k_rule, k, seed, cost (rad, None when no path), runtime_s (seconds: sampling of the
+        n milestones + reset, connection and query), success, edges.
+    """
+    if n not in sample_s[:, 0]:
+        raise ValueError(f"n = {n} is not the end of a sampled chunk {sample_s[:, 0].tolist()}")
+    k = resolve_k(rule, n, prm.dof)
+    t0 = time.perf_counter()
+    prm.reset()
+    prm.add_to_graph(milestones[:n], k)
+    path = prm.shortest_path()
+    run_s = time.perf_counter() - t0
+    return {
+        "n": int(n),
+        "k_rule": str(rule),
+        "k": k,
+        "seed": int(seed),
+        "cost": prm.cost,
+        "runtime_s": float(sample_s[sample_s[:, 0] <= n, 1].sum()) + run_s,
+        "success": path is not None,
+        "edges": prm.edges,
+    }
 
 
 def run_study(
@@ -74,7 +143,8 @@ def run_study(
     ----------
     bb : building blocks (the planner interface of ``twoD.prm``)
     start, goal : (dof,) array_like, query configurations (radians)
-    ns : increasing positive ints, the milestone counts; a run at ns[i] extends the one at ns[i-1]
+    ns : increasing positive ints, the milestone counts; each is a fresh run on the first n
+        milestones of its seed
     rules : k rules understood by ``twoD.prm.resolve_k``
     seeds : seeds of the milestone samples, one independent repetition each
     progress : called with one line of text per (seed, rule)
@@ -89,39 +159,13 @@ def run_study(
         resolve_k(rule, ns[0], bb.dof)  # reject an unknown rule before any work
     runs = []
     for seed in seeds:
-        sampler = PRMController(start, goal, bb, seed=seed)
-        chunks, sample_s = [], []
-        for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
-            t0 = time.perf_counter()
-            chunks.append(sampler.gen_coords(hi - lo))
-            sample_s.append(time.perf_counter() - t0)
+        milestones, sample_s = sample_milestones(bb, start, goal, ns, seed)
+        prm = PRMController(start, goal, bb)
         for rule in rules:
-            t0 = time.perf_counter()
-            prm = PRMController(start, goal, bb)
-            build_s = time.perf_counter() - t0
-            found = 0
-            for i, n in enumerate(ns):
-                k = resolve_k(rule, n, bb.dof)
-                t0 = time.perf_counter()
-                prm.add_to_graph(chunks[i], k)
-                t1 = time.perf_counter()
-                path = prm.shortest_path()
-                t2 = time.perf_counter()
-                build_s += t1 - t0
-                found += path is not None
-                runs.append(
-                    {
-                        "n": n,
-                        "k_rule": rule,
-                        "k": k,
-                        "seed": int(seed),
-                        "cost": prm.cost,
-                        "runtime_s": sum(sample_s[: i + 1]) + build_s + (t2 - t1),
-                        "success": path is not None,
-                        "edges": prm.edges,
-                    }
-                )
+            for n in ns:
+                runs.append(fresh_run(prm, milestones, sample_s, n, rule, seed))
             if progress:
+                found = sum(r["success"] for r in runs[-len(ns) :])
                 progress(
                     f"seed {seed} k {rule:>6}: {found}/{len(ns)} paths, "
                     f"n = {ns[-1]} run {runs[-1]['runtime_s']:.2f} s"

@@ -1,4 +1,4 @@
-"""The P1/P2 study: its runs are genuine incremental PRM runs, timed in full, and drawn."""
+"""The P1/P2 study: every point is a fresh run_PRM build on its seed's milestones, timed in full."""
 
 import json
 import time
@@ -25,12 +25,14 @@ class SlowSquare:
     limits = np.array([[0.0, 1.0], [0.0, 1.0]])
     metric_weights = np.ones(2)
     pause = 0.02  # seconds per config_validity_checker call
+    edge_pause = 0.05  # seconds per edge_validity_checker call
 
     def config_validity_checker(self, q):
         time.sleep(self.pause)
         return np.linalg.norm(np.asarray(q) - 0.5, axis=-1) > 0.2
 
     def edge_validity_checker(self, q1, q2):
+        time.sleep(self.edge_pause)
         # Dense samples are enough here: only the timing of the study is under test.
         t = np.linspace(0, 1, 50)[:, None, None]
         pts = q1 + t * (q2 - q1)
@@ -40,39 +42,73 @@ class SlowSquare:
         return np.linalg.norm(np.asarray(a) - np.asarray(b), axis=-1)
 
 
-def test_runs_are_the_incremental_prm_of_their_seed(arm):
-    ns, rules, seeds = (100, 200), ("5", "10logn"), (0, 1)
+def test_milestones_are_the_seeds_samples_in_chunks(arm):
+    milestones, sample_s = prm_study.sample_milestones(
+        arm, prm_study.START, prm_study.GOAL, (100, 300), seed=3
+    )
+    # The same generator drawn by hand: 100, then 200 more.
+    sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=3)
+    by_hand = np.vstack([sampler.gen_coords(100), sampler.gen_coords(200)])
+    np.testing.assert_array_equal(milestones, by_hand)
+    assert sample_s.shape == (2, 2) and sample_s[:, 0].tolist() == [100, 300]
+    assert np.all(sample_s[:, 1] > 0)
+    assert arm.config_validity_checker(milestones).all()
+
+
+def test_points_are_fresh_run_prm_builds(arm):
+    ns, rules, seeds = (100, 200, 300), ("5", "10logn"), (0, 1)
     runs = prm_study.run_study(arm, ns=ns, rules=rules, seeds=seeds)
     assert len(runs) == len(ns) * len(rules) * len(seeds)
     assert {tuple(sorted(r)) for r in runs} == {
         ("cost", "edges", "k", "k_rule", "n", "runtime_s", "seed", "success")
     }
+    differs = 0
     for seed in seeds:
+        # The seed's milestones drawn by hand, 100 at a time.
+        sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=seed)
+        milestones = np.vstack([sampler.gen_coords(100) for _ in ns])
         for rule in rules:
-            # Rebuild the roadmap by hand: the seed's milestones in chunks of 100, k(n) per chunk.
-            sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=seed)
-            prm = PRMController(prm_study.START, prm_study.GOAL, arm)
-            for n in ns:
-                prm.add_to_graph(sampler.gen_coords(100), resolve_k(rule, n, 4))
-                prm.shortest_path()
+            incremental = PRMController(prm_study.START, prm_study.GOAL, arm)
+            for i, n in enumerate(ns):
+                k = resolve_k(rule, n, 4)
+                # run_PRM itself, fed the first n of those milestones instead of fresh samples.
+                prm = PRMController(prm_study.START, prm_study.GOAL, arm)
+                prm.gen_coords = lambda m, q=milestones: q[:m]
+                path = prm.run_PRM(n, k)
                 (got,) = [r for r in runs if (r["seed"], r["k_rule"], r["n"]) == (seed, rule, n)]
-                assert got["k"] == resolve_k(rule, n, 4)
-                assert got["success"] == (prm.cost is not None)
+                assert got["k"] == k
+                assert got["success"] == (path is not None)
                 assert got["cost"] == prm.cost
                 assert got["edges"] == prm.edges
+                # The roadmap grown 100 milestones at a time is another graph: this test tells
+                # a fresh run from an incremental one.
+                incremental.add_to_graph(milestones[i * 100 : (i + 1) * 100], k)
+                differs += incremental.edges != prm.edges
+    assert differs > 0
 
 
-def test_runtime_counts_sampling_and_grows_with_n():
+def test_fresh_run_rejects_an_n_between_chunks(arm):
+    milestones, sample_s = prm_study.sample_milestones(
+        arm, prm_study.START, prm_study.GOAL, (100,), seed=0
+    )
+    prm = PRMController(prm_study.START, prm_study.GOAL, arm)
+    with pytest.raises(ValueError, match="n = 50"):
+        prm_study.fresh_run(prm, milestones, sample_s, 50, "5", 0)
+
+
+def test_runtime_counts_sampling_connecting_and_query():
     bb = SlowSquare()
+    ns = (100, 200, 300)
     runs = prm_study.run_study(
-        bb, start=[0.05, 0.05], goal=[0.95, 0.95], ns=(100, 200, 300), rules=("5", "10"), seeds=[0]
+        bb, start=[0.05, 0.05], goal=[0.95, 0.95], ns=ns, rules=("5", "10"), seeds=[0]
     )
     for rule in ("5", "10"):
         times = [r["runtime_s"] for r in runs if r["k_rule"] == rule]
-        # Chunk i costs at least one sleeping validity call, and every rule pays for all of them.
+        # Run i samples i + 1 chunks (each at least one sleeping validity call) and connects its
+        # roadmap (at least one sleeping edge check); every rule pays for all of that.
         for i, t in enumerate(times):
-            assert t >= (i + 1) * bb.pause
-        assert times == sorted(times) and times[0] < times[-1]
+            assert t >= (i + 1) * bb.pause + bb.edge_pause
+        assert times[0] < times[-1]
 
 
 def test_summarise_by_hand():

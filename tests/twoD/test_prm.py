@@ -356,10 +356,16 @@ def dense(path, step):
     return np.vstack(pieces)
 
 
+# Paths re-checked, and the number of seeds tried to find them (most seeds find one).
+RECHECK_PATHS, RECHECK_MAX_SEEDS = 20, 40
+
+
 def test_arm_paths_are_collision_free_along_their_length(arm):
     env, bb = arm
     found = 0
-    for seed in range(20):
+    for seed in range(RECHECK_MAX_SEEDS):
+        if found == RECHECK_PATHS:
+            break
         prm = PRMController(env.start, env.goal, bb, seed=seed)
         path = prm.run_PRM(300, 10)
         if path is None:
@@ -369,7 +375,7 @@ def test_arm_paths_are_collision_free_along_their_length(arm):
         np.testing.assert_array_equal(path[-1], env.goal)
         assert bb.config_validity_checker(dense(path, RECHECK_STEP)).all(), seed
         assert prm.cost == pytest.approx(bb.compute_path_cost(path), rel=1e-12)
-    assert found >= 15
+    assert found == RECHECK_PATHS
 
 
 def test_arm_same_seed_same_path(arm):
