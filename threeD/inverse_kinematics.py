@@ -31,6 +31,10 @@ D4, D6 = float(_STD_D[3]), float(_STD_D[5])
 
 
 def _tool_offset(tool_length: float) -> np.ndarray:
+    if isinstance(tool_length, bool) or not isinstance(tool_length, (int, float, np.floating)):
+        raise ValueError(
+            f"tool_length must be a non-negative number of metres, got {tool_length!r}"
+        )
     if not (math.isfinite(tool_length) and tool_length >= 0):
         raise ValueError(f"tool_length must be a non-negative number of metres, got {tool_length}")
     offset = np.eye(4)
