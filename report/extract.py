@@ -201,25 +201,151 @@ PRM_RULES = {
 }
 
 
-def _mean_artefact(runs: list[dict], rules: list[str], ns: list[int]) -> str:
-    """A sentence on a rise of a mean cost with n caused by averaging only the successful seeds."""
+def _by_point(runs: list[dict]) -> dict[tuple, dict]:
+    """The runs keyed by (k_rule, seed, n)."""
+    return {(r["k_rule"], int(r["seed"]), int(r["n"])): r for r in runs}
+
+
+def _ns_text(ns) -> str:
+    return "$n=" + ", ".join(str(n) for n in ns) + "$"
+
+
+def _later_failures(runs: list[dict], rules: list[str], seeds: list[int], ns: list[int]) -> str:
+    """A sentence on the runs beyond the smallest n that found no path."""
+    at = _by_point(runs)
+    parts, lost = [], 0
     for rule in rules:
-        stats = []
-        for n in ns:
-            group = [r for r in runs if r["k_rule"] == rule and int(r["n"]) == n]
-            costs = [r["cost"] for r in group if r["success"]]
-            stats.append((n, np.mean(costs) if costs else math.nan, len(costs), len(group)))
-        for (n0, c0, s0, g0), (n1, c1, _, _) in itertools.pairwise(stats):
-            if s0 < g0 and c1 > c0:
-                return (
-                    f"Yet the mean of {_rule_label(rule)} goes from {fixed(c0, 2)} at $n={n0}$ to "
-                    f"{fixed(c1, 2)} at $n={n1}$: at $n={n0}$ only {s0} of {g0} seeds found a "
-                    "path, and the mean covers the lucky ones."
+        for seed in seeds:
+            missed = [n for n in ns[1:] if not at[(rule, seed, n)]["success"]]
+            if missed:
+                parts.append(f"{_rule_label(rule)}, seed {seed}, at {_ns_text(missed)}")
+                lost += sum(
+                    any(at[(rule, seed, m)]["success"] for m in ns if m < n) for n in missed
                 )
-    return (
-        "So the means fall too; but where some seeds found no path, a mean covers only the lucky "
-        "ones."
+    count = sum(not r["success"] for r in runs if int(r["n"]) != ns[0])
+    if not count:
+        return f"Every run with more than {ns[0]} milestones found a path."
+    text = (
+        f"The other {integer(count)} {'is' if count == 1 else 'are'} {'; '.join(parts)}"
+        f"{'' if len(parts) == 1 else ' (rule, seed, $n$)'}"
     )
+    if not lost:
+        return text + ": seeds that had found no path with fewer milestones either."
+    which = ("each" if count > 1 else "") if lost == count else f"{integer(lost)} of them"
+    which = f", {which} " if which else " "
+    return (
+        text + f"{which}after the same seed and rule had found a path with fewer milestones. "
+        "A fresh roadmap with more milestones need not stay connected: its $k$ nearest "
+        "neighbours are nearer, so its edges are shorter, and a link its sparser predecessor had "
+        "can be gone."
+    )
+
+
+def _seed_rises(runs: list[dict], rules: list[str], seeds: list[int], ns: list[int]) -> dict:
+    """Changes of one seed's cost from n to the next n, where both runs found a path.
+
+    Returns a dict rule -> list of (cost change, seed, n0, n1).
+    """
+    at = _by_point(runs)
+    out = {}
+    for rule in rules:
+        out[rule] = [
+            (at[(rule, s, n1)]["cost"] - at[(rule, s, n0)]["cost"], s, n0, n1)
+            for s in seeds
+            for n0, n1 in itertools.pairwise(ns)
+            if at[(rule, s, n0)]["success"] and at[(rule, s, n1)]["success"]
+        ]
+    return out
+
+
+def _rise_groups(steps: dict, runs: list[dict]) -> str:
+    """A sentence comparing per-seed rises of the rules with k <= 10 at every n and the others."""
+    kmax = defaultdict(int)
+    for r in runs:
+        kmax[r["k_rule"]] = max(kmax[r["k_rule"]], int(r["k"]))
+    groups = [
+        ("the rules that never use more than 10 neighbours", [q for q in steps if kmax[q] <= 10]),
+        ("the rules with more", [q for q in steps if kmax[q] > 10]),
+    ]
+    parts, shares = [], []
+    for name, members in groups:
+        d = np.array([x[0] for q in members for x in steps[q]], dtype=float)
+        if not len(d):
+            continue
+        up = d[d > 1e-9]
+        size = rf", by up to {fixed(up.max(), 2)}\,rad" if len(up) else ""
+        labels = ", ".join(_rule_label(q) for q in members)
+        parts.append(f"for {name} ({labels}) in {len(up)} of {len(d)} steps{size}")
+        shares.append((len(up) / len(d), up.max() if len(up) else 0.0))
+    if not parts:
+        return ""
+    parts[0] = parts[0].replace(") in ", ") it rose in ", 1)
+    text = "; ".join(parts)
+    text = text[0].upper() + text[1:] + "."
+    if len(shares) == 2 and shares[1][0] < shares[0][0] and shares[1][1] < shares[0][1]:
+        text += " With more neighbours the rises are rarer and smaller."
+    return text
+
+
+def _mean_rises(runs: list[dict], rules: list[str], seeds: list[int], ns: list[int]) -> str:
+    """A sentence on the rises of the mean cost with n and the part seeds without a path play."""
+    at = _by_point(runs)
+    rises = steps = artefacts = 0
+    example = None
+    for rule in rules:
+        for n0, n1 in itertools.pairwise(ns):
+            ok0 = [s for s in seeds if at[(rule, s, n0)]["success"]]
+            ok1 = [s for s in seeds if at[(rule, s, n1)]["success"]]
+            if not ok0 or not ok1:
+                continue
+            steps += 1
+            m0 = np.mean([at[(rule, s, n0)]["cost"] for s in ok0])
+            m1 = np.mean([at[(rule, s, n1)]["cost"] for s in ok1])
+            if m1 <= m0 + 1e-9:
+                continue
+            rises += 1
+            both = [s for s in ok0 if s in ok1]
+            if ok0 == ok1 or not both:
+                continue
+            c0 = np.mean([at[(rule, s, n0)]["cost"] for s in both])
+            c1 = np.mean([at[(rule, s, n1)]["cost"] for s in both])
+            if c1 <= c0:  # the seeds present at both n got cheaper: the mean rose by membership
+                artefacts += 1
+                joined = [at[(rule, s, n1)]["cost"] for s in ok1 if s not in ok0]
+                if example is None and joined:
+                    example = (rule, n0, n1, m0, m1, ok0, ok1, both, c0, c1, np.mean(joined))
+    text = f"The mean cost rose in {rises} of the {steps} steps of $n$ over all rules."
+    if example:
+        rule, n0, n1, m0, m1, ok0, ok1, both, c0, c1, late = example
+        joined = len(ok1) - len(both)
+        text += (
+            f" In {artefacts} of them a seed without a path is the cause, not a costlier roadmap: "
+            f"the mean of {_rule_label(rule)} goes from {fixed(m0, 2)} at $n={n0}$ (over "
+            f"{_count(len(ok0), 'seed')}) to {fixed(m1, 2)} at $n={n1}$ (over {len(ok1)}), yet "
+            f"over the {_count(len(both), 'seed')} with a path at both it falls from "
+            f"{fixed(c0, 2)} to {fixed(c1, 2)}; the {_count(joined, 'seed')} that "
+            f"{'joins' if joined == 1 else 'join'} at $n={n1}$ cost {fixed(late, 2)} on average "
+            "there. A seed that finds no path leaves the mean"
+            + (", and here the seeds that failed were the costly ones." if late > c1 else ".")
+        )
+    elif artefacts:
+        text += (
+            f" In {artefacts} of them a seed without a path is the cause, not a costlier roadmap: "
+            "the seeds with a path at both $n$ got cheaper."
+        )
+    own = rises - artefacts
+    if own:
+        if own == 1:
+            subject = "The other is a rise" if artefacts else "It is a rise"
+        else:
+            subject = f"The other {own} are rises" if artefacts else f"All {own} are rises"
+        text += f" {subject} of the seeds' own costs that {len(seeds)} seeds do not average out."
+    return text
+
+
+def _count(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless n is 1."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _rule_key(rule: str) -> str:
@@ -282,15 +408,22 @@ def _prm_study(data, src: Source, v: Values) -> None:
     v["prm.fail.pct"] = percent(len(failed) / len(runs))
     where = sorted({int(r["n"]) for r in failed})
     v["prm.fail.where"] = ", ".join(f"$n={n}$" for n in where) if where else "no $n$"
-    v["prm.fail.kmax"] = str(max((int(r["k"]) for r in failed), default=0))
-    # Smallest k that connected every seed at the n where runs failed.
+    first = [r for r in failed if int(r["n"]) == ns[0]]
+    v["prm.fail.first"] = integer(len(first))
+    v["prm.fail.kmax"] = str(max((int(r["k"]) for r in first), default=0))
+    # Smallest k that connected every seed at the smallest n.
     fine = [
         int(r["k"])
         for r in runs
-        if int(r["n"]) in where
+        if int(r["n"]) == ns[0]
         and all(x["success"] for x in runs if x["k_rule"] == r["k_rule"] and x["n"] == r["n"])
     ]
     v["prm.fail.kok"] = str(min(fine)) if fine else "none"
+    if len({(r["k_rule"], int(r["seed"]), int(r["n"])) for r in runs}) != len(runs) or len(
+        runs
+    ) != len(rules) * len(seeds) * len(ns):
+        raise Malformed(f"{src.file}: expected one run per (k_rule, seed, n)")
+    v["prm.fail.later"] = _later_failures(runs, rules, seeds, ns)
     cost_rows, time_rows, at_max, points = [], [], {}, []
     for rule in rules:
         key = _rule_key(rule)
@@ -331,20 +464,24 @@ def _prm_study(data, src: Source, v: Values) -> None:
             v[f"prm.{key}.spread"] = fixed(ok.max() - ok.min(), 2)
         cost_rows.append(f"{_rule_label(rule)} & " + " & ".join(cells) + r" \\")
         time_rows.append(f"{_rule_label(rule)} & " + " & ".join(tcells) + r" \\")
-    # Steps of n at which one seed's path got costlier (an incremental roadmap never does).
-    rises = steps = 0
-    for rule in rules:
-        for seed in seeds:
-            mine = sorted(
-                (r for r in runs if r["k_rule"] == rule and int(r["seed"]) == seed),
-                key=lambda r: int(r["n"]),
-            )
-            c = np.array([r["cost"] for r in mine if r["success"]], dtype=float)
-            rises += int(np.sum(np.diff(c) > 1e-9))
-            steps += max(len(c) - 1, 0)
-    v["prm.artefact"] = _mean_artefact(runs, rules, ns)
-    v["prm.seedrises"] = integer(rises)
-    v["prm.seedsteps"] = integer(steps)
+    # Steps of n at which one seed's path got costlier (fresh roadmaps do not nest).
+    seed_steps = _seed_rises(runs, rules, seeds, ns)
+    deltas = [x for rule in rules for x in seed_steps[rule]]
+    ups = [x for x in deltas if x[0] > 1e-9]
+    v["prm.seedrises"] = integer(len(ups))
+    v["prm.seedsteps"] = integer(len(deltas))
+    v["prm.seedrises.pct"] = percent(len(ups) / len(deltas), 0) if deltas else "none"
+    v["prm.rise.max"], v["prm.rise.where"] = fixed(0, 2), "no seed"
+    if ups:
+        rule = next(q for q in rules for x in seed_steps[q] if x == max(ups))
+        d, seed, n0, n1 = max(ups)
+        v["prm.rise.max"] = fixed(d, 2)
+        v["prm.rise.where"] = f"{_rule_label(rule)}, seed {seed}, $n={n0}\\to{n1}$"
+    v["prm.rise.most"] = (
+        f", by at most {v.text['prm.rise.max']}\\,rad ({v.text['prm.rise.where']})" if ups else ""
+    )
+    v["prm.rise.groups"] = _rise_groups(seed_steps, runs)
+    v["prm.artefact"] = _mean_rises(runs, rules, seeds, ns)
     v["prm.table.cols"] = "r" * len(ns)
     v["prm.table.head"] = " & ".join(f"$n={n}$" for n in ns)
     v["prm.table.cost.body"] = " ".join(cost_rows)

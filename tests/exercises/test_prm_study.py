@@ -159,3 +159,59 @@ def test_cli_bad_input_is_one_line_and_status_2(argv, message, tmp_path, capsys)
     assert run.main([*argv, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def hand_study() -> dict:
+    """Two rules, two seeds, n = 100, 200, 300; costs chosen so every count is known.
+
+    k = 5: seed 0 costs 10, 9.5, 9; seed 1 none, 12, 13 (one rise).
+    k = ceil(10 ln n): seed 0 costs 8, 7, 7; seed 1 9, 8, none (a path lost at n = 300).
+    """
+    costs = {
+        ("5", 0): [10.0, 9.5, 9.0],
+        ("5", 1): [None, 12.0, 13.0],
+        ("10logn", 0): [8.0, 7.0, 7.0],
+        ("10logn", 1): [9.0, 8.0, None],
+    }
+    runs = [
+        {
+            "n": n,
+            "k_rule": rule,
+            "k": resolve_k(rule, n, 4),
+            "seed": seed,
+            "cost": c,
+            "runtime_s": n * resolve_k(rule, n, 4) * 1e-5,
+            "success": c is not None,
+            "edges": n,
+        }
+        for (rule, seed), row in costs.items()
+        for n, c in zip((100, 200, 300), row, strict=True)
+    ]
+    return prm_study.study_json(runs)
+
+
+def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
+    from report.extract import generate
+
+    (tmp_path / "prm_study.json").write_text(json.dumps(hand_study()))
+    v = generate(tmp_path, ["prm_study.json"]).text
+    # Steps where both runs found a path: k = 5 seed 0: 2, seed 1: 1; 10 ln n seed 0: 2, seed 1: 1.
+    assert (v["prm.seedrises"], v["prm.seedsteps"]) == ("1", "6")
+    assert v["prm.rise.max"] == "1.00"
+    assert "seed 1, $n=200\\to300$" in v["prm.rise.where"]
+    assert "in 1 of 3 steps, by up to 1.00" in v["prm.rise.groups"]
+    assert "in 0 of 3 steps" in v["prm.rise.groups"]
+    # Means of k = 5: 10 (seed 0 alone), 10.75, 11: two rises; the first only because seed 1
+    # joins (seed 0 alone falls 10 -> 9.5), the second a rise of seed 1 itself. The means of
+    # 10 ln n fall: 8.5, 7.5, 7.
+    text = v["prm.artefact"]
+    assert text.startswith("The mean cost rose in 2 of the 4 steps")
+    assert "In 1 of them a seed without a path is the cause" in text
+    assert "from 10.00 at $n=100$ (over 1 seed) to 10.75 at $n=200$ (over 2)" in text
+    assert "falls from 10.00 to 9.50; the 1 seed that joins at $n=200$ cost 12.00" in text
+    assert "The other is a rise of the seeds' own costs" in text
+    # Failures: one at n = 100 (k = 5), one lost at n = 300 (10 ln n, seed 1).
+    assert (v["prm.fail"], v["prm.fail.first"], v["prm.fail.kmax"]) == ("2", "1", "5")
+    assert v["prm.fail.kok"] == str(resolve_k("10logn", 100, 4))
+    later = v["prm.fail.later"]
+    assert later.startswith("The other 1 is $k=\\lceil 10\\ln n\\rceil$, seed 1, at $n=300$ after")
