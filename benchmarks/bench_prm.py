@@ -1,7 +1,9 @@
-"""PRM on the planar arm: the fresh run at n = 700, k = ceil(10 ln n) per seed, and the P1/P2 study.
+"""PRM on the planar arm: ``run_PRM(700, ceil(10 ln n))`` per seed, the study's points at the same
+n and k, and the whole P1/P2 study.
 
-The single runs are the study's points at n = 700 (the same milestones, sampled in chunks of 100,
-and the same roadmap as ``run_PRM(700, k)`` builds on them), so their median cost is the study's.
+``run_PRM`` samples its 700 milestones in one call; the study's points use milestones sampled in
+chunks of 100 (the spec's TIP) and build the same kind of roadmap on them, so their median cost is
+the study's (the two sets of milestones differ, hence so do the costs).
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import time
 from exercises import prm_study
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
-from twoD.prm import PRMController
+from twoD.prm import PRMController, resolve_k
 
 SEEDS = range(5)
 N = 700
@@ -22,6 +24,27 @@ RULE = "10logn"
 def main() -> None:
     env = MapEnvironment()
     bb = BuildingBlocks2D(env)
+    k = resolve_k(RULE, N, bb.dof)
+    times, costs = [], []
+    for seed in SEEDS:
+        prm = PRMController(env.start, env.goal, bb, seed=seed)
+        path = prm.run_PRM(N, k)
+        times.append(prm.time)
+        costs.append(prm.cost)
+        shown = "no path" if path is None else f"cost {prm.cost:.3f} rad"
+        print(
+            f"run_PRM({N}, k={k}) seed {seed}: {prm.time:.3f} s, {prm.nodes} nodes, "
+            f"{prm.edges} edges, {shown}",
+            flush=True,
+        )
+    found = [c for c in costs if c is not None]
+    quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
+    print(
+        f"run_PRM({N}, k=ceil(10 ln n)={k}): median {statistics.median(times):.3f} s, "
+        f"best {min(times):.3f} s over {len(times)} seeds; {quality} "
+        f"({len(found)}/{len(costs)} found)"
+    )
+
     times, costs = [], []
     for seed in SEEDS:
         milestones, sample_s = prm_study.sample_milestones(
@@ -33,7 +56,7 @@ def main() -> None:
         costs.append(run["cost"])
         shown = "no path" if run["cost"] is None else f"cost {run['cost']:.3f} rad"
         print(
-            f"PRM n = {N}, k = {run['k']} seed {seed}: {run['runtime_s']:.3f} s "
+            f"study point n = {N}, k = {run['k']} seed {seed}: {run['runtime_s']:.3f} s "
             f"(sampling {sample_s[:, 1].sum():.3f} s), {prm.nodes} nodes, {run['edges']} edges, "
             f"{shown}",
             flush=True,
@@ -41,7 +64,7 @@ def main() -> None:
     found = [c for c in costs if c is not None]
     quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
     print(
-        f"PRM n = {N}, k = ceil(10 ln n): median {statistics.median(times):.3f} s, "
+        f"study points n = {N}, k = ceil(10 ln n): median {statistics.median(times):.3f} s, "
         f"best {min(times):.3f} s over {len(times)} seeds; {quality} "
         f"({len(found)}/{len(costs)} found)"
     )

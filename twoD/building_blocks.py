@@ -441,8 +441,10 @@ class BuildingBlocks2D:
         computed); any invalid midpoint rejects the edge, and an edge still not certified after
         ``max_depth`` halvings is rejected as well. Hence nothing slips between checks: a True
         answer is a proof, and a False answer is a false positive only for an edge that passes
-        within about D / 2**max_depth of a collision. All pending steps of all edges are
-        processed together, one batch per level.
+        within about D / 2**max_depth of a collision, or for an edge leaving a configuration
+        with a joint exactly on the map border (clearance 0 there, so no step from it is ever
+        certified; random samples hit the border with probability zero). All pending steps of
+        all edges are processed together, one batch per level.
         """
         valid, _ = self.edge_check_steps(q1, q2)
         return bool(valid[0]) if np.ndim(q1) == 1 and np.ndim(q2) == 1 else valid
