@@ -44,3 +44,18 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
 def write_json(path: str | os.PathLike, data) -> Path:
     """Write ``data`` as indented JSON to ``path`` atomically; return the path."""
     return write_text(path, json.dumps(data, indent=2) + "\n")
+
+
+def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:
+    """Save a matplotlib figure to ``path`` atomically and close it, even on failure.
+
+    ``savefig_kwargs`` go to ``Figure.savefig`` (for example ``dpi``). Returns the path.
+    """
+    import matplotlib.pyplot as plt  # only callers that draw pay for matplotlib
+
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, **savefig_kwargs)
+    finally:
+        plt.close(fig)
+    return Path(path)

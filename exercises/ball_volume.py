@@ -38,7 +38,7 @@ import numpy as np  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 from scipy.special import gamma as gamma_function  # noqa: E402
 
-from outputs import atomic_path, write_json  # noqa: E402
+from outputs import save_figure, write_json  # noqa: E402
 
 DIMENSIONS = tuple(range(2, 11))
 EPSILONS = (0.2, 0.1, 0.01)
@@ -272,9 +272,7 @@ def draw(study: BallVolumeStudy, path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=150)
-    plt.close(fig)
+    save_figure(fig, path, dpi=150)
 
 
 def draw_connection(study: BallVolumeStudy, path) -> None:
@@ -293,9 +291,7 @@ def draw_connection(study: BallVolumeStudy, path) -> None:
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=150)
-    plt.close(fig)
+    save_figure(fig, path, dpi=150)
 
 
 def to_json(study: BallVolumeStudy) -> dict:

@@ -38,7 +38,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from outputs import atomic_path, write_json  # noqa: E402
+from outputs import atomic_path, save_figure, write_json  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CACHE = ROOT / ".cache" / "random_samples_100k.npy"
@@ -214,9 +214,7 @@ def draw(study: InflationStudy, path) -> None:
         ax.set_title(f"environment {env.env_idx}: factor 1.0 is the ground truth")
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=150)
-    plt.close(fig)
+    save_figure(fig, path, dpi=150)
 
 
 def to_json(study: InflationStudy) -> dict:

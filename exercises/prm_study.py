@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from outputs import atomic_path  # noqa: E402
+from outputs import save_figure  # noqa: E402
 from twoD.prm import K_RULE_DOC, K_RULES, PRMController, resolve_k  # noqa: E402
 
 NS = tuple(range(100, 701, 100))
@@ -267,9 +267,7 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
     if x_key == "runtime_mean":
         bottom.set_xscale("log")
     fig.tight_layout()
-    with atomic_path(out_png) as tmp:
-        fig.savefig(tmp, dpi=130)
-    plt.close(fig)
+    save_figure(fig, out_png, dpi=130)
     return Path(out_png)
 
 

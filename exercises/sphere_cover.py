@@ -53,7 +53,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import quad  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
-from outputs import atomic_path, write_json  # noqa: E402
+from outputs import save_figure, write_json  # noqa: E402
 
 LENGTH = 10.0  # cylinder length in units of its radius r
 SPHERE_COUNTS = (1, 2, 5, 10)
@@ -271,9 +271,7 @@ def draw(results: list[CoverResult], path) -> None:
         ax.set_visible(False)
     fig.suptitle("Covering a cylinder (radius r, length 10 r) with k equal spheres")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=150)
-    plt.close(fig)
+    save_figure(fig, path, dpi=150)
 
 
 def to_json(results: list[CoverResult], seed: int = 0) -> dict:

@@ -35,3 +35,22 @@ def test_written_file_has_the_mode_of_a_plain_open(tmp_path):
     plain.write_text("x")
     path = write_json(tmp_path / "a.json", {})
     assert path.stat().st_mode == plain.stat().st_mode
+
+
+def test_save_figure_writes_whole_and_closes_the_figure(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from outputs import save_figure
+
+    fig = plt.figure()
+    path = save_figure(fig, tmp_path / "f.png", dpi=20)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not plt.fignum_exists(fig.number)
+    broken = plt.figure()
+    with pytest.raises(ValueError):
+        save_figure(broken, tmp_path / "g.png", dpi=20, format="no-such-format")
+    assert not plt.fignum_exists(broken.number)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
