@@ -15,6 +15,15 @@ from threeD.environment import Environment
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
 
 
+def _number(value, name: str, expected: str, ok) -> float:
+    """``value`` as a float when it is a finite real number with ``ok(value)``; else a ValueError
+    saying that ``name`` must be ``expected``."""
+    real = not isinstance(value, bool) and isinstance(value, (int, float, np.floating))
+    if not (real and math.isfinite(value) and ok(value)):
+        raise ValueError(f"{name} must be {expected}, got {value!r}")
+    return float(value)
+
+
 class BuildingBlocks3D:
     """Sampling, collision checking, local planning and distances for the UR5e.
 
@@ -92,15 +101,9 @@ class BuildingBlocks3D:
         self.rng = np.random.default_rng(seed)
         self.limits = np.asarray(ur_params.mechanical_limits, dtype=float)
         self.metric_weights = np.asarray(ur_params.metric_weights, dtype=float)
-        if isinstance(certify_margin, bool) or not isinstance(certify_margin, (int, float)):
-            raise ValueError(
-                f"certify_margin must be a positive number of metres, got {certify_margin!r}"
-            )
-        if not (math.isfinite(certify_margin) and certify_margin > 0):
-            raise ValueError(
-                f"certify_margin must be a positive number of metres, got {certify_margin!r}"
-            )
-        self.certify_margin = float(certify_margin)
+        self.certify_margin = _number(
+            certify_margin, "certify_margin", "a positive number of metres", lambda v: v > 0
+        )
         self.certify_edges = bool(certify_edges)
         self.checker = SphereCollisionChecker(transform, env, chunk_size)
         # Finer margins (with denser configurations) retry the edges a coarser one cannot
@@ -128,11 +131,9 @@ class BuildingBlocks3D:
 
     @resolution.setter
     def resolution(self, value: float) -> None:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"resolution must be a positive number of radians, got {value!r}")
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"resolution must be a positive number of radians, got {value!r}")
-        self._resolution = float(value)
+        self._resolution = _number(
+            value, "resolution", "a positive number of radians", lambda v: v > 0
+        )
 
     @property
     def p_bias(self) -> float:
@@ -141,11 +142,7 @@ class BuildingBlocks3D:
 
     @p_bias.setter
     def p_bias(self, value: float) -> None:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"p_bias must be a probability in [0, 1], got {value!r}")
-        if not 0.0 <= value <= 1.0:
-            raise ValueError(f"p_bias must be a probability in [0, 1], got {value!r}")
-        self._p_bias = float(value)
+        self._p_bias = _number(value, "p_bias", "a probability in [0, 1]", lambda v: 0 <= v <= 1)
 
     @property
     def min_configs(self) -> int:
