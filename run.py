@@ -28,6 +28,15 @@ def _add_out(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_k(parser: argparse.ArgumentParser, default: str) -> None:
+    parser.add_argument(
+        "--k",
+        default=default,
+        help=f"neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default {default}; "
+        "logarithms natural, rounded up)",
+    )
+
+
 def _done(*paths) -> None:
     for path in paths:
         print(f"wrote {path}")
@@ -631,12 +640,7 @@ def build_parser() -> OneLineParser:
 
     p = sub.add_parser("prm", help="PRM path of the planar arm, with PNG and GIF (section 4.3)")
     p.add_argument("--n", type=int, default=700, help="number of milestones (default 700)")
-    p.add_argument(
-        "--k",
-        default="10logn",
-        help="neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default 10logn; "
-        "logarithms natural, rounded up)",
-    )
+    _add_k(p, "10logn")
     p.add_argument("--seed", type=int, default=0, help="seed of the milestones (default 0)")
     p.add_argument("--map", type=Path, default=ROOT / "twoD" / "map_mp.json", help="map JSON")
     _add_out(p)
@@ -714,11 +718,7 @@ def build_parser() -> OneLineParser:
         p.add_argument("--no-gif", action="store_true", help="skip the PNG and the GIF")
         if name == "ur5e-prm":
             p.add_argument("--n", type=int, default=200, help="number of milestones (default 200)")
-            p.add_argument(
-                "--k",
-                default="kprm",
-                help="neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default kprm)",
-            )
+            _add_k(p, "kprm")
             p.set_defaults(func=cmd_ur5e_prm)
         else:
             p.add_argument(

@@ -21,6 +21,16 @@ N = 700
 RULE = "10logn"
 
 
+def _print_summary(label: str, times: list[float], costs: list) -> None:
+    """One line: median and best time over the seeds, median cost of those that found a path."""
+    found = [c for c in costs if c is not None]
+    quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
+    print(
+        f"{label}: median {statistics.median(times):.3f} s, best {min(times):.3f} s over "
+        f"{len(times)} seeds; {quality} ({len(found)}/{len(costs)} found)"
+    )
+
+
 def main() -> None:
     env = MapEnvironment()
     bb = BuildingBlocks2D(env)
@@ -37,13 +47,7 @@ def main() -> None:
             f"{prm.edges} edges, {shown}",
             flush=True,
         )
-    found = [c for c in costs if c is not None]
-    quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
-    print(
-        f"run_PRM({N}, k=ceil(10 ln n)={k}): median {statistics.median(times):.3f} s, "
-        f"best {min(times):.3f} s over {len(times)} seeds; {quality} "
-        f"({len(found)}/{len(costs)} found)"
-    )
+    _print_summary(f"run_PRM({N}, k=ceil(10 ln n)={k})", times, costs)
 
     times, costs = [], []
     for seed in SEEDS:
@@ -61,13 +65,7 @@ def main() -> None:
             f"{shown}",
             flush=True,
         )
-    found = [c for c in costs if c is not None]
-    quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
-    print(
-        f"study points n = {N}, k = ceil(10 ln n): median {statistics.median(times):.3f} s, "
-        f"best {min(times):.3f} s over {len(times)} seeds; {quality} "
-        f"({len(found)}/{len(costs)} found)"
-    )
+    _print_summary(f"study points n = {N}, k = ceil(10 ln n)", times, costs)
 
     t0 = time.perf_counter()
     runs = prm_study.run_study(bb, seeds=SEEDS)
