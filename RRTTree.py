@@ -4,11 +4,101 @@ The tree knows the robot only through the building blocks' metric: ``bb.metric_w
 (dof,)) with distance(a, b) = sqrt(sum_i w_i (a_i - b_i)^2), the same metric as
 ``bb.compute_distance``. Vertices live in one growing (capacity, dof) array, so a nearest-vertex
 query is a single vectorised pass over the tree instead of a Python loop over its vertices.
+
+The course's interface (``vertices`` and ``edges`` as mappings, ``add_vertex`` / ``add_edge``,
+``get_nearest_config`` -> (id, config), ``get_k_nearest_neighbors``, ...) reads and writes the same
+arrays: ``vertices[i]`` is a small view of row i, ``edges`` maps each attached vertex to its parent.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping, MutableMapping
+
 import numpy as np
+
+NO_PARENT = -1
+
+
+class RRTVertex:
+    """A view of one vertex of an ``RRTTree``: ``config`` (read-only (dof,) array), ``cost``
+    (read and write: the cost of the tree path from the root, the building blocks' metric) and,
+    for the inspection task, ``inspected_points``."""
+
+    __slots__ = ("_tree", "_id")
+
+    def __init__(self, tree: RRTTree, vid: int):
+        self._tree, self._id = tree, vid
+
+    @property
+    def config(self) -> np.ndarray:
+        row = self._tree._configs[self._id]
+        row.flags.writeable = False
+        return row
+
+    @property
+    def cost(self) -> float:
+        return float(self._tree._costs[self._id])
+
+    @cost.setter
+    def cost(self, value: float) -> None:
+        self.set_cost(value)
+
+    def set_cost(self, cost: float) -> None:
+        """Set the vertex's cost (for planners that rewire the tree, as RRT* does)."""
+        if not cost >= 0:
+            raise ValueError(f"cost must be a non-negative number, got {cost!r}")
+        self._tree._costs[self._id] = float(cost)
+
+    @property
+    def inspected_points(self):
+        return self._tree._inspected.get(self._id)
+
+    def __repr__(self) -> str:
+        return f"RRTVertex(id={self._id}, config={self.config.tolist()}, cost={self.cost:g})"
+
+
+class _Vertices(Mapping):
+    """``RRTTree.vertices``: vertex id -> ``RRTVertex``, ids 0 .. n - 1."""
+
+    def __init__(self, tree: RRTTree):
+        self._tree = tree
+
+    def __getitem__(self, vid) -> RRTVertex:
+        return RRTVertex(self._tree, self._tree._check_id(vid, KeyError))
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(range(len(self._tree)))
+
+    def __len__(self) -> int:
+        return len(self._tree)
+
+
+class _Edges(MutableMapping):
+    """``RRTTree.edges``: child id -> parent id, for every vertex with a parent. Assigning
+    ``edges[child] = parent`` rewires the child (its cost is not changed: ``add_edge`` sets it)."""
+
+    def __init__(self, tree: RRTTree):
+        self._tree = tree
+
+    def __getitem__(self, child) -> int:
+        parent = int(self._tree._parents[self._tree._check_id(child, KeyError)])
+        if parent == NO_PARENT:
+            raise KeyError(child)
+        return parent
+
+    def __setitem__(self, child, parent) -> None:
+        tree = self._tree
+        tree._parents[tree._check_id(child)] = tree._check_id(parent)
+
+    def __delitem__(self, child) -> None:
+        self[child]  # KeyError when it has no parent
+        self._tree._parents[child] = NO_PARENT
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(np.flatnonzero(self._tree.parents != NO_PARENT).tolist())
+
+    def __len__(self) -> int:
+        return int(np.count_nonzero(self._tree.parents != NO_PARENT))
 
 
 class RRTTree:
@@ -19,19 +109,30 @@ class RRTTree:
     bb : building blocks
         Supplies ``dof`` (number of joints) and ``metric_weights`` ((dof,) weights of the
         configuration metric).
+    task : {"mp", "ip"}
+        The course's task name: motion planning, or inspection planning (whose vertices may
+        carry ``inspected_points``).
     capacity : int
         Initial number of vertex slots; the storage doubles when full.
 
     Attributes
     ----------
-    parents : (n,) int array
-        Parent id of every vertex; -1 for the root.
-    costs : (n,) float array
-        Cost of the tree path from the root to every vertex, in the building blocks' metric
-        (radians, weighted).
+    vertices : mapping id -> RRTVertex (``.config``, ``.cost``), the course's view.
+    edges : mapping child id -> parent id, the course's view.
+    configs : (n, dof) array, read-only: the vertices' configurations by id (radians).
+    parents : (n,) int array, read-only: parent id of every vertex; -1 for the root and for
+        vertices not attached yet.
+    costs : (n,) float array, read-only: cost of the tree path from the root to every vertex,
+        in the building blocks' metric (radians, weighted).
     """
 
-    def __init__(self, bb, capacity: int = 1024):
+    def __init__(self, bb, task: str = "mp", capacity: int = 1024):
+        if task not in ("mp", "ip"):
+            raise ValueError(
+                f"task must be 'mp' (motion planning) or 'ip' (inspection), got {task!r}"
+            )
+        self.bb = bb
+        self.task = task
         self.dof = int(bb.dof)
         weights = np.asarray(bb.metric_weights, dtype=float)
         if weights.shape != (self.dof,) or not np.all(weights > 0):
@@ -43,7 +144,10 @@ class RRTTree:
         self._configs = np.empty((capacity, self.dof))
         self._parents = np.empty(capacity, dtype=int)
         self._costs = np.empty(capacity)
+        self._inspected: dict[int, object] = {}
         self._n = 0
+        self.vertices = _Vertices(self)
+        self.edges = _Edges(self)
 
     def __len__(self) -> int:
         return self._n
@@ -54,7 +158,7 @@ class RRTTree:
         return view
 
     @property
-    def vertices(self) -> np.ndarray:
+    def configs(self) -> np.ndarray:
         """(n, dof) configurations of the vertices, by id (a read-only view)."""
         return self._view(self._configs)
 
@@ -66,39 +170,64 @@ class RRTTree:
     def costs(self) -> np.ndarray:
         return self._view(self._costs)
 
+    def _check_id(self, vid, error=ValueError) -> int:
+        if isinstance(vid, (bool, np.bool_)) or not isinstance(vid, (int, np.integer)):
+            raise error(f"vertex id must be an integer in [0, {self._n}), got {vid!r}")
+        if not 0 <= vid < self._n:
+            raise error(f"vertex id must be an existing vertex id in [0, {self._n}), got {vid}")
+        return int(vid)
+
     def _as_config(self, config) -> np.ndarray:
-        q = np.asarray(config, dtype=float)
-        if q.shape != (self.dof,) or not np.all(np.isfinite(q)):
-            raise ValueError(f"expected a finite configuration of shape ({self.dof},), got {q!r}")
+        q = np.asarray(config, dtype=float).reshape(-1) if np.size(config) == self.dof else None
+        if q is None or not np.all(np.isfinite(q)):
+            raise ValueError(
+                f"expected a finite configuration of shape ({self.dof},), got {config!r}"
+            )
         return q
 
-    def add_vertex(self, config, parent_id: int | None = None, edge_cost: float = 0.0) -> int:
-        """Add ``config`` ((dof,), radians) as a vertex; return its id.
+    # --- building the tree ----------------------------------------------------------------------
 
-        The first vertex is the root and takes no parent. Every later vertex needs ``parent_id``,
-        an existing vertex; its cost is the parent's cost plus ``edge_cost``.
+    def get_root_id(self) -> int:
+        """Id of the root, the first vertex added."""
+        return 0
+
+    def add_vertex(
+        self, config, parent_id: int | None = None, edge_cost: float = 0.0, inspected_points=None
+    ) -> int:
+        """Add ``config`` ((dof,), radians) as a vertex; return its id (0 for the root).
+
+        With ``parent_id`` (an existing vertex) it is attached at once, as by
+        ``add_edge(parent_id, id, edge_cost)``; without, it has no parent and cost 0 until
+        ``add_edge`` attaches it (the course's two-step form).
         """
         q = self._as_config(config)
-        if self._n == 0:
-            if parent_id is not None:
-                raise ValueError(f"the root vertex has no parent, got parent_id={parent_id}")
-            parent, cost = -1, 0.0
-        else:
-            if parent_id is None or not 0 <= parent_id < self._n:
-                raise ValueError(
-                    f"parent_id must be an existing vertex id in [0, {self._n}), got {parent_id}"
-                )
-            if not edge_cost >= 0:
-                raise ValueError(f"edge_cost must be a non-negative number, got {edge_cost!r}")
-            parent, cost = int(parent_id), float(self._costs[parent_id] + edge_cost)
         if self._n == len(self._configs):
             self._grow()
         vid = self._n
         self._configs[vid] = q
-        self._parents[vid] = parent
-        self._costs[vid] = cost
+        self._parents[vid] = NO_PARENT
+        self._costs[vid] = 0.0
         self._n += 1
+        if inspected_points is not None:
+            self._inspected[vid] = inspected_points
+        if parent_id is not None:
+            try:
+                self.add_edge(parent_id, vid, edge_cost)
+            except ValueError:
+                self._n -= 1  # nothing is added when the parent is refused
+                raise
         return vid
+
+    def add_edge(self, sid: int, eid: int, edge_cost: float = 0) -> None:
+        """Make vertex ``sid`` the parent of vertex ``eid``; eid's cost becomes sid's cost plus
+        ``edge_cost`` (non-negative, the building blocks' metric)."""
+        sid, eid = self._check_id(sid), self._check_id(eid)
+        if sid == eid:
+            raise ValueError(f"a vertex cannot be its own parent, got sid = eid = {sid}")
+        if not edge_cost >= 0:
+            raise ValueError(f"edge_cost must be a non-negative number, got {edge_cost!r}")
+        self._parents[eid] = sid
+        self._costs[eid] = self._costs[sid] + float(edge_cost)
 
     def _grow(self) -> None:
         size = 2 * len(self._configs)
@@ -108,7 +237,15 @@ class RRTTree:
             new[: len(old)] = old
             setattr(self, name, new)
 
-    def get_nearest_config(self, config) -> tuple[int, np.ndarray, float]:
+    # --- queries --------------------------------------------------------------------------------
+
+    def _distances(self, config) -> np.ndarray:
+        if self._n == 0:
+            raise ValueError("the tree is empty: add the root vertex first")
+        diff = self._configs[: self._n] - self._as_config(config)
+        return np.sqrt((diff * diff) @ self.weights)
+
+    def nearest(self, config) -> tuple[int, np.ndarray, float]:
         """The vertex nearest to ``config`` ((dof,), radians) in the building blocks' metric.
 
         Returns
@@ -120,19 +257,53 @@ class RRTTree:
         distance : float
             Its distance to ``config``, weighted radians.
         """
-        if self._n == 0:
-            raise ValueError("the tree is empty: add the root vertex first")
-        diff = self._configs[: self._n] - self._as_config(config)
-        dist = np.sqrt((diff * diff) @ self.weights)
+        dist = self._distances(config)
         vid = int(np.argmin(dist))
         return vid, self._configs[vid].copy(), float(dist[vid])
 
+    def get_nearest_config(self, config) -> tuple[int, np.ndarray]:
+        """The course's nearest-vertex query: (id, configuration) of ``nearest``."""
+        vid, conf, _ = self.nearest(config)
+        return vid, conf
+
+    def get_k_nearest_neighbors(self, config, k) -> tuple[list[int], list[np.ndarray]]:
+        """The ``k`` vertices nearest to ``config`` (all of them when the tree has fewer), nearest
+        first (ties: the lower id): (ids, configurations)."""
+        if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)) or k < 1:
+            raise ValueError(f"k must be a positive integer, got {k!r}")
+        dist = self._distances(config)
+        ids = np.argsort(dist, kind="stable")[: int(k)].tolist()
+        return ids, [self._configs[i].copy() for i in ids]
+
+    def get_idx_for_config(self, config) -> int | None:
+        """Id of the first vertex whose configuration equals ``config`` exactly, or None."""
+        q = self._as_config(config)
+        hits = np.flatnonzero(np.all(self._configs[: self._n] == q, axis=1))
+        return int(hits[0]) if len(hits) else None
+
+    def get_vertex_for_config(self, config) -> RRTVertex | None:
+        """The vertex (``vertices[id]``) at exactly ``config``, or None."""
+        vid = self.get_idx_for_config(config)
+        return None if vid is None else self.vertices[vid]
+
+    def is_goal_exists(self, config) -> bool:
+        """Whether some vertex is exactly at ``config`` (the goal, for the course's planners)."""
+        return self.get_idx_for_config(config) is not None
+
+    def get_edges_as_states(self) -> list[list[np.ndarray]]:
+        """Every edge as [parent configuration, child configuration] (copies, radians)."""
+        return [
+            [self._configs[parent].copy(), self._configs[child].copy()]
+            for child, parent in self.edges.items()
+        ]
+
     def path_to(self, vid: int) -> np.ndarray:
         """(m, dof) configurations along the tree from the root to vertex ``vid``."""
-        if not 0 <= vid < self._n:
-            raise ValueError(f"vid must be an existing vertex id in [0, {self._n}), got {vid}")
+        vid = self._check_id(vid)
         ids = []
-        while vid != -1:
+        while vid != NO_PARENT:
             ids.append(vid)
             vid = int(self._parents[vid])
+            if len(ids) > self._n:
+                raise ValueError("the parent links form a cycle")
         return self._configs[ids[::-1]].copy()

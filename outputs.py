@@ -7,6 +7,7 @@ import os
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
+from datetime import datetime
 from pathlib import Path
 
 
@@ -32,6 +33,20 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def timestamped_path(folder: str | os.PathLike, prefix: str, suffix: str) -> Path:
+    """``folder/<prefix>_<day-month-year_hour-minute-second><suffix>``, the course's naming of
+    saved figures, with ``_2``, ``_3``, ... added when that name exists, so that no earlier file
+    is overwritten. The folder is created if needed."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    stem = f"{prefix}_{datetime.now().strftime('%d-%m-%Y_%H-%M-%S')}"
+    path, number = folder / f"{stem}{suffix}", 1
+    while path.exists():
+        number += 1
+        path = folder / f"{stem}_{number}{suffix}"
+    return path
 
 
 def write_text(path: str | os.PathLike, text: str) -> Path:

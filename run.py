@@ -156,20 +156,20 @@ def cmd_prm(args) -> int:
     bb = BuildingBlocks2D(env)
     k = resolve_k(args.k, args.n, bb.dof)
     print(f"prm: n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...", flush=True)
-    prm = PRMController(env.start, env.goal, bb, seed=args.seed)
-    path = prm.run_PRM(args.n, k)
-    print(f"prm: {prm.nodes} nodes, {prm.edges} edges, {prm.time:.2f} s")
+    plan = PRMController(env.start, env.goal, bb, seed=args.seed).plan(args.n, k)
+    path = plan.path
+    print(f"prm: {plan.nodes} nodes, {plan.edges} edges, {plan.runtime_s:.2f} s")
     result = {
         "map": str(args.map),
         "n": args.n,
         "k_rule": str(args.k),
         "k": k,
         "seed": args.seed,
-        "success": path is not None,
-        "cost": prm.cost,
-        "nodes": prm.nodes,
-        "edges": prm.edges,
-        "runtime_s": prm.time,
+        "success": plan.success,
+        "cost": plan.cost,
+        "nodes": plan.nodes,
+        "edges": plan.edges,
+        "runtime_s": plan.runtime_s,
         "path": None if path is None else path.tolist(),
     }
     json_path = write_json(args.out / "prm.json", result)
@@ -177,7 +177,7 @@ def cmd_prm(args) -> int:
         _done(json_path)
         print("prm: no path found; try a larger --n or --k", file=sys.stderr)
         return 1
-    print(f"prm: path cost {prm.cost:.4f} rad through {len(path)} configurations")
+    print(f"prm: path cost {plan.cost:.4f} rad through {len(path)} configurations")
     from twoD import visualizer
 
     png, gif = args.out / "prm_path.png", args.out / "prm_path.gif"
@@ -391,14 +391,12 @@ def cmd_inflation_study(args) -> int:
     """Time, false negatives and false positives of the UR5e sphere model per inflation factor."""
     from exercises import inflation_study
 
-    samples = inflation_study.random_samples(args.samples)
-    print(f"inflation study: {len(samples)} samples, envs {args.envs}, 9 factors ...", flush=True)
-    study = inflation_study.compute(samples, envs=args.envs, progress=print)
+    samples, source = inflation_study.study_samples(args.samples, args.samples_file)
+    print(f"inflation study: {inflation_study.describe_samples(samples, source)}", flush=True)
+    print(f"inflation study: envs {args.envs}, 9 factors ...", flush=True)
+    study = inflation_study.compute(samples, envs=args.envs, progress=print, samples_source=source)
     print(f"checked everything in {study.total_time_s:.1f} s", flush=True)
-    figure, data = args.out / "inflation_study.png", args.out / "inflation_study.json"
-    inflation_study.draw(study, figure)
-    inflation_study.write(study, data)
-    _done(figure, data)
+    _done(*inflation_study.save(study, args.out))
     return 0
 
 
@@ -471,8 +469,8 @@ def cmd_ur5e_prm(args) -> int:
         f"ur5e-prm: env {args.env}, n = {args.n}, k = {k} (rule {args.k}), seed {args.seed} ...",
         flush=True,
     )
-    prm = PRMController(start, goal, bb, seed=args.seed)
-    path = prm.run_PRM(args.n, k)
+    plan = PRMController(start, goal, bb, seed=args.seed).plan(args.n, k)
+    path = plan.path
     result = {
         "command": "ur5e-prm",
         "env": args.env,
@@ -484,12 +482,12 @@ def cmd_ur5e_prm(args) -> int:
         "seed": args.seed,
         "edge_check": args.edge_check,
         "resolution": args.resolution,
-        "success": path is not None,
+        "success": plan.success,
         "path": None if path is None else path.tolist(),
-        "cost": prm.cost,
-        "runtime_s": prm.time,
-        "nodes": prm.nodes,
-        "edges": prm.edges,
+        "cost": plan.cost,
+        "runtime_s": plan.runtime_s,
+        "nodes": plan.nodes,
+        "edges": plan.edges,
     }
     return _write_ur5e_plan(args, "ur5e_prm", bb, path, result)
 
@@ -683,8 +681,13 @@ def build_parser() -> OneLineParser:
     p.set_defaults(func=cmd_local_planner)
 
     p = sub.add_parser("inflation-study", help="inflation factor vs time and errors (5.2.5)")
+    p.add_argument("--samples", type=int, default=None, help="first N of the samples (default all)")
     p.add_argument(
-        "--samples", type=int, default=100_000, help="first N of the 100k samples (default all)"
+        "--samples-file",
+        type=Path,
+        default=None,
+        help="a .npy (N, 6) array of configurations [rad] (default: threeD/random_samples_100k.npy "
+        "when it exists, else the stand-in)",
     )
     p.add_argument("--envs", type=int, nargs="+", default=[0, 1], help="environments (0 1)")
     _add_out(p)

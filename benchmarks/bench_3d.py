@@ -23,8 +23,9 @@ import tracemalloc
 import numpy as np
 
 from threeD.building_blocks import BuildingBlocks3D
+from threeD.edge_checks import certified_counts, local_planner_counts
 from threeD.environment import Environment
-from threeD.kinematics import Transform, UR5e_PARAMS
+from threeD.kinematics import SELF_COLLISION_PAIRS, Transform, UR5e_PARAMS
 
 N_SAMPLES = 100_000
 LOOP_SAMPLES = 2_000
@@ -33,10 +34,9 @@ EDGES = 2_000
 
 def loop_in_collision(transform: Transform, env: Environment, conf: np.ndarray) -> bool:
     """One configuration, checked link pair by link pair (the per-configuration reference)."""
-    params = transform.ur_params
     spheres = transform.conf2sphere_coords(conf)
-    radius = params.sphere_radius
-    for link_a, link_b in params.self_collision_pairs:
+    radius = transform.sphere_radius
+    for link_a, link_b in SELF_COLLISION_PAIRS:
         gap = np.linalg.norm(spheres[link_a][:, None] - spheres[link_b][None], axis=-1)
         if np.any(gap < radius[link_a] + radius[link_b]):
             return True
@@ -102,12 +102,12 @@ def bench_edges() -> None:
         (
             "edge_validity_checker, local planner mode",
             bb.edge_validity_checker,
-            bb._local_planner_counts(a, b),
+            local_planner_counts(a, b, bb.resolution, bb.min_configs),
         ),
         (
             "certified_edge_validity_checker",
             bb.certified_edge_validity_checker,
-            bb._certified_counts(a, b, bb.certify_margin),
+            certified_counts(a, b, bb.transform.sphere_joint_reach, bb.certify_margin),
         ),
     ):
         t0 = time.perf_counter()

@@ -50,12 +50,11 @@ def bench_prm(edges: str) -> None:
         k = resolve_k("kprm", n, bb.dof)
         times, costs, edges = [], [], []
         for seed in range(SEEDS):
-            prm = PRMController(CONF1, CONF2, bb, seed=seed)
-            path = prm.run_PRM(n, k)
-            times.append(prm.time)
-            edges.append(prm.edges)
-            if path is not None:
-                costs.append(prm.cost)
+            plan = PRMController(CONF1, CONF2, bb, seed=seed).plan(n, k)
+            times.append(plan.runtime_s)
+            edges.append(plan.edges)
+            if plan.success:
+                costs.append(plan.cost)
         print(
             f"  n = {n:4d}, k = {k}: success {len(costs)}/{SEEDS}, median time "
             f"{_median(times)} s, median cost {_median(costs)}, median edges {np.median(edges):.0f}"

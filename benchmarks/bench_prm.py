@@ -37,31 +37,29 @@ def main() -> None:
     k = resolve_k(RULE, N, bb.dof)
     times, costs = [], []
     for seed in SEEDS:
-        prm = PRMController(env.start, env.goal, bb, seed=seed)
-        path = prm.run_PRM(N, k)
-        times.append(prm.time)
-        costs.append(prm.cost)
-        shown = "no path" if path is None else f"cost {prm.cost:.3f} rad"
+        plan = PRMController(env.start, env.goal, bb, seed=seed).plan(N, k)
+        times.append(plan.runtime_s)
+        costs.append(plan.cost)
+        shown = "no path" if plan.path is None else f"cost {plan.cost:.3f} rad"
         print(
-            f"run_PRM({N}, k={k}) seed {seed}: {prm.time:.3f} s, {prm.nodes} nodes, "
-            f"{prm.edges} edges, {shown}",
+            f"run_PRM({N}, k={k}) seed {seed}: {plan.runtime_s:.3f} s, {plan.nodes} nodes, "
+            f"{plan.edges} edges, {shown}",
             flush=True,
         )
     _print_summary(f"run_PRM({N}, k=ceil(10 ln n)={k})", times, costs)
 
     times, costs = [], []
     for seed in SEEDS:
-        milestones, sample_s = prm_study.sample_milestones(
-            bb, prm_study.START, prm_study.GOAL, prm_study.NS, seed
-        )
-        prm = PRMController(prm_study.START, prm_study.GOAL, bb)
-        run = prm_study.fresh_run(prm, milestones, sample_s, N, RULE, seed)
-        times.append(run["runtime_s"])
-        costs.append(run["cost"])
-        shown = "no path" if run["cost"] is None else f"cost {run['cost']:.3f} rad"
+        prm = PRMController(prm_study.START, prm_study.GOAL, bb, seed=seed)
+        milestones, sample_s = prm.sample_milestones(prm_study.NS)
+        plan = prm.plan(N, k, milestones)
+        runtime = sample_s[:, 1].sum() + plan.runtime_s
+        times.append(runtime)
+        costs.append(plan.cost)
+        shown = "no path" if plan.cost is None else f"cost {plan.cost:.3f} rad"
         print(
-            f"study point n = {N}, k = {run['k']} seed {seed}: {run['runtime_s']:.3f} s "
-            f"(sampling {sample_s[:, 1].sum():.3f} s), {prm.nodes} nodes, {run['edges']} edges, "
+            f"study point n = {N}, k = {k} seed {seed}: {runtime:.3f} s "
+            f"(sampling {sample_s[:, 1].sum():.3f} s), {plan.nodes} nodes, {plan.edges} edges, "
             f"{shown}",
             flush=True,
         )

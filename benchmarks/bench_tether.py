@@ -22,7 +22,7 @@ def measure(name: str, L: float | None = None) -> dict:
     builds = []
     for _ in range(REPEATS):
         started = time.perf_counter()
-        planner = TetherPlanner(tmap.env.obstacles, tmap.base, L)
+        planner = TetherPlanner(tmap.env.obstacle_vertices, tmap.base, L)
         builds.append(time.perf_counter() - started)
     queries = [planner.query(tmap.p_s, tmap.p_t, tmap.w_s).seconds for _ in range(REPEATS)]
     rng = np.random.default_rng(0)

@@ -1,7 +1,9 @@
 """Inflation factor study (spec 5.2.5): checking time, false negatives and false positives.
 
-The 100,000 random configurations are ``numpy.random.default_rng(0).uniform(-pi, pi,
-size=(100000, 6))`` (radians), generated on demand and cached outside version control. For each
+The samples are the course's file random_samples_100k.npy when it lies in threeD/ (or a file
+given explicitly, ``load_samples``), else its stand-in, the 100,000 random configurations
+``numpy.random.default_rng(0).uniform(-pi, pi, size=(100000, 6))`` (radians), generated on
+demand and cached outside version control. For each
 inflation factor 1.0, 1.1, ..., 1.8 every sample is checked with the batch collision checker
 ``BuildingBlocks3D.is_in_collision``; the model at factor 1.0 is the ground truth, so a false
 negative is a sample that collides at 1.0 but not at the factor, a false positive one that is free
@@ -42,6 +44,11 @@ from outputs import atomic_path, save_figure, write_json  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CACHE = ROOT / ".cache" / "random_samples_100k.npy"
+# Where the course's study template looks for the course's samples, under either spelling.
+COURSE_SAMPLES = tuple(
+    ROOT / "threeD" / name for name in ("random_samples_100k.npy", "random_samples_100K.npy")
+)
+STAND_IN = "stand-in: numpy.random.default_rng(0).uniform(-pi, pi, size=(100000, 6))"
 N_SAMPLES = 100_000
 SAMPLE_SEED = 0
 FACTORS = tuple(round(1.0 + 0.1 * i, 1) for i in range(9))
@@ -86,6 +93,96 @@ def random_samples(n: int = N_SAMPLES, cache: str | Path | None = CACHE) -> np.n
     return samples[:n]
 
 
+_EXPECTED = "expected a .npy file holding an (N, 6) array of finite floats (joint angles, radians)"
+
+
+def load_samples(path) -> np.ndarray:
+    """The configurations of a samples file such as the course's random_samples_100k.npy.
+
+    Parameters
+    ----------
+    path : path-like
+        A .npy file holding an (N, 6) float array, N >= 1, of joint angles in radians.
+
+    Returns
+    -------
+    ndarray, shape (N, 6), float
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        In one line naming the file and what was expected, if the file is not a plain .npy
+        array (pickled objects are never loaded), or its dtype, shape or values are wrong.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"samples file {path} not found ({_EXPECTED})")
+    with path.open("rb") as handle:
+        magic = handle.read(6)
+    if magic != b"\x93NUMPY":  # what np.save writes first; anything else would be unpickled
+        what = "an .npz archive" if magic.startswith(b"PK") else "not a .npy file"
+        raise ValueError(f"samples file {path} is {what}; {_EXPECTED}")
+    try:
+        data = np.load(path, allow_pickle=False)
+    except ValueError as exc:
+        what = (
+            "holds Python objects (pickled data)" if "Object arrays" in str(exc) else "is damaged"
+        )
+        raise ValueError(f"samples file {path} {what}; {_EXPECTED}") from None
+    except (OSError, EOFError):
+        raise ValueError(f"samples file {path} is damaged; {_EXPECTED}") from None
+    if not np.issubdtype(data.dtype, np.floating):
+        raise ValueError(f"samples file {path} holds {data.dtype} values; {_EXPECTED}")
+    if data.ndim != 2 or data.shape[1] != 6 or len(data) == 0:
+        raise ValueError(f"samples file {path} holds an array of shape {data.shape}; {_EXPECTED}")
+    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1))
+    if len(bad):
+        raise ValueError(f"samples file {path} has a non-finite value in row {bad[0]}; {_EXPECTED}")
+    return data.astype(float)
+
+
+def study_samples(n=None, samples_file=None, course_files=COURSE_SAMPLES):
+    """The samples of the study and a line saying where they come from.
+
+    ``samples_file`` when given, else the first of ``course_files`` that exists (the course's
+    random_samples_100k.npy in threeD/), else the stand-in ``random_samples``; of them the first
+    ``n`` (default all).
+
+    Returns
+    -------
+    samples : ndarray, shape (n, 6)
+        Joint angles, radians.
+    source : str
+        "file <path>" or ``STAND_IN``.
+    """
+    path = samples_file or next((f for f in course_files if Path(f).is_file()), None)
+    if path is None:
+        return random_samples(N_SAMPLES if n is None else n), STAND_IN
+    samples = load_samples(path)
+    if n is not None:
+        if (
+            isinstance(n, bool)
+            or not isinstance(n, (int, np.integer))
+            or not 1 <= n <= len(samples)
+        ):
+            raise ValueError(
+                f"number of samples must be an integer in [1, {len(samples)}] (the rows of "
+                f"{path}), got {n!r}"
+            )
+        samples = samples[:n]
+    return samples, f"file {path}"
+
+
+def describe_samples(samples: np.ndarray, source: str) -> str:
+    """One line saying how many samples the study uses and where they come from."""
+    where = source
+    if source == STAND_IN:
+        where += f" (the course's random_samples_100k.npy is not in {COURSE_SAMPLES[0].parent})"
+    return f"{len(samples)} samples, {where}"
+
+
 def make_checker(env_idx: int, factor: float):
     """The UR5e's ``BuildingBlocks3D``, spheres inflated by ``factor``, in env ``env_idx``."""
     from threeD.building_blocks import BuildingBlocks3D
@@ -95,10 +192,10 @@ def make_checker(env_idx: int, factor: float):
 
 def spheres_per_link(factor: float) -> dict[str, int]:
     """Number of spheres of each link at ``factor``: the model changes shape, not only size."""
-    from threeD.kinematics import UR5e_PARAMS
+    from threeD.kinematics import Transform, UR5e_PARAMS
 
-    params = UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH)
-    return {link: len(params.local_sphere_coords(link)) for link in params.ur_links}
+    local = Transform(UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH))
+    return {link: len(centres) for link, centres in local.local_sphere_coords.items()}
 
 
 @dataclass
@@ -115,12 +212,14 @@ class EnvStudy:
 
 @dataclass
 class InflationStudy:
-    """The whole study: one :class:`EnvStudy` per environment, the sample count, total time."""
+    """The whole study: one :class:`EnvStudy` per environment, the sample count, total time,
+    spheres per link per factor and where the samples came from."""
 
     envs: list[EnvStudy]
     n_samples: int
     total_time_s: float
     spheres: dict = field(default_factory=dict)
+    samples_source: str = STAND_IN
 
 
 def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
@@ -174,8 +273,13 @@ def compute(
     envs=ENVS,
     factors=FACTORS,
     progress: Callable[[str], None] | None = None,
+    samples_source: str = STAND_IN,
 ) -> InflationStudy:
-    """Run :func:`study_env` for each environment on the same samples (N, 6), radians."""
+    """Run :func:`study_env` for each environment on the same samples (N, 6), radians.
+
+    ``samples_source`` says where the samples came from (``study_samples``); it goes into the
+    JSON.
+    """
     samples = np.asarray(samples, dtype=float)
     if samples.ndim != 2 or samples.shape[1] != 6 or len(samples) == 0:
         raise ValueError(f"samples must have shape (N, 6) with N >= 1, got {samples.shape}")
@@ -186,6 +290,7 @@ def compute(
         n_samples=len(samples),
         total_time_s=time.perf_counter() - start,
         spheres={f"{f:.1f}": spheres_per_link(float(f)) for f in factors},
+        samples_source=samples_source,
     )
 
 
@@ -230,6 +335,7 @@ def to_json(study: InflationStudy) -> dict:
             "n_samples": study.n_samples,
             "spheres_per_link": study.spheres,
             "total_time_s": study.total_time_s,
+            "samples_source": study.samples_source,
         }
     return out
 
@@ -237,3 +343,11 @@ def to_json(study: InflationStudy) -> dict:
 def write(study: InflationStudy, path) -> None:
     """Write :func:`to_json` of the study to ``path`` atomically."""
     write_json(path, to_json(study))
+
+
+def save(study: InflationStudy, out_dir) -> tuple[Path, Path]:
+    """Write inflation_study.png (:func:`draw`) and inflation_study.json into ``out_dir``."""
+    figure, data = Path(out_dir) / "inflation_study.png", Path(out_dir) / "inflation_study.json"
+    draw(study, figure)
+    write(study, data)
+    return figure, data

@@ -16,8 +16,6 @@ query.
 
 from __future__ import annotations
 
-import itertools
-import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -28,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from outputs import save_figure  # noqa: E402
-from twoD.prm import K_RULE_DOC, K_RULES, PRMController, resolve_k  # noqa: E402
+from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k  # noqa: E402
 
 NS = tuple(range(100, 701, 100))
 RULES = K_RULES
@@ -50,84 +48,6 @@ TIMING_DOC = (
 )
 
 
-def _check_ns(ns: Sequence[int]) -> list[int]:
-    ns = [int(n) for n in ns]
-    if not ns or ns[0] <= 0 or any(b <= a for a, b in itertools.pairwise(ns)):
-        raise ValueError(f"ns must be increasing positive integers, got {ns}")
-    return ns
-
-
-def sample_milestones(bb, start, goal, ns: Sequence[int], seed) -> tuple[np.ndarray, np.ndarray]:
-    """The milestones of one seed, drawn in timed chunks that end at each n of ``ns``.
-
-    Parameters
-    ----------
-    bb : building blocks (the planner interface of ``twoD.prm``)
-    start, goal : (dof,) array_like, query configurations (radians)
-    ns : increasing positive ints; chunk i holds milestones ns[i-1] .. ns[i] - 1
-    seed : int or np.random.Generator, source of the samples
-
-    Returns
-    -------
-    milestones : (ns[-1], dof) array
-        Valid configurations, in the order drawn (``PRMController.gen_coords``).
-    sample_s : (len(ns), 2) array
-        Row i: ns[i] and the seconds taken to sample chunk i; the sampling time of the first n
-        milestones is the sum of the rows with ns[i] <= n.
-    """
-    ns = _check_ns(ns)
-    sampler = PRMController(start, goal, bb, seed=seed)
-    chunks, sample_s = [], []
-    for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
-        t0 = time.perf_counter()
-        chunks.append(sampler.gen_coords(hi - lo))
-        sample_s.append((hi, time.perf_counter() - t0))
-    return np.concatenate(chunks), np.array(sample_s, dtype=float)
-
-
-def fresh_run(
-    prm: PRMController, milestones: np.ndarray, sample_s: np.ndarray, n: int, rule, seed
-) -> dict:
-    """One study point: ``run_PRM(n, k(n))`` on the first n of a seed's pre-sampled milestones.
-
-    The roadmap of ``prm`` is reset, the n milestones are connected by one ``add_to_graph`` call
-    (the symmetric k-nearest-neighbour graph of ``run_PRM``) and the start-goal query is solved.
-
-    Parameters
-    ----------
-    prm : PRMController
-        Controller for the study's start and goal; its roadmap is replaced.
-    milestones, sample_s : the output of ``sample_milestones`` for ``seed``
-    n : int, the number of milestones, one of the ends of the sampled chunks
-    rule : k rule understood by ``twoD.prm.resolve_k``
-    seed : int, recorded in the result
-
-    Returns
-    -------
-    dict
-        n, k_rule, k, seed, cost (rad, None when no path), runtime_s (seconds: sampling of the
-        n milestones + reset, connection and query), success, edges.
-    """
-    if n not in sample_s[:, 0]:
-        raise ValueError(f"n = {n} is not the end of a sampled chunk {sample_s[:, 0].tolist()}")
-    k = resolve_k(rule, n, prm.dof)
-    t0 = time.perf_counter()
-    prm.reset()
-    prm.add_to_graph(milestones[:n], k)
-    path = prm.shortest_path()
-    run_s = time.perf_counter() - t0
-    return {
-        "n": int(n),
-        "k_rule": str(rule),
-        "k": k,
-        "seed": int(seed),
-        "cost": prm.cost,
-        "runtime_s": float(sample_s[sample_s[:, 0] <= n, 1].sum()) + run_s,
-        "success": path is not None,
-        "edges": prm.edges,
-    }
-
-
 def run_study(
     bb,
     start=START,
@@ -138,6 +58,9 @@ def run_study(
     progress: Callable[[str], None] | None = None,
 ) -> list[dict]:
     """Run the PRM for every seed, k rule and n; see the module docstring for the timing.
+
+    Each seed is one ``PRMController.sweep`` (the runs behind the course's ``create_graph``) on
+    a controller seeded with it.
 
     Parameters
     ----------
@@ -154,22 +77,24 @@ def run_study(
     list of dict
         One per run: n, k_rule, k, seed, cost (None when no path), runtime_s, success, edges.
     """
-    ns = _check_ns(ns)
+    ns = check_ns(ns)
     for rule in rules:
         resolve_k(rule, ns[0], bb.dof)  # reject an unknown rule before any work
     runs = []
     for seed in seeds:
-        milestones, sample_s = sample_milestones(bb, start, goal, ns, seed)
-        prm = PRMController(start, goal, bb)
-        for rule in rules:
-            for n in ns:
-                runs.append(fresh_run(prm, milestones, sample_s, n, rule, seed))
+
+        def report(rule: str, rows: list[dict], seed=seed) -> None:
             if progress:
-                found = sum(r["success"] for r in runs[-len(ns) :])
+                found = sum(r["success"] for r in rows)
                 progress(
-                    f"seed {seed} k {rule:>6}: {found}/{len(ns)} paths, "
-                    f"n = {ns[-1]} run {runs[-1]['runtime_s']:.2f} s"
+                    f"seed {seed} k {rule:>6}: {found}/{len(rows)} paths, "
+                    f"n = {rows[-1]['n']} run {rows[-1]['runtime_s']:.2f} s"
                 )
+
+        prm = PRMController(start, goal, bb, seed=seed)
+        for run in prm.sweep(ns, rules, report):
+            runs.append({"n": run["n"], "k_rule": run["k_rule"], "k": run["k"], "seed": int(seed)})
+            runs[-1].update(run)
     return runs
 
 

@@ -677,9 +677,9 @@ def _local_planner(data, src: Source, v: Values) -> None:
 def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     if not need(data, "success", src):
         raise Malformed(f"{src.file}: no path was found; rerun `python run.py {src.command}`")
-    from threeD.kinematics import UR5e_PARAMS  # the metric the planner used
+    from threeD.kinematics import COST_WEIGHTS  # the metric the planner used
 
-    weights = np.asarray(UR5e_PARAMS().metric_weights, dtype=float)
+    weights = np.asarray(COST_WEIGHTS, dtype=float)
     start = np.asarray(need(data, "start", src), dtype=float)
     goal = np.asarray(need(data, "goal", src), dtype=float)
     path = np.asarray(need(data, "path", src), dtype=float)
@@ -778,6 +778,11 @@ def _inflation(data, src: Source, v: Values) -> None:
             for f in factor
         )
     envs = sorted(data, key=int)
+    # Result files from before the course's samples could be used hold no source: the stand-in.
+    source = str(need(data, envs[0], src).get("samples_source", "stand-in"))
+    v["inflation.course"] = "1" if source.startswith("file ") else "0"
+    name = Path(source.removeprefix("file ")).name if source.startswith("file ") else ""
+    v["inflation.samples.file"] = name.replace("_", r"\_")
     total_fn = sum(int(np.sum(floats(need(data, e, src), "false_negatives", src))) for e in envs)
     n = int(need(need(data, envs[0], src), "n_samples", src))
     if total_fn == 0:

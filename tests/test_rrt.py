@@ -68,7 +68,7 @@ def test_tree_costs_parents_and_path_by_hand():
     np.testing.assert_array_equal(tree.costs, [0.0, 5.0, 7.0, 1.0])
     np.testing.assert_array_equal(tree.path_to(2), [[0, 0], [3, 4], [3, 6]])
     np.testing.assert_array_equal(tree.path_to(0), [[0, 0]])
-    vid, conf, dist = tree.get_nearest_config([2.9, 5.8])
+    vid, conf, dist = tree.nearest([2.9, 5.8])
     assert vid == 2
     np.testing.assert_array_equal(conf, [3, 6])
     assert dist == pytest.approx(math.hypot(0.1, 0.2))
@@ -81,7 +81,7 @@ def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
     tree.add_vertex(configs[0])
     for i in range(1, 100):
         tree.add_vertex(configs[i], parent_id=i - 1, edge_cost=1.0)
-    np.testing.assert_array_equal(tree.vertices, configs)
+    np.testing.assert_array_equal(tree.configs, configs)
     np.testing.assert_array_equal(tree.costs, np.arange(100.0))
     assert len(tree.path_to(99)) == 100
 
@@ -96,29 +96,87 @@ def test_nearest_matches_a_brute_force_loop_in_a_weighted_metric():
         tree.add_vertex(v, parent_id=0, edge_cost=0.0)
     for query in rng.uniform(0, 10, size=(1000, 2)):
         dists = [loop_distance(bb.metric_weights, v, query) for v in vertices]
-        vid, conf, dist = tree.get_nearest_config(query)
+        vid, conf, dist = tree.nearest(query)
         assert dists[vid] == pytest.approx(min(dists), abs=1e-12)
         assert dist == pytest.approx(dists[vid], abs=1e-12)
         np.testing.assert_array_equal(conf, vertices[vid])
 
 
+def test_course_interface_reads_and_writes_the_same_arrays():
+    bb = PointBlocks(weights=(1.0, 4.0))
+    tree = RRTTree(bb, task="mp")
+    assert tree.get_root_id() == 0 and len(tree.vertices) == 0 and len(tree.edges) == 0
+    root = tree.add_vertex(np.array([0.0, 0.0]))
+    a = tree.add_vertex(np.array([3.0, 4.0]))  # the course's two steps: vertex, then edge
+    tree.add_edge(root, a, edge_cost=5.0)
+    b = tree.add_vertex(np.array([3.0, 6.0]))
+    tree.add_edge(a, b, edge_cost=2.0)
+    assert (root, a, b) == (0, 1, 2)
+    assert dict(tree.edges) == {1: 0, 2: 1} and 0 not in tree.edges
+    assert [tree.vertices[i].cost for i in tree.vertices] == [0.0, 5.0, 7.0]
+    np.testing.assert_array_equal(tree.vertices[2].config, [3.0, 6.0])
+    np.testing.assert_array_equal(tree.costs, [0.0, 5.0, 7.0])
+    np.testing.assert_array_equal(tree.parents, [-1, 0, 1])
+    states = tree.get_edges_as_states()
+    assert len(states) == 2
+    np.testing.assert_array_equal(states[1], [[3.0, 4.0], [3.0, 6.0]])
+    # Rewiring as RRT* does: a new parent through edges[...] and a new cost through set_cost.
+    tree.edges[b] = root
+    tree.vertices[b].set_cost(math.sqrt(9 + 4 * 36))
+    np.testing.assert_array_equal(tree.path_to(b), [[0.0, 0.0], [3.0, 6.0]])
+    assert tree.costs[b] == pytest.approx(12.369, abs=1e-3)
+    assert tree.is_goal_exists([3.0, 6.0]) and not tree.is_goal_exists([3.0, 6.5])
+    assert tree.get_idx_for_config([3.0, 4.0]) == 1 and tree.get_idx_for_config([9, 9]) is None
+    assert tree.get_vertex_for_config([3.0, 4.0]).cost == 5.0
+    assert tree.get_vertex_for_config([9, 9]) is None
+    vid, conf = tree.get_nearest_config([2.9, 4.2])
+    assert vid == 1 and conf.tolist() == [3.0, 4.0]
+    with pytest.raises(KeyError):
+        tree.vertices[3]
+    with pytest.raises(ValueError):
+        tree.vertices[0].config[0] = 1.0  # a read-only view
+
+
+def test_k_nearest_matches_a_brute_force_loop():
+    rng = np.random.default_rng(8)
+    bb = PointBlocks(weights=(0.3, 2.0))
+    tree = RRTTree(bb)
+    configs = rng.uniform(0, 10, (60, 2))
+    for q in configs:
+        tree.add_vertex(q)
+    for query in rng.uniform(0, 10, (40, 2)):
+        dists = [loop_distance(bb.metric_weights, query, v) for v in configs]
+        for k in (1, 5, 60, 80):
+            ids, confs = tree.get_k_nearest_neighbors(query, k)
+            assert ids == sorted(range(60), key=lambda i: (dists[i], i))[:k]
+            np.testing.assert_array_equal(np.array(confs), configs[ids])
+        vid, conf = tree.get_nearest_config(query)
+        assert vid == int(np.argmin(dists)) and np.array_equal(conf, configs[vid])
+
+
 def test_tree_rejects_bad_input():
     tree = RRTTree(PointBlocks())
     with pytest.raises(ValueError, match="empty"):
-        tree.get_nearest_config([1, 1])
-    with pytest.raises(ValueError, match="root"):
-        tree.add_vertex([0, 0], parent_id=0)
+        tree.nearest([1, 1])
+    with pytest.raises(ValueError, match="its own parent"):
+        tree.add_vertex([0, 0], parent_id=0)  # the root has no parent to attach to
+    assert len(tree) == 0
     tree.add_vertex([0, 0])
-    with pytest.raises(ValueError, match="parent_id"):
+    with pytest.raises(ValueError, match="existing vertex id"):
         tree.add_vertex([1, 1], parent_id=5)
-    with pytest.raises(ValueError, match="parent_id"):
-        tree.add_vertex([1, 1])
+    assert len(tree) == 1  # a refused vertex is not added
+    with pytest.raises(ValueError, match="non-negative"):
+        tree.add_vertex([1, 1], parent_id=0, edge_cost=-1.0)
     with pytest.raises(ValueError, match="shape"):
         tree.add_vertex([1, 1, 1], parent_id=0)
     with pytest.raises(ValueError, match="finite"):
         tree.add_vertex([np.nan, 1], parent_id=0)
     with pytest.raises(ValueError, match="shape"):
-        tree.get_nearest_config([1, 1, 1])
+        tree.nearest([1, 1, 1])
+    with pytest.raises(ValueError, match="its own parent"):
+        tree.add_edge(0, 0)
+    with pytest.raises(ValueError, match="task"):
+        RRTTree(PointBlocks(), task="xx")
     with pytest.raises(ValueError, match="metric_weights"):
         RRTTree(PointBlocks(weights=(1.0, 0.0)))
 
@@ -201,8 +259,8 @@ def test_every_tree_edge_is_valid_and_every_vertex_is_within_a_step_of_its_paren
     children = np.arange(1, len(tree))
     parents = tree.parents[1:]
     assert np.all(parents < children)
-    assert np.all(bb.edge_validity_checker(tree.vertices[parents], tree.vertices[children]))
-    edge = bb.compute_distance(tree.vertices[parents], tree.vertices[children])
+    assert np.all(bb.edge_validity_checker(tree.configs[parents], tree.configs[children]))
+    edge = bb.compute_distance(tree.configs[parents], tree.configs[children])
     assert np.all(edge <= 0.7 + 1e-9)
     np.testing.assert_allclose(tree.costs[children], tree.costs[parents] + edge)
 
@@ -229,7 +287,7 @@ def test_rrt_gives_up_when_the_goal_is_cut_off():
     assert [it for it, _ in seen] == [1000, 2000]
     assert seen[-1][1] <= result.nodes
     assert result.nodes > 50
-    assert np.all(result.tree.vertices[:, 0] < 4)
+    assert np.all(result.tree.configs[:, 0] < 4)
 
 
 def test_rrt_draws_from_the_sampler_it_is_given():
@@ -282,7 +340,7 @@ def test_rrt_grows_the_same_tree_as_a_loop_reference():
     vertices, parents = loop_rrt(
         bb, start, goal, 0.6, goal_biased_sampler(bb.limits, 0.05, 21), 20000
     )
-    np.testing.assert_allclose(result.tree.vertices, vertices, atol=1e-12)
+    np.testing.assert_allclose(result.tree.configs, vertices, atol=1e-12)
     np.testing.assert_array_equal(result.tree.parents, parents)
 
 

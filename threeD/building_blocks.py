@@ -1,7 +1,10 @@
 """BuildingBlocks3D: sampling, sphere collision checking, local planner and distance for the UR5e.
 
-Every geometric routine takes one configuration (6,) or a batch (N, 6) of joint angles in radians
-and answers in kind; the single-configuration call is the batch call on one row.
+Every geometric routine takes one configuration (6,) (or a (6, 1) column) or a batch (N, 6) of
+joint angles in radians and answers in kind; the single-configuration call is the batch call on
+one row. The course's names (``sample``, ``is_in_collision``, ``local_planner``, ``edge_cost``,
+and the next homework's ``sample_random_config``, ``config_validity_checker``,
+``edge_validity_checker``, ``compute_distance``) are thin calls of the same code.
 """
 
 from __future__ import annotations
@@ -10,9 +13,17 @@ import math
 
 import numpy as np
 
-from threeD.collision import SphereCollisionChecker, spheres_overlap
-from threeD.environment import Environment
-from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
+from threeD import edge_checks
+from threeD.collision import SphereCollisionChecker, collision_report
+from threeD.environment import ENV_IDS, Environment
+from threeD.kinematics import (
+    COST_WEIGHTS,
+    SELF_COLLISION_PAIRS,
+    Transform,
+    UR5e_PARAMS,
+    as_conf_batch,
+)
+from twoD.sampling import goal_biased_sample, make_rng
 
 
 def _number(value, name: str, expected: str, ok) -> float:
@@ -24,23 +35,47 @@ def _number(value, name: str, expected: str, ok) -> float:
     return float(value)
 
 
+def _check_same_arm(params: UR5e_PARAMS, transform: Transform) -> None:
+    """ValueError unless ``params`` and ``transform.ur`` have the same sphere model and table."""
+    other = transform.ur
+    same = {
+        "sphere_radius": params.sphere_radius == other.sphere_radius,
+        "ur_geometry": len(params.ur_geometry) == len(other.ur_geometry)
+        and all(
+            a[0] == b[0] and a[2] == b[2] and np.array_equal(a[1], b[1])
+            for a, b in zip(params.ur_geometry, other.ur_geometry, strict=False)
+        ),
+        "ur_DH": params.ur_DH == other.ur_DH,
+    }
+    for what, agree in same.items():
+        if not agree:
+            raise ValueError(
+                f"ur_params and transform must describe the same arm: {what} "
+                f"{getattr(params, what)} (ur_params) vs {getattr(other, what)} (transform.ur)"
+            )
+
+
 class BuildingBlocks3D:
     """Sampling, collision checking, local planning and distances for the UR5e.
 
     Parameters
     ----------
     transform : Transform
-        Link transforms and sphere centres of the arm.
+        Link transforms and sphere centres of the arm; a Transform (or parameters object) of the
+        course's own kinematics module is turned into ours from its fields.
     ur_params : UR5e_PARAMS
-        Geometry: sphere radii, link pairs that can collide, limits, metric weights.
+        Geometry (sphere radii, joint limits); likewise any object with its fields. It must
+        describe the same arm as ``transform``.
     env : Environment
-        Obstacle spheres.
+        Obstacle spheres (``obstacles`` (M, 3), ``radius``, metres).
     resolution : float
         Largest joint-space step of the local planner, radians (positive, default 0.1).
     p_bias : float
         Goal-bias probability of ``sample``, in [0, 1] (default 0.05).
-    seed : int or numpy.random.Generator, optional
-        Source of the object's own random numbers.
+    seed : None, int or numpy.random.Generator
+        Source of the random numbers (``twoD.sampling.make_rng``): None follows numpy's global
+        state, so ``np.random.seed`` makes ``sample`` repeatable; an int or a Generator is the
+        object's own source.
     min_configs : int
         Least number of configurations the local planner checks, at least 2 (default 3: the two
         end points and the midpoint).
@@ -62,9 +97,14 @@ class BuildingBlocks3D:
     dof : int
         6 joints.
     limits : ndarray, shape (6, 2)
-        Mechanical limits [low, high] per joint, radians.
-    metric_weights : ndarray, shape (6,)
-        w of ``compute_distance``.
+        Mechanical limits [low, high] per joint, radians (``ur_params.joint_limits``).
+    single_mechanical_limit : float
+        The last joint's upper limit, pi radians (every joint has [-pi, pi]).
+    cost_weights : ndarray, shape (6,)
+        w of ``compute_distance`` (``metric_weights`` is the same array).
+    possible_link_collisions : list of [str, str]
+        The link pairs checked for self-collision; the checker follows this list (assigning or
+        changing it changes what is checked).
     """
 
     dof = 6
@@ -82,43 +122,38 @@ class BuildingBlocks3D:
         certify_margin: float = 0.01,
         certify_edges: bool = True,
     ):
-        tp = transform.ur_params
-        if (tp.inflation_factor, tp.tool_length) != (
-            ur_params.inflation_factor,
-            ur_params.tool_length,
-        ):
-            raise ValueError(
-                "ur_params must match transform.ur_params: inflation_factor "
-                f"{ur_params.inflation_factor} vs {tp.inflation_factor}, tool_length "
-                f"{ur_params.tool_length} vs {tp.tool_length}"
-            )
-        self.transform = transform
-        self.ur_params = ur_params
+        self.transform = Transform.of(transform)
+        self.ur_params = UR5e_PARAMS.from_fields(ur_params)
+        _check_same_arm(self.ur_params, self.transform)
         self.env = env
         self.resolution = resolution
         self.p_bias = p_bias
         self.min_configs = min_configs
-        self.rng = np.random.default_rng(seed)
-        self.limits = np.asarray(ur_params.mechanical_limits, dtype=float)
-        self.metric_weights = np.asarray(ur_params.metric_weights, dtype=float)
+        self.rng = make_rng(seed)
+        self.limits = self.ur_params.joint_limits
+        self.single_mechanical_limit = float(self.limits[-1, 1])
+        self.cost_weights = np.array(COST_WEIGHTS)
         self.certify_margin = _number(
             certify_margin, "certify_margin", "a positive number of metres", lambda v: v > 0
         )
         self.certify_edges = bool(certify_edges)
-        self.checker = SphereCollisionChecker(transform, env, chunk_size)
-        # Finer margins (with denser configurations) retry the edges a coarser one cannot
-        # certify, so that near-contact edges are not rejected for the margin alone.
-        self._margin_models = [self.checker.model(self.certify_margin / 4**k) for k in range(3)]
+        self.possible_link_collisions = [list(pair) for pair in SELF_COLLISION_PAIRS]
+        self._chunk_size = chunk_size
+        self._built = None
+        self._checker_and_models()  # built now, so that bad arguments fail here
 
     @classmethod
     def for_env(
         cls, env_idx: int = 1, inflation_factor: float = 1.0, tool_length: float = 0.135, **kwargs
     ) -> BuildingBlocks3D:
-        """The UR5e with its own parameters and transform in ``Environment(env_idx)``.
+        """The UR5e with its own parameters and transform in one of the homework's environments.
 
+        ``env_idx`` must be one of 0..3 (``Environment`` itself also takes other integers);
         ``inflation_factor`` scales the minimum sphere radii, ``tool_length`` [m] is the
         gripper's; other keyword arguments go to the constructor.
         """
+        if isinstance(env_idx, bool) or env_idx not in ENV_IDS:
+            raise ValueError(f"env_idx must be one of {list(ENV_IDS)}, got {env_idx!r}")
         params = UR5e_PARAMS(inflation_factor=inflation_factor, tool_length=tool_length)
         return cls(Transform(params), params, Environment(env_idx), **kwargs)
 
@@ -155,30 +190,65 @@ class BuildingBlocks3D:
             raise ValueError(f"min_configs must be an integer >= 2, got {value!r}")
         self._min_configs = int(value)
 
+    @property
+    def metric_weights(self) -> np.ndarray:
+        """``cost_weights``, the name the planners read."""
+        return self.cost_weights
+
+    @property
+    def checker(self) -> SphereCollisionChecker:
+        """The batch collision checker of the current transform, env and link pairs."""
+        return self._checker_and_models()[0]
+
+    def _checker_and_models(self) -> tuple[SphereCollisionChecker, list]:
+        """The checker and its certification margin models, rebuilt whenever the transform, the
+        env or ``possible_link_collisions`` has changed since they were built."""
+        pairs = [list(pair) for pair in self.possible_link_collisions]
+        built = self._built
+        if (
+            built is None
+            or built[0] is not self.transform
+            or built[1] is not self.env
+            or built[2] != pairs
+        ):
+            checker = SphereCollisionChecker(self.transform, self.env, pairs, self._chunk_size)
+            # Finer margins (with denser configurations) retry the edges a coarser one cannot
+            # certify, so that near-contact edges are not rejected for the margin alone.
+            models = [checker.model(self.certify_margin / 4**k) for k in range(3)]
+            self._built = built = (self.transform, self.env, pairs, checker, models)
+        return built[3], built[4]
+
     # --- sampling and distance ------------------------------------------------------------------
 
-    def sample(self, goal_conf) -> np.ndarray:
-        """A random configuration: ``goal_conf`` with probability p_bias, else uniform in limits.
+    def sample_random_config(self, goal_prob: float, goal_conf) -> np.ndarray:
+        """``goal_conf`` with probability ``goal_prob``, else a uniform sample within the limits.
 
         Parameters
         ----------
-        goal_conf : array_like, shape (6,)
+        goal_prob : float
+            Probability in [0, 1] of returning the goal.
+        goal_conf : array_like, shape (6,) or (6, 1)
             Goal joint angles, radians.
 
         Returns
         -------
         ndarray, shape (6,)
-            A copy of the goal, or a uniform sample within the mechanical limits, radians.
+            A copy of the goal, or uniform within ``limits``, radians (drawn from ``rng``).
         """
+        goal_prob = _number(
+            goal_prob, "goal_prob", "a probability in [0, 1]", lambda v: 0 <= v <= 1
+        )
         goal, single = as_conf_batch(goal_conf, name="goal_conf")
         if not single:
             raise ValueError(f"goal_conf must have shape (6,), got {np.shape(goal_conf)}")
-        if self.rng.random() < self.p_bias:
-            return goal[0].copy()
-        return self.rng.uniform(self.limits[:, 0], self.limits[:, 1])
+        return goal_biased_sample(self.rng, self.limits, goal_prob, goal[0])
+
+    def sample(self, goal_conf) -> np.ndarray:
+        """A random configuration (6,) [rad]: ``sample_random_config(p_bias, goal_conf)``."""
+        return self.sample_random_config(self.p_bias, goal_conf)
 
     def compute_distance(self, conf1, conf2):
-        """Weighted joint-space distance sqrt(sum_i w_i (conf1_i - conf2_i)^2).
+        """Weighted joint-space distance sqrt(sum_i w_i (conf1_i - conf2_i)^2), w = cost_weights.
 
         Parameters
         ----------
@@ -192,8 +262,12 @@ class BuildingBlocks3D:
         """
         a, single_a = as_conf_batch(conf1, name="conf1")
         b, single_b = as_conf_batch(conf2, name="conf2")
-        d = np.sqrt(((a - b) ** 2) @ self.metric_weights)
+        d = np.sqrt(((a - b) ** 2) @ self.cost_weights)
         return float(d[0]) if single_a and single_b else d
+
+    def edge_cost(self, conf1, conf2):
+        """The cost of the edge conf1 -> conf2: ``compute_distance(conf1, conf2)``."""
+        return self.compute_distance(conf1, conf2)
 
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive rows of ``path`` (m, 6), radians."""
@@ -208,12 +282,13 @@ class BuildingBlocks3D:
         """Whether configurations collide with the arm itself, the floor or an obstacle.
 
         The arm is its spheres (``Transform``); two spheres collide when their centres are
-        closer than the sum of their radii. Checked: the nine link pairs that can touch, every
-        link but the shoulder against the floor z = 0, and every link against every obstacle.
+        closer than the sum of their radii. Checked: the link pairs of
+        ``possible_link_collisions``, every link but the shoulder against the floor z = 0, and
+        every link against every obstacle.
 
         Parameters
         ----------
-        conf : array_like, shape (6,) or (N, 6)
+        conf : array_like, shape (6,), (6, 1) or (N, 6)
             Joint angles, radians.
 
         Returns
@@ -240,92 +315,14 @@ class BuildingBlocks3D:
         return bool(valid[0]) if single else valid
 
     def collision_report(self, conf) -> dict:
-        """What one configuration collides with: link pairs, links on the floor, obstacles.
-
-        Every sphere pair is compared (no pruning), so this is also an independent statement of
-        the rules that ``is_in_collision`` applies.
-
-        Parameters
-        ----------
-        conf : array_like, shape (6,)
-            Joint angles, radians.
-
-        Returns
-        -------
-        dict
-            ``self``: list of [link_a, link_b] that intersect; ``floor``: links below z = 0 by
-            less than their radius; ``obstacles``: list of {"link", "obstacle"} (index into
-            ``env.obstacles``), one entry per link and obstacle that intersect.
-        """
+        """What one configuration (6,) [rad] collides with: ``collision.collision_report``
+        with this object's transform, obstacles and ``possible_link_collisions``."""
         q, single = as_conf_batch(conf)
         if not single:
             raise ValueError(f"conf must have shape (6,), got {np.shape(conf)}")
-        t, p = self.transform, self.ur_params
-        centres = t.sphere_centres(q[0])
-        radius = t.sphere_radius
-        report = {"self": [], "floor": [], "obstacles": []}
-        for link_a, link_b in p.self_collision_pairs:
-            sa, sb = t.link_slices[link_a], t.link_slices[link_b]
-            hits = spheres_overlap(
-                centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
-            )
-            if hits.any():
-                report["self"].append([link_a, link_b])
-        for link in p.ur_links:
-            sl = t.link_slices[link]
-            if link != "shoulder_link" and np.any(centres[sl, 2] < radius[sl]):
-                report["floor"].append(link)
-            if len(self.checker.obstacles):
-                obstacles = self.checker.obstacles[None]
-                obstacle_radius = self.checker.obstacle_radius
-                hits = spheres_overlap(
-                    centres[sl, None], radius[sl, None], obstacles, obstacle_radius
-                )
-                for obstacle in np.flatnonzero(hits.any(axis=0)):
-                    report["obstacles"].append({"link": link, "obstacle": int(obstacle)})
-        return report
+        return collision_report(self.transform, self.checker, self.possible_link_collisions, q[0])
 
-    # --- local planner --------------------------------------------------------------------------
-
-    def _local_planner_counts(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
-        """m_e = max(min_configs, ceil(||q2[e] - q1[e]|| / resolution) + 1) for edges (E, 6).
-
-        Euclidean norm in joint space, radians: neighbouring checked configurations are at most
-        ``resolution`` apart.
-        """
-        length = np.linalg.norm(q2 - q1, axis=1)
-        # Rounding keeps an exact multiple of the resolution from gaining a configuration.
-        steps = np.ceil(np.round(length / self.resolution, 9)).astype(int)
-        return np.maximum(self.min_configs, steps + 1)
-
-    def _certified_counts(self, q1: np.ndarray, q2: np.ndarray, margin: float) -> np.ndarray:
-        """Configurations per edge so that no sphere centre moves over certify_margin between.
-
-        Along an edge a sphere centre moves at most sum_i reach_i |q2_i - q1_i| (see
-        ``Transform.sphere_joint_reach``); with m evenly spaced configurations every point of
-        the edge is within half a step of one of them, so m = ceil(motion / (2 margin)) + 1.
-        """
-        motion = (np.abs(q2 - q1) @ self.transform.sphere_joint_reach.T).max(axis=1)
-        steps = np.ceil(np.round(motion / (2 * margin), 9)).astype(int)
-        return np.maximum(2, steps + 1)
-
-    @staticmethod
-    def _edge_configs(q1: np.ndarray, q2: np.ndarray, m: np.ndarray) -> tuple:
-        """m[e] evenly spaced configurations on each edge q1[e] -> q2[e], both ends included.
-
-        Returns
-        -------
-        configs : ndarray, shape (sum m, 6)
-            Edge by edge, from q1[e] to q2[e], radians.
-        edge : ndarray of int, shape (sum m,)
-            The edge of each row.
-        """
-        edge = np.repeat(np.arange(len(q1)), m)
-        first = np.cumsum(m) - m
-        frac = (np.arange(len(edge)) - first[edge]) / (m[edge] - 1)
-        # (1 - f) q1 + f q2 gives both end points exactly.
-        configs = (1 - frac)[:, None] * q1[edge] + frac[:, None] * q2[edge]
-        return configs, edge
+    # --- local planner and edges ----------------------------------------------------------------
 
     def local_planner_configs(self, prev_conf, current_conf) -> np.ndarray:
         """The (m, 6) configurations ``local_planner`` checks from prev_conf to current_conf.
@@ -337,9 +334,19 @@ class BuildingBlocks3D:
         q2, single2 = as_conf_batch(current_conf, name="current_conf")
         if not (single1 and single2):
             raise ValueError("prev_conf and current_conf must each have shape (6,)")
-        return self._edge_configs(q1, q2, self._local_planner_counts(q1, q2))[0]
+        counts = edge_checks.local_planner_counts(q1, q2, self.resolution, self.min_configs)
+        return edge_checks.edge_configs(q1, q2, counts)[0]
 
-    def edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
+    def local_planner(self, prev_conf, current_conf) -> bool:
+        """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.
+
+        Checks the configurations of ``local_planner_configs``: with min_configs = 2 and a coarse
+        resolution only the two given configurations, else evenly spaced intermediate ones too.
+        """
+        configs = self.local_planner_configs(prev_conf, current_conf)
+        return not bool(np.any(self.is_in_collision(configs)))
+
+    def edge_validity_checker(self, prev_conf, current_conf, max_configs: int = 1 << 18):
         """Whether straight joint-space edges are collision free, for a batch of edges.
 
         With ``certify_edges`` (the default) the answer is ``certified_edge_validity_checker``,
@@ -350,7 +357,7 @@ class BuildingBlocks3D:
 
         Parameters
         ----------
-        q1, q2 : array_like, shape (6,) or (E, 6)
+        prev_conf, current_conf : array_like, shape (6,) or (E, 6)
             Edge end points, radians. Angles are not wrapped: the edge is the straight segment.
         max_configs : int
             Configurations checked at once; edges are taken in groups to bound memory.
@@ -361,38 +368,17 @@ class BuildingBlocks3D:
             True where the edge is valid.
         """
         if self.certify_edges:
-            return self.certified_edge_validity_checker(q1, q2, max_configs)
-        a, b, single = self._edge_batch(q1, q2)
-        counts = self._local_planner_counts(a, b)
-        valid = np.empty(len(a), dtype=bool)
-        for start, stop in self._edge_groups(counts, max_configs):
-            configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
-            hit = self.checker.collide(configs)
-            valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+            return self.certified_edge_validity_checker(prev_conf, current_conf, max_configs)
+        a, b, single = self._edge_batch(prev_conf, current_conf)
+        counts = edge_checks.local_planner_counts(a, b, self.resolution, self.min_configs)
+        valid = edge_checks.edges_free_at(self.checker, a, b, counts, max_configs)
         return bool(valid[0]) if single else valid
 
-    @staticmethod
-    def _edge_batch(q1, q2) -> tuple[np.ndarray, np.ndarray, bool]:
-        a, single_a = as_conf_batch(q1, name="q1")
-        b, single_b = as_conf_batch(q2, name="q2")
-        if a.shape != b.shape:
-            raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
-        return a, b, single_a and single_b
-
-    @staticmethod
-    def _edge_groups(counts: np.ndarray, max_configs: int):
-        """(start, stop) of runs of edges whose configurations fit in max_configs (>= 1 edge)."""
-        start = 0
-        while start < len(counts):
-            stop = start + max(1, int(np.searchsorted(np.cumsum(counts[start:]), max_configs)))
-            yield start, stop
-            start = stop
-
-    def certified_edge_validity_checker(self, q1, q2, max_configs: int = 1 << 18):
+    def certified_edge_validity_checker(self, prev_conf, current_conf, max_configs=1 << 18):
         """Whether whole straight joint-space edges are collision free (certified).
 
         Every arm sphere is grown by a margin and checked at configurations spaced so that no
-        sphere centre moves more than that margin in between (``_certified_counts``): then every
+        sphere centre moves more than that margin in between (``edge_checks``): then every
         configuration of the edge, not only the checked ones, is collision free with the true
         radii. Edges not certified with ``certify_margin`` are retried with a quarter and a
         sixteenth of it, unless a checked configuration already collides with the true radii.
@@ -400,7 +386,7 @@ class BuildingBlocks3D:
 
         Parameters
         ----------
-        q1, q2 : array_like, shape (6,) or (E, 6)
+        prev_conf, current_conf : array_like, shape (6,) or (E, 6)
             Edge end points, radians. Angles are not wrapped: the edge is the straight segment.
         max_configs : int
             Configurations checked at once; edges are taken in groups to bound memory.
@@ -410,43 +396,18 @@ class BuildingBlocks3D:
         bool or ndarray of bool, shape (E,)
             True where the whole edge is valid.
         """
-        a, b, single = self._edge_batch(q1, q2)
-        valid = np.zeros(len(a), dtype=bool)
-        todo = np.arange(len(a))
-        for model in self._margin_models:
-            if not len(todo):
-                break
-            certified, colliding = self._certify_edges(a[todo], b[todo], model, max_configs)
-            valid[todo[certified]] = True
-            todo = todo[~certified & ~colliding]
+        a, b, single = self._edge_batch(prev_conf, current_conf)
+        checker, models = self._checker_and_models()
+        reach = self.transform.sphere_joint_reach
+        valid = edge_checks.certified_edges(checker, models, reach, a, b, max_configs)
         return bool(valid[0]) if single else valid
 
-    def _certify_edges(self, a, b, model, max_configs: int) -> tuple[np.ndarray, np.ndarray]:
-        """Edges (E, 6) certified free under ``model``'s margin, and edges seen to collide.
-
-        Returns
-        -------
-        certified, colliding : ndarray of bool, shape (E,)
-            ``colliding``: some checked configuration collides with the true radii.
-        """
-        counts = self._certified_counts(a, b, model.margin)
-        certified = np.empty(len(a), dtype=bool)
-        colliding = np.zeros(len(a), dtype=bool)
-        for start, stop in self._edge_groups(counts, max_configs):
-            configs, edge = self._edge_configs(a[start:stop], b[start:stop], counts[start:stop])
-            hit = self.checker.collide(configs, model)
-            certified[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
-            # Only configurations flagged with the margin can collide with the true radii.
-            flagged = np.flatnonzero(hit)
-            truly = flagged[self.checker.collide(configs[flagged])]
-            colliding[start + edge[truly]] = True
-        return certified, colliding
-
-    def local_planner(self, prev_conf, current_conf) -> bool:
-        """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.
-
-        Checks the configurations of ``local_planner_configs``: with min_configs = 2 and a coarse
-        resolution only the two given configurations, else evenly spaced intermediate ones too.
-        """
-        configs = self.local_planner_configs(prev_conf, current_conf)
-        return not bool(np.any(self.is_in_collision(configs)))
+    @staticmethod
+    def _edge_batch(prev_conf, current_conf) -> tuple[np.ndarray, np.ndarray, bool]:
+        a, single_a = as_conf_batch(prev_conf, name="prev_conf")
+        b, single_b = as_conf_batch(current_conf, name="current_conf")
+        if a.shape != b.shape:
+            raise ValueError(
+                f"prev_conf and current_conf must have the same shape, got {a.shape} and {b.shape}"
+            )
+        return a, b, single_a and single_b

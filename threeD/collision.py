@@ -1,9 +1,10 @@
 """Exact batch collision checking of the UR5e sphere model against itself, the floor and obstacles.
 
 The rules (every sphere of the arm is checked; two spheres collide when their centres are closer
-than the sum of their radii): the nine link pairs that can touch, every link but the shoulder
-against the floor z = 0, every link against every obstacle sphere. The checker answers exactly
-by these rules; cheap exact bounds only decide which sphere pairs need comparing.
+than the sum of their radii): the link pairs it is given (the building blocks give the nine that
+can touch), every link but the shoulder against the floor z = 0, every link against every
+obstacle sphere. The checker answers exactly by these rules; cheap exact bounds only decide which
+sphere pairs need comparing.
 """
 
 from __future__ import annotations
@@ -87,9 +88,11 @@ class SphereCollisionChecker:
     Parameters
     ----------
     transform : Transform
-        Sphere segments of the arm (their radii come from its ``ur_params``).
+        Sphere segments of the arm and their radii.
     env : Environment
         Obstacle spheres.
+    pairs : sequence of (str, str)
+        The link pairs checked for self-collision (``BuildingBlocks3D.possible_link_collisions``).
     chunk_size : int
         Configurations processed at once; bounds memory.
 
@@ -103,26 +106,30 @@ class SphereCollisionChecker:
         Thresholds with the true radii (``model(0.0)``).
     """
 
-    def __init__(self, transform: Transform, env: Environment, chunk_size: int = 16384):
+    def __init__(self, transform: Transform, env: Environment, pairs, chunk_size: int = 16384):
         if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
             raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
         self.transform = transform
         self.env = env
         self.chunk_size = chunk_size
         t = self.transform
-        p = t.ur_params
-        shoulder = p.ur_links.index("shoulder_link")
+        shoulder = t.frame_list.index("shoulder_link")
         # The shoulder stands on the floor; every other link's spheres must stay above it.
         self._floor_segments = np.flatnonzero(t.segment_link != shoulder)
-        link_of = {link: i for i, link in enumerate(p.ur_links)}
+        link_of = {link: i for i, link in enumerate(t.frame_list)}
+        for pair in pairs:
+            if len(pair) != 2 or not all(link in link_of for link in pair):
+                raise ValueError(
+                    f"link pairs must be [link, link] of the links {t.frame_list}, got {pair!r}"
+                )
         pairs = [
             (ga, gb)
-            for link_a, link_b in p.self_collision_pairs
+            for link_a, link_b in pairs
             for ga in np.flatnonzero(t.segment_link == link_of[link_a])
             for gb in np.flatnonzero(t.segment_link == link_of[link_b])
         ]
-        self._pair_a = np.array([ga for ga, _ in pairs])
-        self._pair_b = np.array([gb for _, gb in pairs])
+        self._pair_a = np.array([ga for ga, _ in pairs], dtype=int)
+        self._pair_b = np.array([gb for _, gb in pairs], dtype=int)
         self.obstacles = np.asarray(self.env.obstacles, dtype=float).reshape(-1, 3)
         self.obstacle_radius = float(self.env.radius)
         if len(self.obstacles):
@@ -258,3 +265,51 @@ class SphereCollisionChecker:
             stop = start + self.chunk_size
             out[start:stop] = self._collide_chunk(q[start:stop], model)
         return out
+
+
+def collision_report(transform: Transform, checker: SphereCollisionChecker, pairs, q) -> dict:
+    """What one configuration collides with: link pairs, links on the floor, obstacles.
+
+    Every sphere pair is compared (no pruning), so this is also an independent statement of the
+    rules that ``SphereCollisionChecker`` applies.
+
+    Parameters
+    ----------
+    transform : Transform
+        The arm's spheres.
+    checker : SphereCollisionChecker
+        Supplies the obstacles (``obstacles``, ``obstacle_radius``).
+    pairs : sequence of (str, str)
+        The link pairs checked for self-collision.
+    q : ndarray, shape (6,)
+        Joint angles, radians.
+
+    Returns
+    -------
+    dict
+        ``self``: list of [link_a, link_b] that intersect; ``floor``: links below z = 0 by less
+        than their radius; ``obstacles``: list of {"link", "obstacle"} (index into the
+        obstacles), one entry per link and obstacle that intersect.
+    """
+    centres = transform.sphere_centres(q)
+    radius = transform.sphere_radii
+    report = {"self": [], "floor": [], "obstacles": []}
+    for link_a, link_b in pairs:
+        sa, sb = transform.link_slices[link_a], transform.link_slices[link_b]
+        hits = spheres_overlap(
+            centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
+        )
+        if hits.any():
+            report["self"].append([link_a, link_b])
+    for link in transform.frame_list:
+        sl = transform.link_slices[link]
+        if link != "shoulder_link" and np.any(centres[sl, 2] < radius[sl]):
+            report["floor"].append(link)
+        if len(checker.obstacles):
+            obstacles = checker.obstacles[None]
+            hits = spheres_overlap(
+                centres[sl, None], radius[sl, None], obstacles, checker.obstacle_radius
+            )
+            for obstacle in np.flatnonzero(hits.any(axis=0)):
+                report["obstacles"].append({"link": link, "obstacle": int(obstacle)})
+    return report

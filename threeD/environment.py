@@ -1,12 +1,14 @@
 """Environment(env_idx): the obstacle spheres around the UR5e, in the base_link frame (metres).
 
 Walls are grids of equal spheres: along each extent [lo, hi] of a wall the number of centres is
-ceil(|hi - lo| / (2 r)) + 2, evenly spaced including both ends.
+ceil(|hi - lo| / (2 r)) + 2, evenly spaced including both ends, evaluated in plain floating point
+exactly as the course's code does (its environment is the reference).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -36,106 +38,102 @@ def query(env_idx: int) -> tuple[np.ndarray, np.ndarray]:
     return np.deg2rad(start), np.deg2rad(goal)
 
 
-def wall_spheres(x, y, z, radius: float) -> np.ndarray:
-    """Centres of a wall of spheres of ``radius``.
-
-    Parameters
-    ----------
-    x, y, z : float or (lo, hi)
-        Each coordinate is either fixed (a float) or an extent, metres.
-    radius : float
-        Obstacle sphere radius, metres.
-
-    Returns
-    -------
-    ndarray, shape (M, 3)
-        Grid of centres spanning every extent, both ends included.
-    """
-    axes = []
-    for value in (x, y, z):
-        if np.ndim(value) == 0:
-            axes.append(np.array([float(value)]))
-        else:
-            lo, hi = value
-            # Rounding keeps an exact multiple of 2r from gaining a centre by floating-point error.
-            n = math.ceil(round(abs(hi - lo) / (2 * radius), 9)) + 2
-            axes.append(np.linspace(lo, hi, n))
-    grid = np.meshgrid(*axes, indexing="ij")
-    return np.stack([g.ravel() for g in grid], axis=1)
-
-
-def open_box_spheres(centre_xy, size, missing: str, radius: float) -> np.ndarray:
-    """Centres of a box standing on the floor: four walls and a top face, one wall left out.
-
-    Parameters
-    ----------
-    centre_xy : (float, float)
-        Box centre on the floor, metres.
-    size : (float, float, float)
-        dx, dy, dz, metres; the walls run from z = 0 to dz, the top face is at z = dz.
-    missing : {"-x", "+x", "-y", "+y"}
-        The wall left open.
-    radius : float
-        Obstacle sphere radius, metres.
-
-    Returns
-    -------
-    ndarray, shape (M, 3)
-        Centres without duplicates (neighbouring faces share their edge rows).
-    """
-    cx, cy = centre_xy
-    dx, dy, dz = size
-    xs, ys, zs = (cx - dx / 2, cx + dx / 2), (cy - dy / 2, cy + dy / 2), (0.0, dz)
-    faces = {
-        "-x": (xs[0], ys, zs),
-        "+x": (xs[1], ys, zs),
-        "-y": (xs, ys[0], zs),
-        "+y": (xs, ys[1], zs),
-        "top": (xs, ys, dz),
-    }
-    parts = [wall_spheres(*ext, radius) for name, ext in faces.items() if name != missing]
-    return np.unique(np.round(np.concatenate(parts), 12), axis=0)
+BOX_FACES = ("-x", "+x", "-y", "+y", "top")
 
 
 class Environment:
-    """Obstacle spheres of one of the homework's environments.
+    """Obstacle spheres of one of the homework's environments, built as the course builds them.
+
+    Walls are grids of equal spheres (``wall_x_const`` and its siblings); ``box`` puts up an
+    open box. The arithmetic is the course's, in plain floating point: where two faces share an
+    edge their centres are kept twice, and floating-point error gives some extents one more row
+    than the exact count (env 3: 278 centres, 224 distinct).
 
     Parameters
     ----------
     env_idx : int
-        0 (no obstacles), 1 (a wall at x = -0.17), 2 (a wall at x = 0) or 3 (two open boxes).
+        1 (a wall at x = -0.17), 2 (a wall at x = 0), 3 (two open boxes); 0 and any other integer
+        have no obstacles (an index other than 0..3 is warned about).
 
     Attributes
     ----------
     env_idx : int
     obstacles : ndarray, shape (M, 3)
-        Obstacle sphere centres in the base_link frame, metres (M = 0 for env 0).
+        Obstacle sphere centres in the base_link frame, metres (M = 0 without obstacles).
     radius : float
         Radius of every obstacle sphere, metres.
+
+    Raises
+    ------
+    ValueError
+        If ``env_idx`` is not an integer (a bool is not).
     """
 
     def __init__(self, env_idx: int = 1):
-        if isinstance(env_idx, bool) or not isinstance(env_idx, (int, np.integer)):
-            raise ValueError(f"env_idx must be one of {list(ENV_IDS)}, got {env_idx!r}")
-        if env_idx not in ENV_IDS:
-            raise ValueError(f"env_idx must be one of {list(ENV_IDS)}, got {env_idx}")
-        self.env_idx = int(env_idx)
-        if env_idx == 0:
-            self.radius, self.obstacles = 0.05, np.zeros((0, 3))
-        elif env_idx == 1:
-            self.radius = 0.05
-            self.obstacles = wall_spheres(-0.17, (-0.58, 0.0), (0.0, 0.45), self.radius)
-        elif env_idx == 2:
-            self.radius = 0.05
-            self.obstacles = wall_spheres(0.0, (-0.65, -0.3), (0.0, 0.5), self.radius)
-        else:
-            self.radius = 0.025
-            self.obstacles = np.concatenate(
-                [
-                    open_box_spheres((-0.3, -0.3), (0.15, 0.30, 0.15), "-x", self.radius),
-                    open_box_spheres((0.0, -0.6), (0.3, 0.15, 0.15), "-y", self.radius),
-                ]
+        if isinstance(env_idx, (bool, np.bool_)) or not isinstance(env_idx, (int, np.integer)):
+            raise ValueError(
+                f"env_idx must be an integer, one of {list(ENV_IDS)} (any other integer has no "
+                f"obstacles), got {env_idx!r}"
             )
+        if env_idx not in ENV_IDS:
+            warnings.warn(
+                f"env_idx {env_idx} is none of the homework's environments {list(ENV_IDS)}; "
+                "only 1, 2 and 3 have obstacles, so this one has none",
+                stacklevel=2,
+            )
+        self.env_idx = int(env_idx)
+        self.radius = 0.025 if env_idx == 3 else 0.05
+        obstacles: list = []
+        if env_idx == 1:
+            obstacles += self.wall_x_const(-0.17, -0.58, 0, 0, 0.45)
+        elif env_idx == 2:
+            obstacles += self.wall_x_const(0, -0.65, -0.3, 0, 0.5)
+        elif env_idx == 3:
+            self.box(-0.3, -0.3, 0.15, 0.30, 0.15, obstacles, skip=["-x"])
+            self.box(0.0, -0.6, 0.3, 0.15, 0.15, obstacles, skip=["-y"])
+        self.obstacles = np.array(obstacles, dtype=float).reshape(-1, 3)
+
+    # --- the course's wall builders (their names and argument order) ----------------------------
+
+    def sphere_num(self, min_coord: float, max_coord: float) -> int:
+        """Centres along an extent [min_coord, max_coord] [m]: ceil(|max - min| / (2 r)) + 2."""
+        return int(np.ceil(abs(max_coord - min_coord) / (self.radius * 2)) + 2)
+
+    def _axis(self, lo: float, hi: float) -> np.ndarray:
+        return np.linspace(lo, hi, self.sphere_num(lo, hi))
+
+    def wall_x_const(self, x_const, y_min, y_max, z_min, z_max) -> list:
+        """Centres [x, y, z] of a wall at x = x_const over y and z extents [m]; y outer, z inner."""
+        return [[x_const, y, z] for y in self._axis(y_min, y_max) for z in self._axis(z_min, z_max)]
+
+    def wall_y_const(self, y_const, x_min, x_max, z_min, z_max) -> list:
+        """Centres [x, y, z] of a wall at y = y_const over x and z extents [m]; x outer, z inner."""
+        return [[x, y_const, z] for x in self._axis(x_min, x_max) for z in self._axis(z_min, z_max)]
+
+    def wall_z_const(self, z_const, x_min, x_max, y_min, y_max) -> list:
+        """Centres [x, y, z] of a face at z = z_const over x and y extents [m]; x outer, y inner."""
+        return [[x, y, z_const] for x in self._axis(x_min, x_max) for y in self._axis(y_min, y_max)]
+
+    def box(self, x, y, dx, dy, dz, obstacles: list, skip=()) -> None:
+        """Append to the list ``obstacles`` the faces of a box standing on the floor.
+
+        The box is centred at (x, y) with sizes dx, dy, dz [m]: walls '-x' and '+x' at x -+ dx/2
+        spanning y -+ dy/2, walls '-y' and '+y' likewise, all from z = 0 to dz, and the 'top'
+        face at z = dz, in that order; the faces named in ``skip`` are left out.
+        """
+        unknown = set(skip) - set(BOX_FACES)
+        if unknown:
+            raise ValueError(f"skip must name faces among {list(BOX_FACES)}, got {sorted(unknown)}")
+        faces = {
+            "-x": lambda: self.wall_x_const(x - dx / 2, y - dy / 2, y + dy / 2, 0, dz),
+            "+x": lambda: self.wall_x_const(x + dx / 2, y - dy / 2, y + dy / 2, 0, dz),
+            "-y": lambda: self.wall_y_const(y - dy / 2, x - dx / 2, x + dx / 2, 0, dz),
+            "+y": lambda: self.wall_y_const(y + dy / 2, x - dx / 2, x + dx / 2, 0, dz),
+            "top": lambda: self.wall_z_const(dz, x - dx / 2, x + dx / 2, y - dy / 2, y + dy / 2),
+        }
+        for name in BOX_FACES:
+            if name not in skip:
+                obstacles += faces[name]()
 
     @classmethod
     def from_spheres(cls, obstacles, radius: float) -> Environment:

@@ -1,85 +1,115 @@
 """End-effector pose of the UR5e and its analytic inverse kinematics (all up to eight solutions).
 
-The modified-DH chain of ``threeD.kinematics`` ends in the same wrist_3 frame as the classic
-(standard-DH) UR table d = (d1, 0, 0, d4, d5, d6), a = (0, a2, a3, 0, 0, 0),
-alpha = (pi/2, 0, 0, pi/2, -pi/2, 0), its numbers read from ``UR5e_PARAMS.ur_dh``. The solution
-below is written in that table, after K. P. Hawkins, "Analytic Inverse Kinematics for the
-Universal Robots UR-5/UR-10 Arms" (2013).
-The end effector is the wrist_3 frame moved ``tool_length`` along its z axis; poses are 4x4
-homogeneous transforms in the base_link frame, metres and radians.
+Both work in a standard-DH table, rows [a_i, alpha_i, d_i] (the course's layout): joint i's
+transform is Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) and the end effector is the last frame.
+Our table (``standard_dh_table``) is the modified-DH chain of ``threeD.kinematics`` regrouped: the
+modified rows (alpha_{i-1}, a_{i-1}, d_i) become standard rows (a_i, alpha_i, d_i) by shifting a
+and alpha up one joint, because the first modified row has alpha_0 = a_0 = 0 and the last standard
+row has a_6 = alpha_6 = 0; the theta offsets are zero, so the joint angles of both tables agree,
+and the tool length is added to d6 (the tool runs along the wrist_3 z axis). The solution follows
+K. P. Hawkins, "Analytic Inverse Kinematics for the Universal Robots UR-5/UR-10 Arms" (2013).
+Poses are 4x4 homogeneous transforms in the base_link frame, metres and radians.
+
+Two faces of one core (``ik_branches``, ``_chain``): ours, ``forward_kinematics`` and
+``inverse_kinematics`` (batches, wrapped and checked solutions), and the course's
+``DH_matrix_UR5e``, ``mat_transtorm_DH``, ``forward_kinematic_solution`` and
+``inverse_kinematic_solution`` (np.matrix in and out, eight raw branch columns).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
-from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch
+from threeD.kinematics import UR5e_PARAMS, as_conf_batch
+from threeD.ur5e_params import DEFAULT_TOOL_LENGTH
 
-# The standard-DH table of the same chain: the modified rows (alpha_{i-1}, a_{i-1}, d_i) regroup
-# into standard rows (d_i, a_i, alpha_i) by shifting a and alpha up one joint, because the first
-# modified row has alpha_0 = a_0 = 0 and the last standard row has a_6 = alpha_6 = 0. The theta
-# offsets are zero, so the joint angles of both tables agree.
-_ARM = Transform(UR5e_PARAMS())
-_DH = _ARM.ur_params.ur_dh
-_STD_D = _DH[:, 2]
-_STD_A = np.append(_DH[1:, 1], 0.0)
-_STD_ALPHA = np.append(_DH[1:, 0], 0.0)
-A2, A3 = float(_STD_A[1]), float(_STD_A[2])
-D4, D6 = float(_STD_D[3]), float(_STD_D[5])
+_MODIFIED_DH = UR5e_PARAMS().ur_dh
 
 
-def _tool_offset(tool_length: float) -> np.ndarray:
-    if isinstance(tool_length, bool) or not isinstance(tool_length, (int, float, np.floating)):
+def _matrix(values) -> np.matrix:
+    """``values`` as the np.matrix the course's functions exchange (without numpy's notice that
+    np.matrix is not recommended, which the course's callers cannot act on)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        return np.matrix(values)
+
+
+# The course's table, tool included in d6. Its d4 = 0.1333 m is 0.3 mm off the 0.133 m of the
+# kinematics model (UR5e_PARAMS.ur_DH, which our own table uses); kept as the course writes it.
+DH_matrix_UR5e = _matrix(
+    [
+        [0, np.pi / 2.0, 0.1625],
+        [-0.425, 0, 0],
+        [-0.3922, 0, 0],
+        [0, np.pi / 2.0, 0.1333],
+        [0, -np.pi / 2.0, 0.0997],
+        [0, 0, 0.0996 + DEFAULT_TOOL_LENGTH],
+    ]
+)
+
+
+def _tool(tool_length) -> float:
+    ok = not isinstance(tool_length, bool) and isinstance(tool_length, (int, float, np.floating))
+    if not (ok and math.isfinite(tool_length) and tool_length >= 0):
         raise ValueError(
             f"tool_length must be a non-negative number of metres, got {tool_length!r}"
         )
-    if not (math.isfinite(tool_length) and tool_length >= 0):
-        raise ValueError(f"tool_length must be a non-negative number of metres, got {tool_length}")
-    offset = np.eye(4)
-    offset[2, 3] = tool_length
-    return offset
+    return float(tool_length)
 
 
-def forward_kinematics(q, tool_length: float = 0.135) -> np.ndarray:
-    """Pose of the end effector in the base_link frame.
+def standard_dh_table(tool_length: float = DEFAULT_TOOL_LENGTH) -> np.ndarray:
+    """Our standard-DH table, rows [a_i [m], alpha_i [rad], d_i [m]], shape (6, 3).
 
-    Parameters
-    ----------
-    q : array_like, shape (6,) or (N, 6)
-        Joint angles, radians.
-    tool_length : float
-        Distance of the end effector from the wrist_3 origin along its z axis, metres.
-
-    Returns
-    -------
-    ndarray, shape (4, 4) or (N, 4, 4)
-        Homogeneous transform from the end-effector frame to the base_link frame.
+    Derived from ``UR5e_PARAMS().ur_DH``, with ``tool_length`` [m] added to d6.
     """
-    conf, single = as_conf_batch(q, name="q")
-    wrist_3 = _ARM.link_transforms(conf)[:, 5]
-    pose = wrist_3 @ _tool_offset(tool_length)
-    return pose[0] if single else pose
+    dh = _MODIFIED_DH
+    table = np.column_stack([np.append(dh[1:, 1], 0.0), np.append(dh[1:, 0], 0.0), dh[:, 2]])
+    table[5, 2] += _tool(tool_length)
+    return table
 
 
-def _std_dh(i: int, theta: float) -> np.ndarray:
-    """Standard-DH transform Rz(theta) Tz(d_i) Tx(a_i) Rx(alpha_i) of joint i (0-based)."""
-    ct, st = math.cos(theta), math.sin(theta)
-    ca, sa = math.cos(_STD_ALPHA[i]), math.sin(_STD_ALPHA[i])
-    return np.array(
-        [
-            [ct, -st * ca, st * sa, _STD_A[i] * ct],
-            [st, ct * ca, -ct * sa, _STD_A[i] * st],
-            [0.0, sa, ca, _STD_D[i]],
-            [0.0, 0.0, 0.0, 1.0],
-        ]
-    )
+def dh_matrix(tool_length: float = DEFAULT_TOOL_LENGTH) -> np.matrix:
+    """``standard_dh_table`` as an np.matrix, for the course's functions."""
+    return _matrix(standard_dh_table(tool_length))
 
 
-def _wrap(angle):
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+def _table(dh) -> np.ndarray:
+    table = np.asarray(dh, dtype=float)
+    if table.shape != (6, 3) or not np.all(np.isfinite(table)):
+        raise ValueError(f"DH_matrix must be 6 finite rows [a, alpha, d], got shape {np.shape(dh)}")
+    return table
+
+
+def _joint_transforms(table: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Rz(theta) Tz(d) Tx(a) Rx(alpha) of every joint, shape (N, 6, 4, 4), for q (N, 6) [rad]."""
+    a, alpha, d = table.T
+    ct, st = np.cos(q), np.sin(q)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    out = np.zeros((*q.shape, 4, 4))
+    out[..., 0, :] = np.stack([ct, -st * ca, st * sa, a * ct], axis=-1)
+    out[..., 1, :] = np.stack([st, ct * ca, -ct * sa, a * st], axis=-1)
+    out[..., 2, 1], out[..., 2, 2], out[..., 2, 3] = sa, ca, d
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def _chain(table: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """End-effector poses (N, 4, 4): the product of the joint transforms for q (N, 6)."""
+    joints = _joint_transforms(table, q)
+    pose = joints[:, 0]
+    for i in range(1, 6):
+        pose = pose @ joints[:, i]
+    return pose
+
+
+def _joint(table: np.ndarray, i: int, theta: float) -> np.ndarray:
+    """The 4x4 transform of joint i (0-based) at angle theta [rad]."""
+    q = np.zeros((1, 6))
+    q[0, i] = theta
+    return _joint_transforms(table, q)[0, i]
 
 
 def _check_pose(pose) -> np.ndarray:
@@ -95,8 +125,107 @@ def _check_pose(pose) -> np.ndarray:
     return pose
 
 
-def inverse_kinematics(pose, tool_length: float = 0.135, tol: float = 1e-7) -> np.ndarray:
+def _acos(value: float) -> tuple[float, bool]:
+    """acos of ``value`` clamped to [-1, 1], and whether it needed (more than rounding) clamping."""
+    return math.acos(max(-1.0, min(1.0, value))), abs(value) <= 1.0 + 1e-9
+
+
+def ik_branches(dh, pose) -> tuple[np.ndarray, np.ndarray]:
+    """The eight analytic branches of the inverse kinematics of a UR-type arm.
+
+    Branch b = 4 s1 + 2 s5 + s3 (bits 0 or 1): the shoulder q1 = phi + psi + pi/2 (s1 = 0) or
+    phi - psi + pi/2 (s1 = 1), the wrist q5 = +acos (s5 = 0) or -acos, the elbow q3 = +acos
+    (s3 = 0) or -acos. Where an acos argument leaves [-1, 1] (the pose is out of that branch's
+    reach) it is clamped to [-1, 1], as the course's code does, and the branch is not exact.
+    When sin(q5) = 0 (wrist singularity) only q4 + q6 is determined and q6 = 0 is chosen.
+
+    Parameters
+    ----------
+    dh : array_like, shape (6, 3)
+        Standard-DH rows [a, alpha, d] (``standard_dh_table`` or ``DH_matrix_UR5e``).
+    pose : array_like, shape (4, 4)
+        End-effector pose in the base_link frame.
+
+    Returns
+    -------
+    candidates : ndarray, shape (8, 6)
+        Joint angles of each branch, radians, not wrapped.
+    exact : ndarray of bool, shape (8,)
+        True where the branch solves the pose (no acos argument was clamped).
+    """
+    table, pose = _table(dh), _check_pose(pose)
+    a2, a3, d4, d6 = table[1, 0], table[2, 0], table[3, 2], table[5, 2]
+    # Wrist-2 origin: back from the end effector along its z axis by d6. Shoulder angle from it.
+    p05 = pose @ np.array([0.0, 0.0, -d6, 1.0])
+    r05 = math.hypot(p05[0], p05[1])
+    phi = math.atan2(p05[1], p05[0])
+    psi, shoulder_ok = _acos(d4 / r05 if r05 > 0 else math.inf)
+    shoulder_ok = shoulder_ok and r05 >= abs(d4)
+    p06 = pose[:3, 3]
+    inv_pose = np.linalg.inv(pose)
+    x, y = inv_pose[:3, 0], inv_pose[:3, 1]
+    candidates, exact = [], []
+    for q1 in (phi + psi + math.pi / 2, phi - psi + math.pi / 2):
+        s1, c1 = math.sin(q1), math.cos(q1)
+        acos5, wrist_ok = _acos((p06[0] * s1 - p06[1] * c1 - d4) / d6)
+        for q5 in (acos5, -acos5):
+            s5 = math.sin(q5)
+            if abs(s5) < 1e-10:
+                q6 = 0.0
+            else:
+                q6 = math.atan2((-x[1] * s1 + y[1] * c1) / s5, (x[0] * s1 - y[0] * c1) / s5)
+            t14 = (
+                np.linalg.inv(_joint(table, 0, q1))
+                @ pose
+                @ np.linalg.inv(_joint(table, 5, q6))
+                @ np.linalg.inv(_joint(table, 4, q5))
+            )
+            # Frame 4's origin in frame 1 is planar: p = a2 e(q2) + a3 e(q2 + q3), e(t) the
+            # unit vector at angle t in frame 1's x-y plane (two-link planar arm).
+            px, py = t14[0, 3], t14[1, 3]
+            acos3, elbow_ok = _acos((px * px + py * py - a2 * a2 - a3 * a3) / (2 * a2 * a3))
+            for q3 in (acos3, -acos3):
+                q2 = math.atan2(py, px) - math.atan2(a3 * math.sin(q3), a2 + a3 * math.cos(q3))
+                t34 = np.linalg.inv(_joint(table, 1, q2) @ _joint(table, 2, q3)) @ t14
+                q4 = math.atan2(t34[1, 0], t34[0, 0])
+                candidates.append([q1, q2, q3, q4, q5, q6])
+                exact.append(shoulder_ok and wrist_ok and elbow_ok)
+    return np.array(candidates), np.array(exact)
+
+
+def _wrap(angle):
+    """Angles wrapped to [-pi, pi)."""
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+# --- ours ----------------------------------------------------------------------------------------
+
+
+def forward_kinematics(q, tool_length: float = DEFAULT_TOOL_LENGTH) -> np.ndarray:
+    """Pose of the end effector in the base_link frame.
+
+    Parameters
+    ----------
+    q : array_like, shape (6,), (6, 1) or (N, 6)
+        Joint angles, radians.
+    tool_length : float
+        Distance of the end effector from the wrist_3 origin along its z axis, metres.
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform from the end-effector frame to the base_link frame.
+    """
+    conf, single = as_conf_batch(q, name="q")
+    pose = _chain(standard_dh_table(tool_length), conf)
+    return pose[0] if single else pose
+
+
+def inverse_kinematics(pose, tool_length: float = DEFAULT_TOOL_LENGTH, tol: float = 1e-7):
     """Every joint configuration that puts the end effector at ``pose``.
+
+    The exact branches of ``ik_branches`` in our table, wrapped, checked by
+    ``forward_kinematics`` and with coincident ones kept once.
 
     Parameters
     ----------
@@ -114,53 +243,12 @@ def inverse_kinematics(pose, tool_length: float = 0.135, tol: float = 1e-7) -> n
         k <= 8 solutions, joint angles wrapped to [-pi, pi); k = 0 if the pose is out of reach.
         When sin(q5) = 0 (wrist singularity) only q4 + q6 is determined and q6 = 0 is chosen.
     """
-    pose = _check_pose(pose)
-    flange = pose @ np.linalg.inv(_tool_offset(tool_length))
-    solutions = []
-    # Wrist-2 origin: back from the flange along its z axis by d6. Shoulder angle from it.
-    p05 = flange @ np.array([0.0, 0.0, -D6, 1.0])
-    r05 = math.hypot(p05[0], p05[1])
-    if r05 < abs(D4):
+    table = standard_dh_table(tool_length)
+    candidates, exact = ik_branches(table, pose)
+    sols = _wrap(candidates[exact])
+    if not len(sols):
         return np.zeros((0, 6))
-    phi, psi = math.atan2(p05[1], p05[0]), math.acos(min(1.0, D4 / r05))
-    p06 = flange[:3, 3]
-    inv_flange = np.linalg.inv(flange)
-    x, y = inv_flange[:3, 0], inv_flange[:3, 1]
-    for q1 in (phi + psi + math.pi / 2, phi - psi + math.pi / 2):
-        s1, c1 = math.sin(q1), math.cos(q1)
-        cos5 = (p06[0] * s1 - p06[1] * c1 - D4) / D6
-        if abs(cos5) > 1.0 + 1e-9:
-            continue
-        acos5 = math.acos(max(-1.0, min(1.0, cos5)))
-        for q5 in (acos5, -acos5):
-            s5 = math.sin(q5)
-            if abs(s5) < 1e-10:
-                q6 = 0.0
-            else:
-                q6 = math.atan2((-x[1] * s1 + y[1] * c1) / s5, (x[0] * s1 - y[0] * c1) / s5)
-            t14 = (
-                np.linalg.inv(_std_dh(0, q1))
-                @ flange
-                @ np.linalg.inv(_std_dh(5, q6))
-                @ np.linalg.inv(_std_dh(4, q5))
-            )
-            # Frame 4's origin in frame 1 is planar: p = a2 e(q2) + a3 e(q2 + q3), e(t) the
-            # unit vector at angle t in frame 1's x-y plane (two-link planar arm).
-            px, py = t14[0, 3], t14[1, 3]
-            r14 = math.hypot(px, py)
-            cos3 = (r14 * r14 - A2 * A2 - A3 * A3) / (2 * A2 * A3)
-            if abs(cos3) > 1.0 + 1e-9:
-                continue
-            acos3 = math.acos(max(-1.0, min(1.0, cos3)))
-            for q3 in (acos3, -acos3):
-                q2 = math.atan2(py, px) - math.atan2(A3 * math.sin(q3), A2 + A3 * math.cos(q3))
-                t34 = np.linalg.inv(_std_dh(1, q2) @ _std_dh(2, q3)) @ t14
-                q4 = math.atan2(t34[1, 0], t34[0, 0])
-                solutions.append([q1, q2, q3, q4, q5, q6])
-    if not solutions:
-        return np.zeros((0, 6))
-    sols = _wrap(np.array(solutions))
-    error = np.abs(forward_kinematics(sols, tool_length) - pose).max(axis=(1, 2))
+    error = np.abs(_chain(table, sols) - np.asarray(pose, dtype=float)).max(axis=(1, 2))
     sols = sols[error <= tol]
     # Coincident candidates (q5 = 0 or q3 = 0 give a solution twice) are kept once.
     kept: list[np.ndarray] = []
@@ -168,3 +256,46 @@ def inverse_kinematics(pose, tool_length: float = 0.135, tol: float = 1e-7) -> n
         if all(np.abs(_wrap(sol - other)).max() > 1e-6 for other in kept):
             kept.append(sol)
     return np.array(kept).reshape(-1, 6)
+
+
+# --- the course's names --------------------------------------------------------------------------
+
+
+def mat_transtorm_DH(DH_matrix, n: int, edges=None) -> np.matrix:
+    """The standard-DH transform Rz(theta_n) Tz(d_n) Tx(a_n) Rx(alpha_n) of joint n (1-based).
+
+    Parameters
+    ----------
+    DH_matrix : array_like, shape (6, 3)
+        Rows [a, alpha, d].
+    n : int
+        Joint 1..6.
+    edges : array_like, shape (6, 1) or (6,), optional
+        Joint angles, radians (default all zero); theta_n = edges[n - 1].
+
+    Returns
+    -------
+    np.matrix, shape (4, 4)
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 6:
+        raise ValueError(f"n must be a joint number 1..6, got {n!r}")
+    q, _ = as_conf_batch(np.zeros(6) if edges is None else edges, name="edges")
+    return _matrix(_joint_transforms(_table(DH_matrix), q[:1])[0, n - 1])
+
+
+def forward_kinematic_solution(DH_matrix, edges) -> np.matrix:
+    """End-effector pose (4x4 np.matrix) of the joint angles ``edges`` ((6, 1) matrix, radians)."""
+    q, _ = as_conf_batch(edges, name="edges")
+    return _matrix(_chain(_table(DH_matrix), q[:1])[0])
+
+
+def inverse_kinematic_solution(DH_matrix, transform_matrix) -> np.matrix:
+    """The eight branches of ``ik_branches`` as the columns of a 6x8 np.matrix, radians.
+
+    Column 4 s1 + 2 s5 + s3 holds branch (shoulder, wrist, elbow) as ``ik_branches`` numbers
+    them. Branches without an exact solution are not dropped: they hold the angles computed with
+    the acos arguments clamped to [-1, 1], as the course's code gives them, so a caller should
+    check a column (``forward_kinematic_solution``) before using it.
+    """
+    candidates, _ = ik_branches(DH_matrix, transform_matrix)
+    return _matrix(candidates.T)

@@ -1,9 +1,9 @@
-"""UR5e geometry (UR5e_PARAMS) and base-frame link transforms and sphere centres (Transform).
+"""Base-frame link transforms and sphere centres of the UR5e (Transform); its parameters.
 
 Frames follow the modified Denavit-Hartenberg convention (Craig, *Introduction to Robotics*,
 section 3.4): the transform from frame i-1 to frame i is Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i)
 Tz(d_i). The base_link frame is the world frame (z up, floor at z = 0); lengths are in metres and
-angles in radians.
+angles in radians. ``UR5e_PARAMS`` lives in ``threeD.ur5e_params`` and is re-exported here.
 """
 
 from __future__ import annotations
@@ -12,29 +12,12 @@ import math
 
 import numpy as np
 
-LINKS = (
-    "shoulder_link",
-    "upper_arm_link",
-    "forearm_link",
-    "wrist_1_link",
-    "wrist_2_link",
-    "wrist_3_link",
+from threeD.ur5e_params import (  # noqa: F401  (re-exported: the course imports them from here)
+    COST_WEIGHTS,
+    LINKS,
+    SELF_COLLISION_PAIRS,
+    UR5e_PARAMS,
 )
-
-# Pairs of links that can touch; adjacent links always meet at their joint and are not checked.
-SELF_COLLISION_PAIRS = (
-    ("shoulder_link", "forearm_link"),
-    ("shoulder_link", "wrist_1_link"),
-    ("shoulder_link", "wrist_2_link"),
-    ("shoulder_link", "wrist_3_link"),
-    ("upper_arm_link", "wrist_1_link"),
-    ("upper_arm_link", "wrist_2_link"),
-    ("upper_arm_link", "wrist_3_link"),
-    ("forearm_link", "wrist_2_link"),
-    ("forearm_link", "wrist_3_link"),
-)
-
-_AXIS = {"x": 0, "y": 1, "z": 2}
 
 
 def as_conf_batch(conf, dof: int = 6, name: str = "conf") -> tuple[np.ndarray, bool]:
@@ -42,8 +25,9 @@ def as_conf_batch(conf, dof: int = 6, name: str = "conf") -> tuple[np.ndarray, b
 
     Parameters
     ----------
-    conf : array_like, shape (dof,) or (N, dof)
-        Joint angles in radians.
+    conf : array_like, shape (dof,), (dof, 1) or (N, dof)
+        Joint angles in radians. A (dof, 1) column (an ``np.matrix`` column too, as the course's
+        inverse kinematics returns its solutions) is one configuration.
 
     Returns
     -------
@@ -54,144 +38,25 @@ def as_conf_batch(conf, dof: int = 6, name: str = "conf") -> tuple[np.ndarray, b
     Raises
     ------
     ValueError
-        If the shape is not (dof,) or (N, dof), or a value is not finite.
+        If the shape is not one of those, or a value is not finite.
     """
     try:
         q = np.asarray(conf, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be numbers of shape ({dof},) or (N, {dof})") from None
+    if dof > 1 and q.shape == (dof, 1):
+        q = q[:, 0]
     single = q.ndim == 1
     if single:
         q = q[None, :]
     if q.ndim != 2 or q.shape[1] != dof:
         raise ValueError(
-            f"{name} must have shape ({dof},) or (N, {dof}), got shape {np.shape(conf)}"
+            f"{name} must have shape ({dof},), ({dof}, 1) or (N, {dof}), got shape {np.shape(conf)}"
         )
     if not np.all(np.isfinite(q)):
         bad = q[~np.isfinite(q)][0]
         raise ValueError(f"{name} must be finite joint angles in radians, got {bad}")
     return q, single
-
-
-def sphere_count(length: float, radius: float) -> int:
-    """Number of equal spheres covering a segment: max(ceil(|length| / radius) + 1, 3).
-
-    The ratio is rounded to 9 decimals first so that an exact multiple is not pushed to the next
-    integer by floating-point error.
-    """
-    return max(math.ceil(round(abs(length) / radius, 9)) + 1, 3)
-
-
-class UR5e_PARAMS:
-    """Geometry of the UR5e and its sphere model.
-
-    Parameters
-    ----------
-    inflation_factor : float
-        Sphere radius used = minimum radius x inflation_factor; must be positive (default 1.0).
-    tool_length : float
-        Length of the tool along the wrist_3 z axis, in metres (default 0.135, a gripper).
-
-    Attributes
-    ----------
-    ur_links : tuple of str
-        Link names, base to tool.
-    ur_dh : ndarray, shape (6, 4)
-        Modified DH rows (alpha_{i-1} [rad], a_{i-1} [m], d_i [m], theta offset [rad]).
-    ur_geometry : dict str -> list of (ndarray (3,), str)
-        Per link, the segments covered by spheres: end point in the link frame [m] and the axis
-        the segment runs along from the frame origin.
-    min_sphere_radius, sphere_radius : dict str -> float
-        Minimum and used sphere radius per link, in metres.
-    ur_links_color : dict str -> str
-        Matplotlib colour of each link in drawings.
-    mechanical_limits : ndarray, shape (6, 2)
-        [low, high] of each joint, radians.
-    self_collision_pairs : tuple of (str, str)
-        The link pairs checked for self-collision.
-    metric_weights : ndarray, shape (6,)
-        Weights w of the configuration distance sqrt(sum_i w_i (q1_i - q2_i)^2).
-    """
-
-    def __init__(self, inflation_factor: float = 1.0, tool_length: float = 0.135):
-        for name, value in (("inflation_factor", inflation_factor), ("tool_length", tool_length)):
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"{name} must be a number, got {value!r}")
-            if not math.isfinite(value) or value <= 0:
-                raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-        self.inflation_factor = float(inflation_factor)
-        self.tool_length = float(tool_length)
-        self.ur_links = LINKS
-        half_pi = np.pi / 2
-        self.ur_dh = np.array(
-            [
-                [0.0, 0.0, 0.1625, 0.0],
-                [half_pi, 0.0, 0.0, 0.0],
-                [0.0, -0.425, 0.0, 0.0],
-                [0.0, -0.3922, 0.133, 0.0],
-                [half_pi, 0.0, 0.0997, 0.0],
-                [-half_pi, 0.0, 0.0996, 0.0],
-            ]
-        )
-        segments = {
-            "shoulder_link": [((0, 0, -0.1625), "z")],
-            "upper_arm_link": [((-0.425, 0, 0.135), "x"), ((0, 0, 0.135), "z")],
-            "forearm_link": [((0, 0, 0.135), "z"), ((-0.392, 0, 0.015), "x")],
-            "wrist_1_link": [((0, 0, -0.109), "z"), ((0, -0.11, 0), "y"), ((0, 0.05, 0), "y")],
-            "wrist_2_link": [((0, 0.0825, 0), "y"), ((0, -0.05, 0), "y")],
-            "wrist_3_link": [((0, 0, self.tool_length), "z")],
-        }
-        self.ur_geometry = {
-            link: [(np.array(end, dtype=float), axis) for end, axis in segs]
-            for link, segs in segments.items()
-        }
-        self.min_sphere_radius = {
-            "shoulder_link": 0.06,
-            "upper_arm_link": 0.05,
-            "forearm_link": 0.05,
-            "wrist_1_link": 0.04,
-            "wrist_2_link": 0.04,
-            "wrist_3_link": 0.04,
-        }
-        self.sphere_radius = {
-            link: r * self.inflation_factor for link, r in self.min_sphere_radius.items()
-        }
-        self.ur_links_color = {
-            "shoulder_link": "gray",
-            "upper_arm_link": "yellow",
-            "forearm_link": "green",
-            "wrist_1_link": "purple",
-            "wrist_2_link": "black",
-            "wrist_3_link": "blue",
-        }
-        self.mechanical_limits = np.tile([-np.pi, np.pi], (6, 1))
-        self.self_collision_pairs = SELF_COLLISION_PAIRS
-        self.metric_weights = np.array([0.4, 0.3, 0.2, 0.1, 0.07, 0.05])
-
-    def local_sphere_segments(self, link: str) -> list[np.ndarray]:
-        """Sphere centres of each segment of ``link`` in the link's own frame.
-
-        Along a segment the centres are evenly spaced from 0 to the end point's coordinate on
-        the segment's axis, the other two coordinates held at the end point's values.
-
-        Returns
-        -------
-        list of ndarray, each shape (n, 3)
-            One array per segment, metres, link frame.
-        """
-        radius = self.sphere_radius[link]
-        out = []
-        for end, axis in self.ur_geometry[link]:
-            k = _AXIS[axis]
-            n = sphere_count(end[k], radius)
-            centres = np.tile(end, (n, 1))
-            centres[:, k] = np.linspace(0.0, end[k], n)
-            out.append(centres)
-        return out
-
-    def local_sphere_coords(self, link: str) -> np.ndarray:
-        """All sphere centres of ``link`` in its own frame, shape (n_link, 3), metres."""
-        return np.concatenate(self.local_sphere_segments(link))
 
 
 def link_frames(q: np.ndarray, dh: np.ndarray) -> np.ndarray:
@@ -247,16 +112,28 @@ class Transform:
 
     Parameters
     ----------
-    ur_params : UR5e_PARAMS
-        Geometry and sphere model.
+    ur_params : UR5e_PARAMS or an object with its fields
+        Geometry and sphere model; any object carrying ``ur_DH``, ``ur_geometry``, ``ur_links``
+        and ``sphere_radius`` (such as the course's own parameters class) is turned into
+        ``UR5e_PARAMS`` by ``UR5e_PARAMS.from_fields``.
 
     Attributes
     ----------
+    ur, ur_params : UR5e_PARAMS
+        The parameters (two names of one object: the course's and ours).
+    frame_list : list of str
+        The link names, the keys of ``get_trans_matrix``.
+    sphere_radius : dict str -> float
+        Sphere radius of each link, metres (``ur.sphere_radius``).
+    robot_geometry : list of [str, ndarray (3,), str]
+        ``ur.ur_geometry``.
+    local_sphere_coords : dict str -> list of ndarray (4,)
+        Each link's sphere centres in its own frame as homogeneous points [x, y, z, 1], metres.
     local_centres : ndarray, shape (S, 3)
         Every sphere centre in its link's frame, links in order base to tool, metres.
     sphere_link : ndarray of int, shape (S,)
-        Index into ``ur_params.ur_links`` of each sphere's link.
-    sphere_radius : ndarray, shape (S,)
+        Index into ``ur.ur_links`` of each sphere's link.
+    sphere_radii : ndarray, shape (S,)
         Radius of each sphere, metres.
     sphere_segment, sphere_step : ndarray of int, shape (S,)
         Segment of each sphere and its position k along the segment.
@@ -273,18 +150,22 @@ class Transform:
     """
 
     def __init__(self, ur_params: UR5e_PARAMS):
-        self.ur_params = ur_params
+        self.ur = ur = UR5e_PARAMS.from_fields(ur_params)
+        self._dh = ur.ur_dh
+        self.frame_list = list(ur.ur_links)
+        self.sphere_radius = ur.sphere_radius
+        self.robot_geometry = ur.ur_geometry
         starts, steps, seg_link, seg_count, seg_radius = [], [], [], [], []
         self.link_slices, self.segment_slices = {}, []
         row = 0
-        for i, link in enumerate(ur_params.ur_links):
+        for i, link in enumerate(ur.ur_links):
             first = row
-            for centres in ur_params.local_sphere_segments(link):
+            for centres in ur.local_sphere_segments(link):
                 starts.append(centres[0])
                 steps.append((centres[-1] - centres[0]) / (len(centres) - 1))
                 seg_link.append(i)
                 seg_count.append(len(centres))
-                seg_radius.append(ur_params.sphere_radius[link])
+                seg_radius.append(ur.sphere_radius[link])
                 self.segment_slices.append(slice(row, row + len(centres)))
                 row += len(centres)
             self.link_slices[link] = slice(first, row)
@@ -296,12 +177,41 @@ class Transform:
         self.sphere_segment = np.repeat(np.arange(len(seg_count)), seg_count)
         self.sphere_step = np.concatenate([np.arange(n) for n in seg_count])
         self.sphere_link = self.segment_link[self.sphere_segment]
-        self.sphere_radius = self.segment_radius[self.sphere_segment]
+        self.sphere_radii = self.segment_radius[self.sphere_segment]
         self.local_centres = (
             self.segment_start_local[self.sphere_segment]
             + self.sphere_step[:, None] * self.segment_step_local[self.sphere_segment]
         )
+        # The course's points exactly (np.linspace per segment, joints repeated), homogeneous.
+        self.local_sphere_coords = {
+            link: [np.append(c, 1.0) for seg in ur.local_sphere_segments(link) for c in seg]
+            for link in ur.ur_links
+        }
         self.sphere_joint_reach = self._joint_reach()
+
+    @property
+    def ur_params(self) -> UR5e_PARAMS:
+        """The parameters, ``ur`` under our name."""
+        return self.ur
+
+    @classmethod
+    def of(cls, transform) -> Transform:
+        """Our ``Transform`` for ``transform``: itself when it is ours, else built from fields.
+
+        Accepted: a ``Transform``; any object with the course's Transform field ``ur`` (a
+        parameters object), such as the course's own Transform; a parameters object itself.
+        """
+        if isinstance(transform, cls):
+            return transform
+        params = getattr(transform, "ur", getattr(transform, "ur_params", None))
+        if params is None and hasattr(transform, "ur_DH"):
+            params = transform
+        if params is None:
+            raise ValueError(
+                "transform must be a Transform, an object with its field ur (the parameters) "
+                f"or a parameters object, got {type(transform).__name__}"
+            )
+        return cls(params)
 
     def _joint_reach(self) -> np.ndarray:
         """Bound rho[s, i] [m] on the distance of sphere centre s from joint i's axis.
@@ -313,7 +223,7 @@ class Transform:
         sqrt(a^2 + d^2) from frame i to the sphere's link plus the centre's local distance.
         Joints after the sphere's link do not move it (rho = 0).
         """
-        dh = self.ur_params.ur_dh
+        dh = self._dh
         offset = np.hypot(dh[:, 1], dh[:, 2])  # |origin_j - origin_{j-1}|, metres
         reach = np.zeros((len(self.local_centres), len(dh)))
         for s, (link, local) in enumerate(zip(self.sphere_link, self.local_centres, strict=True)):
@@ -336,19 +246,39 @@ class Transform:
             T[n, i] maps link i's frame to the base_link frame (rotation and origin in metres).
         """
         q, single = as_conf_batch(conf)
-        frames = link_frames(q, self.ur_params.ur_dh)  # (6, 4, 3, N)
+        frames = link_frames(q, self._dh)  # (6, 4, 3, N)
         out = np.zeros((len(q), 6, 4, 4))
         out[..., :3, :] = frames.transpose(3, 0, 2, 1)
         out[..., 3, 3] = 1.0
         return out[0] if single else out
 
     def get_trans_matrix(self, conf) -> dict[str, np.ndarray]:
-        """Base-frame 4x4 transform of each link for one configuration ``conf`` (6,), radians."""
+        """Base-frame 4x4 transform of each link (keys ``frame_list``) for one configuration
+        ``conf`` (6,) or (6, 1), radians."""
         q, _ = as_conf_batch(conf)
         if len(q) != 1:
             raise ValueError(f"conf must be one configuration of shape (6,), got {q.shape}")
         mats = self.link_transforms(q)[0]
-        return {link: mats[i] for i, link in enumerate(self.ur_params.ur_links)}
+        return {link: mats[i] for i, link in enumerate(self.frame_list)}
+
+    def get_global_sphere_coords(self, trans_matrix) -> dict[str, np.ndarray]:
+        """Base-frame sphere centres of each link from the links' poses.
+
+        Parameters
+        ----------
+        trans_matrix : dict str -> array_like (4, 4)
+            Link name -> its pose, as ``get_trans_matrix`` returns (an ``np.matrix`` will do).
+
+        Returns
+        -------
+        dict str -> ndarray, shape (n_link, 3)
+            Each link's ``local_sphere_coords`` mapped by that link's 4x4, metres.
+        """
+        out = {}
+        for link in self.frame_list:
+            pose = np.asarray(trans_matrix[link], dtype=float)
+            out[link] = (np.array(self.local_sphere_coords[link]) @ pose.T)[:, :3]
+        return out
 
     def segment_points(self, conf) -> tuple[np.ndarray, np.ndarray]:
         """Base-frame start and step of every sphere segment, configurations last.
@@ -365,7 +295,7 @@ class Transform:
             metres, base_link frame.
         """
         q, _ = as_conf_batch(conf)
-        frames = link_frames(q, self.ur_params.ur_dh)  # (6, 4, 3, N)
+        frames = link_frames(q, self._dh)  # (6, 4, 3, N)
         n_seg = len(self.segment_link)
         start, step = np.empty((n_seg, 3, len(q))), np.empty((n_seg, 3, len(q)))
         for g, link in enumerate(self.segment_link):
@@ -393,7 +323,7 @@ class Transform:
         -------
         ndarray, shape (N, S, 3) (or (S, 3) for one configuration)
             Sphere centres in the base_link frame, metres, ordered as ``local_centres``;
-            ``sphere_link`` and ``sphere_radius`` give each sphere's link and radius.
+            ``sphere_link`` and ``sphere_radii`` give each sphere's link and radius.
         """
         q, single = as_conf_batch(conf)
         start, step = self.segment_points(q)
@@ -405,9 +335,11 @@ class Transform:
     def conf2sphere_coords(self, conf) -> dict[str, np.ndarray]:
         """Base-frame sphere centres of each link for one configuration.
 
+        The batched evaluation of ``get_global_sphere_coords(get_trans_matrix(conf))``.
+
         Parameters
         ----------
-        conf : array_like, shape (6,)
+        conf : array_like, shape (6,) or (6, 1)
             Joint angles, radians.
 
         Returns

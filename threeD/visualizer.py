@@ -1,10 +1,14 @@
 """Pictures of the UR5e sphere model: PNG snapshots of a configuration and GIFs of a path.
 
-All spheres (arm, obstacles) and the floor tiles go into one polygon collection, so matplotlib's
-depth sorting orders them against each other; faces are shaded by a fixed light for depth cues.
+A picture is a ``Scene`` (spheres and polylines) drawn by ``render``, the one renderer behind our
+snapshots and GIFs and the course's ``Visualize_UR``. All spheres (arm, obstacles) and the floor
+tiles go into one polygon collection, so matplotlib's depth sorting orders them against each
+other; faces are shaded by a fixed light for depth cues.
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import matplotlib
 
@@ -16,10 +20,12 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import to_rgb  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
-from outputs import atomic_path  # noqa: E402
-from threeD.kinematics import as_conf_batch  # noqa: E402
+from outputs import atomic_path, timestamped_path  # noqa: E402
+from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
+from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch  # noqa: E402
 
 OBSTACLE_COLOUR = "tab:red"
+LINE_COLOUR = "tab:orange"
 FLOOR_COLOUR = "0.85"
 LIGHT = np.array([0.4, -0.5, 0.8]) / np.linalg.norm([0.4, -0.5, 0.8])
 VIEW = {"elev": 20.0, "azim": -35.0}
@@ -68,26 +74,79 @@ def _floor_faces(n: int = 6) -> tuple:
     return np.array(tiles, dtype=float), colour
 
 
-def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) -> None:
-    """Draw the arm at ``conf`` (6,) [rad], the obstacles of ``env`` and the floor on ``ax``.
+class Scene:
+    """What a picture shows besides the floor: spheres and polylines, in the base_link frame.
 
-    ``view`` is a dict of ``elev``/``azim`` in degrees (default: a perspective from +x, -y).
+    Attributes
+    ----------
+    centres : list of ndarray (k, 3)
+        Sphere centres, metres, in the order added.
+    radii : list of ndarray (k,)
+        Their radii, metres.
+    colours : list of list
+        Their matplotlib colours.
+    lines : list of ndarray (k, 3)
+        Polylines through points, metres.
     """
+
+    def __init__(self):
+        self.centres, self.radii, self.colours, self.lines = [], [], [], []
+
+    def add_spheres(self, centres, radii, colour) -> None:
+        """Spheres at ``centres`` (k, 3) [m] with radii (k,) or one radius [m], one colour."""
+        centres = np.asarray(centres, dtype=float).reshape(-1, 3)
+        self.centres.append(centres)
+        self.radii.append(np.broadcast_to(np.asarray(radii, dtype=float), len(centres)))
+        self.colours.append([colour] * len(centres))
+
+    def add_link_spheres(self, params, link_centres: dict) -> None:
+        """Each link's spheres (dict link -> (k, 3) centres [m]) in the link's colour and radius
+        (``params.ur_links_color``, ``params.sphere_radius``)."""
+        for link, centres in link_centres.items():
+            colour = params.ur_links_color.get(link, "gray")
+            self.add_spheres(centres, params.sphere_radius[link], colour)
+
+    def add_obstacles(self, env) -> None:
+        """The obstacle spheres of ``env`` (``obstacles`` (M, 3), ``radius``, metres)."""
+        self.add_spheres(env.obstacles, env.radius, OBSTACLE_COLOUR)
+
+    def add_line(self, points) -> None:
+        """A polyline through ``points`` (k, 3), metres."""
+        self.lines.append(np.asarray(points, dtype=float).reshape(-1, 3))
+
+    def clear(self) -> None:
+        """Forget everything added."""
+        self.__init__()
+
+
+def arm_scene(transform, env, conf) -> Scene:
+    """The scene of the arm at ``conf`` (6,) [rad] among the obstacles of ``env``."""
     q, single = as_conf_batch(conf)
     if not single:
         raise ValueError(f"conf must have shape (6,), got {np.shape(conf)}")
-    params = transform.ur_params
-    centres = transform.sphere_centres(q[0])
-    link_colours = [params.ur_links_color[params.ur_links[i]] for i in transform.sphere_link]
-    arm_faces, arm_rgb = _sphere_faces(centres, transform.sphere_radius, link_colours)
-    obstacles = np.asarray(env.obstacles, dtype=float).reshape(-1, 3)
-    obs_faces, obs_rgb = _sphere_faces(
-        obstacles, np.full(len(obstacles), env.radius), [OBSTACLE_COLOUR] * len(obstacles)
-    )
+    scene = Scene()
+    scene.add_obstacles(env)
+    scene.add_link_spheres(transform.ur, transform.conf2sphere_coords(q[0]))
+    return scene
+
+
+def render(ax, scene: Scene, title: str | None = None, view=None) -> None:
+    """Draw the floor and ``scene`` on the 3-D axes ``ax``: the one renderer of this module.
+
+    ``view`` is a dict of ``elev``/``azim`` in degrees (default: a perspective from +x, -y).
+    """
+    centres = np.concatenate([np.zeros((0, 3)), *scene.centres])
+    radii = np.concatenate([np.zeros(0), *scene.radii])
+    colours = [c for group in scene.colours for c in group]
+    sphere_faces, sphere_rgb = _sphere_faces(centres, radii, colours)
     floor_faces, floor_rgb = _floor_faces()
-    faces = np.concatenate([floor_faces, obs_faces, arm_faces])
-    rgb = np.concatenate([floor_rgb, obs_rgb, arm_rgb])
+    faces = np.concatenate([floor_faces, sphere_faces])
+    rgb = np.concatenate([floor_rgb, sphere_rgb])
     ax.add_collection3d(Poly3DCollection(faces, facecolors=rgb, edgecolors="none"))
+    if scene.lines:  # drawn over the spheres, which would otherwise hide them
+        ax.computed_zorder = False
+    for line in scene.lines:
+        ax.plot(line[:, 0], line[:, 1], line[:, 2], "-o", color=LINE_COLOUR, lw=2, ms=3, zorder=5)
     ax.set_xlim(*LIMITS[0])
     ax.set_ylim(*LIMITS[1])
     ax.set_zlim(*LIMITS[2])
@@ -101,16 +160,18 @@ def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) ->
         ax.set_title(title, fontsize=9)
 
 
-def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int = 80):
-    """Write a PNG of the arm at ``conf`` (6,) [rad] in ``env``: perspective and top views.
+def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) -> None:
+    """Draw the arm at ``conf`` (6,) [rad], the obstacles of ``env`` and the floor on ``ax``."""
+    render(ax, arm_scene(transform, env, conf), title, view)
 
-    Returns the path.
-    """
+
+def save_views(path, scene: Scene, title: str | None = None, dpi: int = 80):
+    """Write a PNG of ``scene``: perspective and top views, side by side. Returns the path."""
     fig = plt.figure(figsize=(10, 5))
     try:
         for i, (view, name) in enumerate(((VIEW, "perspective"), (TOP_VIEW, "from above"))):
             ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-            draw_scene(ax, transform, env, conf, name, view)
+            render(ax, scene, name, view)
             if view is TOP_VIEW:
                 ax.set_zticks([])
                 ax.set_zlabel("")
@@ -122,6 +183,14 @@ def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int
     finally:
         plt.close(fig)
     return path
+
+
+def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int = 80):
+    """Write a PNG of the arm at ``conf`` (6,) [rad] in ``env``: perspective and top views.
+
+    Returns the path.
+    """
+    return save_views(path, arm_scene(transform, env, conf), title, dpi)
 
 
 def save_key_frames(
@@ -189,3 +258,95 @@ def save_path_gif(
     with atomic_path(path) as tmp:
         imageio.mimsave(tmp, images, duration=1000 / fps, loop=0)
     return path
+
+
+class Visualize_UR:
+    """The course's UR5e viewer: every "show" saves a picture into ``out_dir`` instead.
+
+    ``show`` and ``show_conf`` write a PNG, ``show_path`` a GIF, named
+    ``ur5e_<what>_<timestamp>.png/.gif`` (a counter is added rather than overwrite a file); the
+    path is printed and returned. All pictures are drawn by this module's ``render``.
+
+    Parameters
+    ----------
+    ur_params : UR5e_PARAMS
+        Colours (``ur_links_color``) and sphere radii (``sphere_radius``) of the links; any
+        object with the course's fields will do.
+    env : Environment
+        Obstacle spheres.
+    transform : Transform
+        Sphere centres of the arm (the course's Transform is accepted too).
+    bb : BuildingBlocks3D or None
+        When ours, the frames of ``show_path`` say whether each configuration collides.
+    out_dir : path-like, optional
+        Folder of the pictures (default: the working directory at the time of saving).
+
+    Attributes
+    ----------
+    scene : Scene
+        What ``draw_spheres``, ``draw_obstacles`` and ``plot_links`` added since the last show.
+    end_effectors : list of ndarray (3,)
+        End-effector positions [m] tracked by ``draw_spheres(..., track_end_effector=True)``.
+    """
+
+    def __init__(self, ur_params, env, transform, bb=None, out_dir=None):
+        self.transform = Transform.of(transform)
+        self.ur_params = UR5e_PARAMS.from_fields(ur_params)
+        self.env = env
+        self.bb = bb
+        self.out_dir = out_dir
+        self.scene = Scene()
+        self.end_effectors: list[np.ndarray] = []
+
+    def _folder(self) -> Path:
+        return Path.cwd() if self.out_dir is None else Path(self.out_dir)
+
+    def _save(self, what: str, suffix: str, write) -> Path:
+        """``write(path)`` (which writes whole or not at all) to a new timestamped name."""
+        path = timestamped_path(self._folder(), f"ur5e_{what}", suffix)
+        write(path)
+        print(f"saved {path}")
+        return path
+
+    def draw_spheres(self, global_sphere_coords: dict, track_end_effector: bool = False) -> None:
+        """Add the arm's spheres (dict link -> (k, 3) centres [m], as ``conf2sphere_coords``
+        gives them) to the scene; with ``track_end_effector`` also record the last wrist_3
+        centre in ``end_effectors``."""
+        self.scene.add_link_spheres(self.ur_params, global_sphere_coords)
+        if track_end_effector:
+            tip = np.asarray(global_sphere_coords["wrist_3_link"], dtype=float).reshape(-1, 3)
+            self.end_effectors.append(tip[-1].copy())
+
+    def draw_obstacles(self) -> None:
+        """Add the obstacle spheres of ``env`` to the scene."""
+        self.scene.add_obstacles(self.env)
+
+    def plot_links(self, end_effectors) -> None:
+        """Add a polyline through ``end_effectors`` (k, 3) [m] to the scene."""
+        self.scene.add_line(end_effectors)
+
+    def show(self, end_effectors=None) -> Path:
+        """Save the scene (and a polyline through ``end_effectors`` (k, 3), if given) as a PNG,
+        then clear it; return the path."""
+        if end_effectors is not None:
+            self.plot_links(end_effectors)
+        scene, self.scene = self.scene, Scene()
+        return self._save("show", ".png", lambda path: save_views(path, scene))
+
+    def show_conf(self, conf) -> Path:
+        """Save a PNG of the arm at ``conf`` (6,) or (6, 1) [rad] among the obstacles."""
+        scene = arm_scene(self.transform, self.env, conf)
+        return self._save("conf", ".png", lambda path: save_views(path, scene))
+
+    def show_path(self, path) -> Path:
+        """Save a GIF of the arm moving along ``path`` (m, 6) [rad] (a list of configurations
+        will do), drawn at most 0.1 rad apart."""
+        if not len(path):
+            raise ValueError("path must hold at least one configuration")
+        q = np.stack([as_conf_batch(conf, name="path")[0][0] for conf in path])
+        check = self.bb.is_in_collision if isinstance(self.bb, BuildingBlocks3D) else None
+
+        def write(out):
+            save_path_gif(out, self.transform, self.env, q, is_in_collision=check)
+
+        return self._save("path", ".gif", write)

@@ -100,17 +100,21 @@ class BuildingBlocks2D:
 
     Attributes
     ----------
-    dof : int, number of joints (4).
+    env : the map.
+    dof, dim : int, number of joints (4); ``dim`` is the course's name.
     limits : (4, 2) joint bounds [low, high] in radians, [-pi, pi] for every joint.
     metric_weights : (4,) weights of ``compute_distance``, all ones (plain Euclidean norm).
     links : (4,) link lengths in map units.
     ee_fov, vis_dist : end-effector field of view (radians) and visibility distance (map units).
+
+    The obstacles are read from ``env`` again whenever ``env.load_obstacles`` has replaced them.
     """
 
     def __init__(self, env: MapEnvironment, link_lengths=LINK_LENGTHS, max_depth: int = 24) -> None:
         self.env = env
         self.links = np.asarray(link_lengths, dtype=float)
         self.dof = len(self.links)
+        self.dim = self.dof
         self.limits = np.tile([-np.pi, np.pi], (self.dof, 1))
         self.metric_weights = np.ones(self.dof)
         self.ee_fov = EE_FOV
@@ -118,24 +122,8 @@ class BuildingBlocks2D:
         self.max_depth = int(max_depth)
         scale = max(env.xlimit[1], env.ylimit[1], self.links.sum())
         self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
-
-        self.edges = EdgeSet(env.obstacles, self.tol)
-        if len(self.edges):
-            self._obstacle_box = np.array(
-                [
-                    self.edges.vertices.min(axis=0) - self.tol,
-                    self.edges.vertices.max(axis=0) + self.tol,
-                ]
-            )
-            (x0, y0), (x1, y1) = self._obstacle_box
-            self._box_edges = EdgeSet(
-                [np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])], self.tol
-            )
-        # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
-        # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
-        # done here once, replaces a per-configuration test.
-        base = np.zeros((1, 2))
-        self._base_in_obstacle = any(points_in_polygon(base, p)[0] for p in env.obstacles)
+        self._revision = None
+        self._sync_obstacles()
 
         # reach[i, j]: largest distance from joint i (the pivot of link i) to a point of link j
         # over all configurations, L_i + ... + L_j (0 when i > j).
@@ -161,17 +149,45 @@ class BuildingBlocks2D:
         )
         self._n_clear = 2 * n + len(SELF_PAIRS)  # clearance columns before the reaches
 
+    def _sync_obstacles(self) -> None:
+        """(Re)build the obstacle tests from ``env`` when its obstacles changed since last time."""
+        if self._revision == self.env.revision:
+            return
+        self._revision = self.env.revision
+        self.edges = EdgeSet(self.env.obstacle_vertices, self.tol)
+        if len(self.edges):
+            self._obstacle_box = np.array(
+                [
+                    self.edges.vertices.min(axis=0) - self.tol,
+                    self.edges.vertices.max(axis=0) + self.tol,
+                ]
+            )
+            (x0, y0), (x1, y1) = self._obstacle_box
+            self._box_edges = EdgeSet(
+                [np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])], self.tol
+            )
+        # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
+        # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
+        # done here once, replaces a per-configuration test.
+        base = np.zeros((1, 2))
+        self._base_in_obstacle = any(
+            points_in_polygon(base, p)[0] for p in self.env.obstacle_vertices
+        )
+
     # --- distance ------------------------------------------------------------------------------
 
-    def compute_distance(self, a, b):
+    def compute_distance(self, prev_config, next_config):
         """Joint-space Euclidean distance, radians: (4,), (4,) -> float; (N, 4) -> (N,)."""
-        a = np.asarray(a, dtype=float)
-        b = np.asarray(b, dtype=float)
+        a = np.asarray(prev_config, dtype=float)
+        b = np.asarray(next_config, dtype=float)
         d = np.sqrt(np.sum(self.metric_weights * (a - b) ** 2, axis=-1))
         return float(d) if np.ndim(d) == 0 else d
 
     def compute_path_cost(self, path) -> float:
-        """Sum of ``compute_distance`` over consecutive rows of a (m, 4) path, radians."""
+        """Sum of ``compute_distance`` over consecutive configurations of ``path`` (a list of
+        (4,) configurations or an (m, 4) array), radians; 0 for fewer than two."""
+        if len(path) == 0:
+            return 0.0
         path, _ = _as_batch(path, self.dof, "path")
         if len(path) < 2:
             return 0.0
@@ -179,15 +195,39 @@ class BuildingBlocks2D:
 
     # --- kinematics ----------------------------------------------------------------------------
 
-    def compute_forward_kinematics(self, q) -> np.ndarray:
+    def compute_forward_kinematics(self, given_config) -> np.ndarray:
         """Link end positions in map units, base excluded: (4,) -> (4, 2); (N, 4) -> (N, 4, 2).
 
         Row i is the end of link i, sum over k <= i of L_k (cos t_k, sin t_k) with absolute
         angle t_k = q_1 + ... + q_k; the last row is the end effector.
         """
-        batch, single = _as_batch(q, self.dof)
+        batch, single = _as_batch(given_config, self.dof, "given_config")
         pos = self._joints(batch)[0][:, 1:]
         return pos[0] if single else pos
+
+    def compute_link_angle(self, link_angle, given_angle):
+        """The angle link_angle + given_angle wrapped to [-pi, pi], radians (scalars or arrays).
+
+        A sum already in [-pi, pi] is kept (pi stays pi); otherwise whole turns are removed,
+        which for two angles of [-pi, pi] is the course's single +-2 pi correction.
+        """
+        total = np.asarray(link_angle, dtype=float) + np.asarray(given_angle, dtype=float)
+        turns = np.where(np.abs(total) > np.pi, np.round(total / (2 * np.pi)), 0.0)
+        out = total - 2 * np.pi * turns
+        return float(out) if out.ndim == 0 else out
+
+    def compute_ee_angle(self, given_config):
+        """Absolute angle of the end effector (last link), wrapped to [-pi, pi], radians.
+
+        (4,) -> float; (N, 4) -> (N,): the joint angles added up one by one with
+        ``compute_link_angle``.
+        """
+        batch, single = _as_batch(given_config, self.dof, "given_config")
+        angle = batch[:, 0]
+        for i in range(1, self.dof):
+            angle = self.compute_link_angle(angle, batch[:, i])
+        angle = np.asarray(angle, dtype=float)
+        return float(angle[0]) if single else angle
 
     def _joints(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(N, 4) configurations -> joint positions (N, 5, 2), base (origin) first, and unit
@@ -200,10 +240,12 @@ class BuildingBlocks2D:
 
     # --- validity of configurations ------------------------------------------------------------
 
-    def validate_robot(self, positions) -> np.ndarray | bool:
+    def validate_robot(self, robot_positions) -> np.ndarray | bool:
         """True where the arm does not collide with itself: (5, 2) -> bool; (N, 5, 2) -> (N,).
 
-        ``positions`` are the joint positions including the base, map units. Non-adjacent links
+        ``robot_positions`` are the joint positions including the base, map units; without the
+        base row, (4, 2) or (N, 4, 2) as ``compute_forward_kinematics`` returns them, the base
+        (0, 0) is implied. Non-adjacent links
         (1-3, 1-4, 2-4) may not share any point: the orientation test of ``twoD.segments``
         (touching counts, collinear links are compared by their projections, so the spec's
         start with links 2-4 on one line is free). Adjacent links always share their joint and
@@ -211,19 +253,23 @@ class BuildingBlocks2D:
         within ``tol`` of the previous link's line, behind the joint. All pairs of all
         configurations are tested at once (``segments.chain_self_tests``).
         """
-        pos = np.asarray(positions, dtype=float)
+        pos = np.asarray(robot_positions, dtype=float)
         single = pos.ndim == 2
         if single:
             pos = pos[None]
+        if pos.ndim == 3 and pos.shape[1:] == (self.dof, 2):
+            pos = np.concatenate([np.zeros((len(pos), 1, 2)), pos], axis=1)
         if pos.ndim != 3 or pos.shape[1:] != (self.dof + 1, 2):
             raise ValueError(
-                f"positions must have shape ({self.dof + 1}, 2) or (N, {self.dof + 1}, 2), "
-                f"got {np.shape(positions)}"
+                f"robot_positions must have shape ({self.dof + 1}, 2) or ({self.dof}, 2) "
+                f"(base implied), or a batch of these, got {np.shape(robot_positions)}"
             )
+        if not np.all(np.isfinite(pos)):
+            raise ValueError("robot_positions must be finite map coordinates")
         vec = np.diff(pos, axis=1)
         lengths = np.hypot(vec[..., 0], vec[..., 1])
         if np.any(lengths == 0):
-            raise ValueError("positions must give links of positive length")
+            raise ValueError("robot_positions must give links of positive length")
         unit = vec / lengths[..., None]
         hits, _ = chain_self_tests(pos, unit, lengths, SELF_PAIRS, self.tol, False)
         return bool(~hits[0]) if single else ~hits
@@ -241,6 +287,7 @@ class BuildingBlocks2D:
         each non-adjacent pair, 11-16 the reaches rho_ij of ``_reaches`` (for
         ``_motion_bounds``).
         """
+        self._sync_obstacles()
         valid = self._within_limits(q)
         cols = self._n_clear + len(self._rho_max)
         clear = np.full((len(q), cols), np.nan) if clearance else None
@@ -331,20 +378,21 @@ class BuildingBlocks2D:
         xl, yl = self.env.xlimit, self.env.ylimit
         return np.minimum(np.minimum(x - xl[0], xl[1] - x), np.minimum(y - yl[0], yl[1] - y))
 
-    def config_validity_checker(self, q):
+    def config_validity_checker(self, config):
         """True where a configuration is valid: (4,) -> bool; (N, 4) -> (N,) bool.
 
         Valid means: every joint angle within ``limits``; every joint, base included, inside the
         map (0 <= x <= WIDTH-1, 0 <= y <= HEIGHT-1; the map is convex, so the links are inside
         too); no link touching or crossing an obstacle; no self-collision (``validate_robot``).
         """
-        batch, single = _as_batch(q, self.dof)
+        batch, single = _as_batch(config, self.dof, "config")
         valid = self._evaluate(batch)
         return bool(valid[0]) if single else valid
 
     def invalidity_reasons(self, q) -> list[str]:
         """Why one (4,) configuration is invalid: a list drawn from 'joint limits',
         'out of bounds', 'obstacle', 'self-collision' (empty when valid)."""
+        self._sync_obstacles()
         batch, _ = _as_batch(q, self.dof)
         q1 = batch[:1]
         pos, unit = self._joints(q1)
@@ -415,8 +463,8 @@ class BuildingBlocks2D:
         strict = np.concatenate([slack[:, :n], slack[:, 2 * n :]], axis=1)
         return np.all(strict > 1e-3 * self.tol, axis=1) & np.all(slack[:, n : 2 * n] >= 0, axis=1)
 
-    def edge_validity_checker(self, q1, q2):
-        """True where the whole straight joint-space segment q1 -> q2 is valid.
+    def edge_validity_checker(self, config1, config2):
+        """True where the whole straight joint-space segment config1 -> config2 is valid.
 
         (4,), (4,) -> bool; (E, 4), (E, 4) -> (E,) bool. Both end points must be valid
         (``config_validity_checker``); joint limits then hold all along, the box being convex.
@@ -446,8 +494,8 @@ class BuildingBlocks2D:
         certified; random samples hit the border with probability zero). All pending steps of
         all edges are processed together, one batch per level.
         """
-        valid, _ = self.edge_check_steps(q1, q2)
-        return bool(valid[0]) if np.ndim(q1) == 1 and np.ndim(q2) == 1 else valid
+        valid, _ = self.edge_check_steps(config1, config2)
+        return bool(valid[0]) if np.ndim(config1) == 1 and np.ndim(config2) == 1 else valid
 
     def edge_check_steps(self, q1, q2) -> tuple[np.ndarray, np.ndarray]:
         """``edge_validity_checker`` on (E, 4) batches, with the resolution it reached.

@@ -2,10 +2,10 @@
 
 Map files are JSON objects with upper-case keys::
 
-    WIDTH, HEIGHT         map size in map units; valid points satisfy 0 <= x <= WIDTH - 1,
-                          0 <= y <= HEIGHT - 1
+    WIDTH, HEIGHT         map size in map units, whole numbers; valid points satisfy
+                          0 <= x <= WIDTH - 1, 0 <= y <= HEIGHT - 1
     OBSTACLES             list of polygons, each a list of [x, y] vertices (open or closed)
-    START, GOAL           optional configurations (C-space, radians)
+    START, GOAL           optional configurations (C-space, radians); the course's maps have none
     INSPECTION_POINTS     optional list of [x, y] workspace points
 
 Other keys (for example the tethered robot's BASE and L) are kept in ``MapEnvironment.data`` and
@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import shapely
+from shapely.geometry import LineString
 
 HERE = Path(__file__).resolve().parent
 
@@ -103,12 +104,26 @@ def as_polygon(value, name: str) -> np.ndarray:
 class MapEnvironment:
     """A planar map read from JSON.
 
+    Parameters
+    ----------
+    json_file : str or Path
+        The map, a path taken relative to the working directory (default: ``map_mp.json``
+        beside this module).
+    dof : int
+        Length of the START and GOAL configurations (4 for the arm, 2 for a point robot).
+
     Attributes
     ----------
-    xlimit, ylimit : (2,) arrays, the valid range of x and y in map units, [0, WIDTH - 1] and
-        [0, HEIGHT - 1].
-    obstacles : list of (V_i, 2) arrays, polygon vertices in map units (not repeated at the end).
+    xlimit, ylimit : list of two ints, the valid range of x and y in map units, [0, WIDTH - 1]
+        and [0, HEIGHT - 1] (the course's visualizer sizes an image by them).
+    obstacles : list of closed polygons, each a list of [x, y] vertices (map units) whose last
+        vertex repeats the first, as the course's code keeps them.
+    obstacles_edges : list, per obstacle, of one shapely ``LineString`` per polygon edge.
+    obstacle_vertices : list of (V_i, 2) arrays, the same polygons without the repeated vertex;
+        the geometry of ``twoD`` works on these.
     obstacle_polygons : list of shapely Polygons of the same obstacles.
+    revision : int, incremented by every ``load_obstacles``, so that building blocks made on
+        this map notice new obstacles.
     start, goal : (dof,) arrays in radians, or None when the map has none.
     inspection_points : (P, 2) array of workspace points (P may be 0).
     data : the parsed JSON object, for keys this class does not interpret.
@@ -127,29 +142,55 @@ class MapEnvironment:
         height = as_number(data["HEIGHT"], f"{where}: HEIGHT", positive=True)
         if width <= 1 or height <= 1:
             raise ValueError(f"{where}: WIDTH and HEIGHT must exceed 1, got {width}, {height}")
-        self.xlimit = np.array([0.0, width - 1])
-        self.ylimit = np.array([0.0, height - 1])
-
+        for key, value in (("WIDTH", width), ("HEIGHT", height)):
+            if not value.is_integer():
+                raise ValueError(f"{where}: {key} must be a whole number of map units, got {value}")
+        self.xlimit = [0, int(width) - 1]
+        self.ylimit = [0, int(height) - 1]
+        self.revision = 0
         if not isinstance(data["OBSTACLES"], list):
             raise ValueError(f"{where}: OBSTACLES must be a list of polygons")
-        self.obstacles = []
-        for i, raw in enumerate(data["OBSTACLES"]):
-            name = f"{where}: OBSTACLES[{i}]"
+        self.load_obstacles(data["OBSTACLES"], where=f"{where}: ")
+
+        self.start = self._optional_vector("START", dof)
+        self.goal = self._optional_vector("GOAL", dof)
+        raw = data.get("INSPECTION_POINTS", [])
+        self.inspection_points = as_points(raw, f"{where}: INSPECTION_POINTS")
+
+    def load_obstacles(self, obstacles, where: str = "") -> None:
+        """(Re)load the obstacles: a list of polygons, each a list of [x, y] (open or closed).
+
+        Every polygon is checked (``as_polygon``) and must lie inside the map bounds; on any
+        error nothing changes. Sets ``obstacles`` (closed lists), ``obstacles_edges``,
+        ``obstacle_vertices`` and ``obstacle_polygons``, and increments ``revision``.
+
+        Raises
+        ------
+        ValueError
+            Naming the obstacle and its vertex outside the limits, or what is wrong with it.
+        """
+        if not isinstance(obstacles, (list, tuple)):
+            raise ValueError(f"{where}OBSTACLES must be a list of polygons, got {obstacles!r}")
+        polygons = []
+        for i, raw in enumerate(obstacles):
+            name = f"{where}OBSTACLES[{i}]"
             poly = as_polygon(raw, name)
             outside = ~self.contains_points(poly)
             if outside.any():
                 x, y = poly[np.argmax(outside)]
                 raise ValueError(
                     f"{name} has vertex ({x:g}, {y:g}) outside the map "
-                    f"[0, {width - 1:g}] x [0, {height - 1:g}]"
+                    f"[0, {self.xlimit[1]}] x [0, {self.ylimit[1]}]"
                 )
-            self.obstacles.append(poly)
-        self.obstacle_polygons = [shapely.Polygon(p) for p in self.obstacles]
-
-        self.start = self._optional_vector("START", dof)
-        self.goal = self._optional_vector("GOAL", dof)
-        raw = data.get("INSPECTION_POINTS", [])
-        self.inspection_points = as_points(raw, f"{where}: INSPECTION_POINTS")
+            polygons.append(poly)
+        self.obstacle_vertices = polygons
+        self.obstacles = [[*poly.tolist(), poly[0].tolist()] for poly in polygons]
+        self.obstacles_edges = [
+            [LineString([a, b]) for a, b in zip(closed[:-1], closed[1:], strict=True)]
+            for closed in self.obstacles
+        ]
+        self.obstacle_polygons = [shapely.Polygon(p) for p in polygons]
+        self.revision += 1
 
     def _optional_vector(self, key: str, length: int) -> np.ndarray | None:
         if key not in self.data:

@@ -4,6 +4,11 @@ The controller knows the robot only through the building-blocks interface: ``dof
 (dof, 2), ``config_validity_checker``, ``edge_validity_checker``, ``compute_distance`` and
 ``metric_weights`` (the distance is sqrt(sum_i w_i (a_i - b_i)^2), so nearest neighbours are found
 with a KD-tree on q * sqrt(w)). It therefore plans for the planar arm and the UR5e alike.
+
+Two faces, one implementation: the course's methods (``run_PRM``, ``gen_coords``,
+``add_to_graph``, ``find_nearest_neighbour``, ``shortest_path``, ``create_graph``, with the
+course's keywords and list answers) are thin calls of ``plan`` and ``sweep``, which return arrays
+and a ``PlanResult``.
 """
 
 from __future__ import annotations
@@ -12,10 +17,14 @@ import heapq
 import itertools
 import math
 import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
 from scipy.spatial import cKDTree
+
+from twoD.sampling import make_rng
 
 # Edges are validated in batches of this many, to bound the memory of the batch checker.
 EDGE_BATCH = 50_000
@@ -25,6 +34,8 @@ SAMPLE_BATCH = 200_000
 START, GOAL = 0, 1
 
 K_RULES = ("5", "10", "logn", "10logn", "n/10", "kprm")
+# The five k rules of the spec's P1/P2 study (K_RULES adds k-PRM*).
+SPEC_K_RULES = K_RULES[:5]
 K_RULE_DOC = {
     "5": "k = 5",
     "10": "k = 10",
@@ -44,13 +55,31 @@ def _positive_int(value, name: str) -> int:
     return int(value)
 
 
+def as_k(k) -> int:
+    """A number of neighbours as a positive int: a positive integer as it is, a positive real
+    (the course's drivers pass ``10 * np.log(n)`` and ``n / 10``) rounded up (ceil), so k = 46.05
+    means 47 neighbours, the same k as the rule ``"10logn"`` at n = 100.
+
+    Raises
+    ------
+    ValueError
+        For a bool, a non-number, a non-finite number or a k <= 0.
+    """
+    if isinstance(k, (int, np.integer)) and not isinstance(k, (bool, np.bool_)):
+        return _positive_int(k, "k")
+    if isinstance(k, (float, np.floating)) and math.isfinite(k) and k > 0:
+        return math.ceil(k)
+    raise ValueError(f"k must be a positive integer or a positive real (rounded up), got {k!r}")
+
+
 def resolve_k(rule, n: int, dof: int) -> int:
     """The number of neighbours k for ``n`` milestones under ``rule``.
 
     Parameters
     ----------
-    rule : int or str
-        A positive integer (or its decimal string), or one of the rules of ``K_RULES``:
+    rule : int, float or str
+        A positive integer (or its decimal string), a positive real (rounded up, ``as_k``), or
+        one of the rules of ``K_RULES``:
         ``"5"``, ``"10"``, ``"logn"`` = ceil(ln n), ``"10logn"`` = ceil(10 ln n),
         ``"n/10"`` = ceil(n / 10) and ``"kprm"`` = ceil(e (1 + 1/d) ln n), the k-PRM* rule of
         Karaman and Frazzoli (2011). Logarithms are natural; every rule rounds up (ceil), so k >= 1.
@@ -65,8 +94,10 @@ def resolve_k(rule, n: int, dof: int) -> int:
         k >= 1.
     """
     n = _positive_int(n, "n")
-    if isinstance(rule, (int, np.integer)) and not isinstance(rule, (bool, np.bool_)):
-        return _positive_int(rule, "k")
+    if isinstance(rule, (int, float, np.integer, np.floating)) and not isinstance(
+        rule, (bool, np.bool_)
+    ):
+        return as_k(rule)
     text = str(rule).strip().replace(" ", "")
     if text.isdigit():
         return _positive_int(int(text), "k")
@@ -127,6 +158,33 @@ def dijkstra(graph: nx.Graph, source, target, weight: str = "weight"):
     return math.inf, None
 
 
+@dataclass
+class PlanResult:
+    """Outcome of one planning run.
+
+    Attributes
+    ----------
+    path : (m, dof) array or None
+        Configurations from start to goal (radians for the arms), or None when there is none.
+    cost : float or None
+        Path cost, the sum of ``bb.compute_distance`` along the path.
+    nodes, edges : int
+        Size of the roadmap (or tree) built.
+    runtime_s : float
+        Wall-clock seconds of the run.
+    """
+
+    path: np.ndarray | None
+    cost: float | None
+    nodes: int
+    edges: int
+    runtime_s: float
+
+    @property
+    def success(self) -> bool:
+        return self.path is not None
+
+
 class PRMController:
     """Probabilistic roadmap (k-nearest variant) between a start and a goal configuration.
 
@@ -137,8 +195,9 @@ class PRMController:
     bb : building blocks
         Provides ``dof``, ``limits``, ``config_validity_checker``, ``edge_validity_checker``,
         ``compute_distance``, ``metric_weights`` (see the module docstring).
-    seed : int, np.random.Generator or None
-        Source of the random milestones; the same seed gives the same roadmap and path.
+    seed : None, int or np.random.Generator
+        Source of the random milestones (``make_rng``): the same seed gives the same roadmap and
+        path; None follows numpy's global state, so ``np.random.seed`` repeats a run.
 
     Attributes
     ----------
@@ -146,10 +205,14 @@ class PRMController:
         The roadmap. Node ids are ints: 0 is the start, 1 the goal, milestones follow in insertion
         order; each node has a ``config`` attribute, a (dof,) array. Edge ``weight`` is
         ``bb.compute_distance`` between the end points.
+    bb, start, goal : as given (start and goal as (dof,) float arrays).
+    coordinates_history : list of (dof,) arrays
+        The milestones added to the roadmap since the last ``reset`` (after ``run_PRM``: the
+        run's milestones, in the order drawn).
     nodes, edges : int
         Current number of roadmap nodes (milestones plus start and goal) and edges.
     time : float or None
-        Wall-clock seconds of the last ``run_PRM`` (sampling, connecting and query).
+        Wall-clock seconds of the last ``plan`` / ``run_PRM`` (sampling, connecting and query).
     cost : float or None
         Cost of the last path found by ``shortest_path`` (None when there was none).
 
@@ -162,9 +225,7 @@ class PRMController:
     def __init__(self, start, goal, bb, seed=None):
         self.bb = bb
         self.dof = int(bb.dof)
-        if isinstance(seed, (int, np.integer)) and seed < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {seed}")
-        self.rng = np.random.default_rng(seed)
+        self.rng = make_rng(seed)
         self.start = self._query_config(start, "start")
         self.goal = self._query_config(goal, "goal")
         weights = np.asarray(bb.metric_weights, dtype=float)
@@ -193,6 +254,7 @@ class PRMController:
         self.graph.add_node(START, config=self.start)
         self.graph.add_node(GOAL, config=self.goal)
         self._tree = cKDTree(self._configs * self._scale)
+        self.coordinates_history = []
         # Nodes with ids below this are connected; start and goal wait for the first batch of
         # milestones and are then connected like them.
         self._connected = 0
@@ -207,7 +269,7 @@ class PRMController:
         """Number of roadmap edges."""
         return self.graph.number_of_edges()
 
-    def gen_coords(self, n) -> np.ndarray:
+    def gen_coords(self, n=5) -> np.ndarray:
         """Sample ``n`` valid configurations uniformly within ``bb.limits``.
 
         Configurations are drawn in batches from the controller's generator and filtered with
@@ -247,7 +309,31 @@ class PRMController:
             drawn += batch
         return np.concatenate(found)[:n]
 
-    def find_nearest_neighbour(self, config, k) -> np.ndarray:
+    def sample_milestones(self, ns: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Milestones drawn in advance, as the spec's TIP suggests, in timed chunks ending at ns.
+
+        Parameters
+        ----------
+        ns : increasing positive ints; chunk i holds milestones ns[i-1] .. ns[i] - 1, drawn by
+            ``gen_coords(ns[i] - ns[i-1])`` from the controller's generator.
+
+        Returns
+        -------
+        milestones : (ns[-1], dof) array
+            Valid configurations, in the order drawn.
+        sample_s : (len(ns), 2) array
+            Row i: ns[i] and the seconds taken to sample chunk i; the sampling time of the first
+            n milestones is the sum of the rows with ns[i] <= n.
+        """
+        ns = check_ns(ns)
+        chunks, sample_s = [], []
+        for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
+            t0 = time.perf_counter()
+            chunks.append(self.gen_coords(hi - lo))
+            sample_s.append((hi, time.perf_counter() - t0))
+        return np.concatenate(chunks), np.array(sample_s, dtype=float)
+
+    def find_nearest_neighbour(self, config, k=5) -> np.ndarray:
         """Indices of the k roadmap nodes nearest to ``config`` in the building blocks' metric.
 
         A node at exactly ``config`` (the configuration itself, when it is a node) is excluded, so a
@@ -256,14 +342,14 @@ class PRMController:
         Parameters
         ----------
         config : (dof,) or (N, dof) array_like
-        k : int, positive
+        k : positive int, or a positive real rounded up (``as_k``)
 
         Returns
         -------
         (k',) or (N, k') int array
             Node ids, nearest first; k' = min(k, nodes - 1).
         """
-        k = _positive_int(k, "k")
+        k = as_k(k)
         q = np.asarray(config, dtype=float)
         single = q.ndim == 1
         q = np.atleast_2d(q)
@@ -295,15 +381,16 @@ class PRMController:
 
         Parameters
         ----------
-        configs : (M, dof) array_like
+        configs : (M, dof) array_like or list of (dof,) configurations
             New milestones (assumed valid, as from ``gen_coords``); M may be 0.
-        k : int, positive
+        k : positive int, or a positive real rounded up (``as_k``)
         """
-        k = _positive_int(k, "k")
+        k = as_k(k)
         configs = np.asarray(configs, dtype=float).reshape(-1, self.dof)
         first = self.nodes
         ids = range(first, first + len(configs))
         self.graph.add_nodes_from((i, {"config": q}) for i, q in zip(ids, configs, strict=True))
+        self.coordinates_history.extend(configs)
         self._configs = np.vstack([self._configs, configs])
         self._tree = cKDTree(self._configs * self._scale)
 
@@ -336,14 +423,9 @@ class PRMController:
             valid[s : s + EDGE_BATCH] = np.asarray(self.bb.edge_validity_checker(qa, qb))
         return valid
 
-    def shortest_path(self):
-        """The cheapest roadmap path from start to goal (Dijkstra), or None.
-
-        Returns
-        -------
-        (m, dof) array or None
-            Configurations from start to goal; sets ``self.cost`` to its cost (None if no path).
-        """
+    def _query(self) -> np.ndarray | None:
+        """The cheapest roadmap path from start to goal (Dijkstra) as (m, dof), or None; sets
+        ``self.cost`` to its cost (None if no path)."""
         cost, nodes = dijkstra(self.graph, START, GOAL)
         if nodes is None:
             self.cost = None
@@ -351,29 +433,140 @@ class PRMController:
         self.cost = float(cost)
         return self._configs[nodes]
 
-    def run_PRM(self, num_coords, k):
+    def shortest_path(self) -> list:
+        """The cheapest roadmap path from start to goal (Dijkstra): a list of (dof,)
+        configurations from start to goal, [] when the roadmap does not connect them. Sets
+        ``self.cost`` (None if no path)."""
+        return _as_list(self._query())
+
+    def plan(self, num_coords, k, milestones=None) -> PlanResult:
         """Build a fresh roadmap of ``num_coords`` milestones with k neighbours and query it.
 
-        Any earlier roadmap is discarded. The wall-clock time of the whole run (sampling,
-        connecting, query) is stored in ``self.time`` (seconds).
+        Any earlier roadmap is discarded. The milestones are ``gen_coords(num_coords)``, or the
+        first ``num_coords`` rows of ``milestones`` when given (drawn in advance, as the P1/P2
+        study does); they are connected by one ``add_to_graph`` call, the symmetric
+        k-nearest-neighbour graph. The wall-clock time of the run (sampling when it samples,
+        connecting, query) is ``runtime_s`` and ``self.time`` (seconds).
 
         Parameters
         ----------
         num_coords : int, positive
             Number of milestones n (start and goal come on top).
-        k : int, positive
-            Number of nearest neighbours (see ``resolve_k`` for the rules of the study).
+        k : positive int, or a positive real rounded up (``as_k``; ``resolve_k`` has the rules)
+        milestones : (>= num_coords, dof) array, optional
+            Pre-sampled valid configurations.
+        """
+        num_coords = _positive_int(num_coords, "num_coords")
+        k = as_k(k)
+        if milestones is not None:
+            milestones = np.asarray(milestones, dtype=float)
+            if milestones.ndim != 2 or milestones.shape[1] != self.dof:
+                raise ValueError(f"milestones must be (N, {self.dof}), got {milestones.shape}")
+            if len(milestones) < num_coords:
+                raise ValueError(f"{len(milestones)} milestones given, {num_coords} asked for")
+        t0 = time.perf_counter()
+        self.reset()
+        sample = self.gen_coords(num_coords) if milestones is None else milestones[:num_coords]
+        self.add_to_graph(sample, k)
+        path = self._query()
+        self.time = time.perf_counter() - t0
+        return PlanResult(path, self.cost, self.nodes, self.edges, self.time)
+
+    def run_PRM(self, num_coords=100, k=5) -> list:
+        """The course's PRM run: ``plan(num_coords, k)``, the path as a list of (dof,)
+        configurations from start to goal, [] when the roadmap does not connect them.
+
+        k may be real (``10 * np.log(n)``, ``n / 10``): it is rounded up. ``self.cost``,
+        ``self.time``, ``self.coordinates_history`` and the roadmap describe the run.
+        """
+        return _as_list(self.plan(num_coords, k).path)
+
+    def sweep(
+        self,
+        ns: Sequence[int],
+        rules: Sequence = SPEC_K_RULES,
+        progress: Callable[[str, list[dict]], None] | None = None,
+    ) -> list[dict]:
+        """The P1/P2 runs: a fresh ``plan(n, k(n), milestones)`` for every rule and n.
+
+        The milestones are drawn once, in advance, in timed chunks ending at each n
+        (``sample_milestones``), and the run at n uses the first n of them, so the runs are
+        nested in their milestones (not in their edges: k changes with n for most rules, and
+        every run connects from scratch). Each run's ``runtime_s`` is its full cost: the sampling
+        time of its n milestones (the sum of the chunks it uses) plus its reset, connection and
+        query.
+
+        Parameters
+        ----------
+        ns : increasing positive ints, the milestone counts
+        rules : k rules or numbers understood by ``resolve_k`` (default the spec's five)
+        progress : called with (rule, the rule's runs) after each rule
 
         Returns
         -------
-        (m, dof) array or None
-            The path from start to goal, or None when the roadmap does not connect them.
+        list of dict
+            One per (rule, n), rule-major: n, k_rule, k, cost (None when no path), runtime_s,
+            success, edges.
         """
-        num_coords = _positive_int(num_coords, "num_coords")
-        k = _positive_int(k, "k")
-        t0 = time.perf_counter()
-        self.reset()
-        self.add_to_graph(self.gen_coords(num_coords), k)
-        path = self.shortest_path()
-        self.time = time.perf_counter() - t0
-        return path
+        ns = check_ns(ns)
+        for rule in rules:
+            resolve_k(rule, ns[0], self.dof)  # reject an unknown rule before any work
+        milestones, sample_s = self.sample_milestones(ns)
+        runs = []
+        for rule in rules:
+            rows = []
+            for n in ns:
+                k = resolve_k(rule, n, self.dof)
+                result = self.plan(n, k, milestones)
+                rows.append(
+                    {
+                        "n": int(n),
+                        "k_rule": str(rule),
+                        "k": k,
+                        "cost": result.cost,
+                        "runtime_s": float(sample_s[sample_s[:, 0] <= n, 1].sum())
+                        + result.runtime_s,
+                        "success": result.success,
+                        "edges": result.edges,
+                    }
+                )
+            if progress:
+                progress(str(rule), rows)
+            runs.extend(rows)
+        return runs
+
+    def create_graph(self, base_number, how_many_to_add, num_searches) -> dict:
+        """The course's P1/P2 helper: PRM cost and runtime for each spec k rule and n.
+
+        Runs ``sweep`` for n = base_number, base_number + how_many_to_add, ... (num_searches
+        values) and the five k rules of the spec (5, 10, ln n, 10 ln n, n / 10, each rounded up).
+
+        Returns
+        -------
+        dict
+            k rule ("5", "10", "logn", "10logn", "n/10") -> {"n": [...], "k": [...], "cost":
+            [float, or None where no path was found], "runtime_s": [...]}: what P1 (cost
+            against n) and P2 (cost against runtime) plot.
+        """
+        base_number = _positive_int(base_number, "base_number")
+        how_many_to_add = _positive_int(how_many_to_add, "how_many_to_add")
+        num_searches = _positive_int(num_searches, "num_searches")
+        ns = [base_number + i * how_many_to_add for i in range(num_searches)]
+        out = {rule: {"n": [], "k": [], "cost": [], "runtime_s": []} for rule in SPEC_K_RULES}
+        for run in self.sweep(ns, SPEC_K_RULES):
+            for key in ("n", "k", "cost", "runtime_s"):
+                out[run["k_rule"]][key].append(run[key])
+        return out
+
+
+def check_ns(ns: Sequence[int]) -> list[int]:
+    """``ns`` as a list of increasing positive ints; ValueError otherwise."""
+    ns = [_positive_int(n, "n") for n in ns]
+    if not ns or any(b <= a for a, b in itertools.pairwise(ns)):
+        raise ValueError(f"ns must be increasing positive integers, got {ns}")
+    return ns
+
+
+def _as_list(path: np.ndarray | None) -> list:
+    """A path (m, dof) as the course's list of (dof,) configurations; [] for None."""
+    return [] if path is None else list(path)

@@ -17,39 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from RRTTree import RRTTree
+from twoD.sampling import Sampler, goal_biased_sampler
 
-Sampler = Callable[[np.ndarray], np.ndarray]
 # Samples between two calls of the progress callback of RRTPlanner.plan.
 PROGRESS_EVERY = 1000
-
-
-def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
-    """A sampler: ``sampler(goal_conf)`` returns ``goal_conf`` with probability ``p_bias``, else a
-    configuration drawn uniformly within ``limits``.
-
-    Parameters
-    ----------
-    limits : (dof, 2) array
-        [low, high] of each joint, radians.
-    p_bias : float
-        Goal bias, in [0, 1].
-    seed : int, numpy.random.Generator or None
-        Source of randomness.
-    """
-    limits = np.asarray(limits, dtype=float)
-    if limits.ndim != 2 or limits.shape[1] != 2 or not np.all(limits[:, 0] <= limits[:, 1]):
-        raise ValueError(f"limits must be a (dof, 2) array of [low, high] rows, got {limits!r}")
-    if isinstance(p_bias, bool) or not isinstance(p_bias, (int, float)) or not 0 <= p_bias <= 1:
-        raise ValueError(f"p_bias must be a number in [0, 1], got {p_bias!r}")
-    rng = np.random.default_rng(seed)
-    low, high = limits.T
-
-    def sample(goal_conf) -> np.ndarray:
-        if rng.random() < p_bias:
-            return np.array(goal_conf, dtype=float)
-        return rng.uniform(low, high)
-
-    return sample
 
 
 @dataclass
@@ -152,7 +123,7 @@ class RRTPlanner:
     def _join_goal(self, tree: RRTTree, vid: int) -> int | None:
         """Add the goal as a child of vertex ``vid`` when it is at most ``max_step`` away and the
         segment to it is valid; return the goal's id, or None."""
-        near = tree.vertices[vid]
+        near = tree.configs[vid]
         to_goal = float(self.bb.compute_distance(near, self.goal))
         if to_goal <= self.max_step and self.bb.edge_validity_checker(near, self.goal):
             return tree.add_vertex(self.goal, vid, to_goal)
@@ -173,7 +144,7 @@ class RRTPlanner:
             if progress is not None and iterations % PROGRESS_EVERY == 0:
                 progress(iterations, len(tree))
             target = np.asarray(self.sampler(goal), dtype=float)
-            near_id, near, dist = tree.get_nearest_config(target)
+            near_id, near, dist = tree.nearest(target)
             if dist == 0:
                 continue
             new = self.extend(near, target, dist)

@@ -472,7 +472,9 @@ def load_tether_map(path: str | Path = HERE / "map_tether.json") -> TetherMap:
     if not isinstance(query, dict) or any(k not in query for k in ("START", "TARGET")):
         raise ValueError(f"{where}: QUERY must be an object with START, TARGET, START_WORD")
     p_s, p_t = as_points([query["START"], query["TARGET"]], f"{where}: QUERY.START/TARGET")
-    w_s = as_word(query.get("START_WORD", []), f"{where}: QUERY.START_WORD", len(env.obstacles))
+    w_s = as_word(
+        query.get("START_WORD", []), f"{where}: QUERY.START_WORD", len(env.obstacle_vertices)
+    )
     for name, p in (("BASE", base), ("QUERY.START", p_s), ("QUERY.TARGET", p_t)):
         if not env.contains_points(p):
             raise ValueError(
@@ -484,7 +486,7 @@ def load_tether_map(path: str | Path = HERE / "map_tether.json") -> TetherMap:
 
 def planner_for(tmap: TetherMap, L: float | None = None) -> TetherPlanner:
     """The planner of a loaded map, with its own L unless ``L`` is given."""
-    return TetherPlanner(tmap.env.obstacles, tmap.base, tmap.L if L is None else L)
+    return TetherPlanner(tmap.env.obstacle_vertices, tmap.base, tmap.L if L is None else L)
 
 
 def solve_map(tmap: TetherMap, L: float | None = None):

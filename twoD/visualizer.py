@@ -1,12 +1,16 @@
 """Pictures of the planar arm: the map, the arm at a configuration, paths as PNG and GIF.
 
-The only module of ``twoD`` that imports matplotlib (Agg backend: files only, no window).
-Coordinates are map units; configurations are joint angles in radians, shape (4,) or (m, 4).
+The only module of ``twoD`` (with ``tether_visualizer``) that imports matplotlib (Agg backend:
+files only, no window). Coordinates are map units; configurations are joint angles in radians,
+shape (4,) or (m, 4). ``Visualizer`` is the course's interface over the same drawing functions;
+where the course shows a window it saves a file (the working directory by default).
 """
 
 from __future__ import annotations
 
+import math
 import os
+from pathlib import Path
 
 import matplotlib
 
@@ -15,12 +19,16 @@ matplotlib.use("Agg")
 import imageio.v3 as iio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon, Rectangle, Wedge  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle, Wedge  # noqa: E402
+
+from outputs import atomic_path, timestamped_path  # noqa: E402
 
 LINK_COLOR = "tab:blue"
 OBSTACLE_COLOR = "0.55"
 POINT_COLOR = "tab:orange"
 TRACE_COLOR = "tab:red"
+# Joint-space step of the course's interpolate_plan (and of the frames of its GIF), radians.
+PLAN_STEP = 0.05
 
 
 def interpolate_path(path, frames: int) -> np.ndarray:
@@ -44,21 +52,31 @@ def interpolate_path(path, frames: int) -> np.ndarray:
     return np.vstack([*parts, path[-1:]])
 
 
-def draw_map(ax, env) -> None:
-    """Map bounds, obstacles (filled grey) and inspection points (orange dots) on ``ax``."""
+def draw_bounds(ax, env) -> None:
+    """The map's border, axis limits (a small margin around it), equal aspect and labels."""
     (x0, x1), (y0, y1) = env.xlimit, env.ylimit
     ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black", lw=1))
-    for poly in env.obstacles:
-        ax.add_patch(Polygon(poly, closed=True, facecolor=OBSTACLE_COLOR, edgecolor="0.3", lw=1))
-    pts = env.inspection_points
-    if len(pts):
-        ax.scatter(pts[:, 0], pts[:, 1], s=18, color=POINT_COLOR, zorder=4, label="inspection")
     margin = 0.03 * max(x1 - x0, y1 - y0)
     ax.set_xlim(x0 - margin, x1 + margin)
     ax.set_ylim(y0 - margin, y1 + margin)
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
+
+
+def draw_obstacles(ax, env) -> None:
+    """Obstacles (filled grey) and inspection points (orange dots) of ``env`` on ``ax``."""
+    for poly in env.obstacle_vertices:
+        ax.add_patch(Polygon(poly, closed=True, facecolor=OBSTACLE_COLOR, edgecolor="0.3", lw=1))
+    pts = env.inspection_points
+    if len(pts):
+        ax.scatter(pts[:, 0], pts[:, 1], s=18, color=POINT_COLOR, zorder=4, label="inspection")
+
+
+def draw_map(ax, env) -> None:
+    """Map bounds, obstacles and inspection points on ``ax``."""
+    draw_bounds(ax, env)
+    draw_obstacles(ax, env)
 
 
 def arm_points(bb, q) -> np.ndarray:
@@ -103,22 +121,31 @@ def plot_arm(env, bb, q, out_png: str | os.PathLike, title: str | None = None) -
         plt.close(fig)
 
 
+def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
+    """A (m, 4) path on ``ax``: the end effector's trace (``color``) and arm snapshots along
+    the path (light to dark, the start and goal drawn fully; none if ``snapshots`` is 0)."""
+    path = np.atleast_2d(np.asarray(path, dtype=float))
+    dense = interpolate_path(path, 400)
+    trace = bb.compute_forward_kinematics(dense)[:, -1]
+    ax.plot(trace[:, 0], trace[:, 1], "-", color=color, lw=1.5, zorder=7, label="trace")
+    if snapshots <= 0:
+        return
+    picks = np.linspace(0, len(dense) - 1, max(snapshots, 2)).round().astype(int)
+    cmap = plt.get_cmap("viridis")
+    for i, idx in enumerate(picks):
+        frac = i / (len(picks) - 1)
+        ends = i in (0, len(picks) - 1)
+        draw_arm(ax, bb, dense[idx], color=cmap(frac), alpha=1.0 if ends else 0.45, lw=2.5)
+
+
 def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> None:
     """Save a PNG of a (m, 4) path: the map, arm snapshots along the path (light to dark, the
     start and goal drawn fully) and the end effector's trace."""
     path = np.atleast_2d(np.asarray(path, dtype=float))
-    dense = interpolate_path(path, 400)
-    trace = bb.compute_forward_kinematics(dense)[:, -1]
     fig, ax = plt.subplots(figsize=(6, 6))
     try:
         draw_map(ax, env)
-        ax.plot(trace[:, 0], trace[:, 1], "-", color=TRACE_COLOR, lw=1.5, zorder=7, label="trace")
-        picks = np.linspace(0, len(dense) - 1, max(snapshots, 2)).round().astype(int)
-        cmap = plt.get_cmap("viridis")
-        for i, idx in enumerate(picks):
-            frac = i / (len(picks) - 1)
-            ends = i in (0, len(picks) - 1)
-            draw_arm(ax, bb, dense[idx], color=cmap(frac), alpha=1.0 if ends else 0.45, lw=2.5)
+        draw_path(ax, bb, path, snapshots)
         ax.set_title(f"path of {len(path)} configurations, cost {bb.compute_path_cost(path):.3f}")
         fig.savefig(out_png, dpi=100, bbox_inches="tight")
     finally:
@@ -162,3 +189,107 @@ def animate_path(
         plt.close(fig)
     iio.imwrite(out_gif, np.stack(images), extension=".gif", duration=1000 / fps, loop=0)
     return len(images)
+
+
+def _plan_frames(bb, plan) -> int:
+    """Number of configurations of ``Visualizer.interpolate_plan``: about one per PLAN_STEP
+    radians of joint-space length, plus the ends."""
+    plan = np.atleast_2d(np.asarray(plan, dtype=float))
+    length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1))) if len(plan) > 1 else 0
+    return max(2, math.ceil(length / PLAN_STEP) + 1)
+
+
+class Visualizer:
+    """The course's planar visualizer, drawing with this module's pictures.
+
+    Methods take and return the ``matplotlib.pyplot`` module, as the course's do, and draw on
+    its current axes. Matplotlib runs headless (Agg), so where the course shows a window the
+    figure is saved instead: ``visualize_map`` writes ``map_<timestamp>.png`` and
+    ``visualize_plan_as_gif`` writes ``plan_<timestamp>.gif`` into ``out_dir`` (default: the
+    working directory), never over an earlier file, and prints where it went.
+
+    Parameters
+    ----------
+    bb : BuildingBlocks2D
+        The arm and its map (``bb.env``).
+    out_dir : str or Path, optional
+        Folder of the saved figures; default the working directory at the time of saving.
+    """
+
+    def __init__(self, bb, out_dir=None):
+        self.bb = bb
+        self.out_dir = out_dir
+
+    def _folder(self) -> Path:
+        return Path.cwd() if self.out_dir is None else Path(self.out_dir)
+
+    def visualize_map(self, config, plan=None, show_map=True):
+        """The map, its obstacles, the plan (when given) and the arm at ``config`` (4,).
+
+        With ``show_map`` the figure is saved as ``map_<timestamp>.png`` and closed; without,
+        it stays open for more drawing. Returns the pyplot module.
+        """
+        self.create_map_visualization()
+        self.visualize_obstacles(plt)
+        if plan is not None and len(plan):
+            self.visualize_plan(plt, plan, "navy")
+        self.visualize_robot(plt, config)
+        if show_map:
+            fig = plt.gcf()
+            path = timestamped_path(self._folder(), "map", ".png")
+            try:
+                with atomic_path(path) as tmp:
+                    fig.savefig(tmp, dpi=100, bbox_inches="tight")
+            finally:
+                plt.close(fig)
+            print(f"saved {path}")
+        return plt
+
+    def create_map_visualization(self):
+        """A new figure with the map's bounds; returns the pyplot module."""
+        fig, ax = plt.subplots(figsize=(6, 6))
+        draw_bounds(ax, self.bb.env)
+        return plt
+
+    def visualize_obstacles(self, plt):
+        """The map's obstacles (and inspection points) on the current axes."""
+        draw_obstacles(plt.gca(), self.bb.env)
+        return plt
+
+    def visualize_plan(self, plt, plan, color):
+        """The end effector's trace along ``plan`` (a list of (4,) configurations or an
+        (m, 4) array) in ``color``, with arm snapshots along it."""
+        draw_path(plt.gca(), self.bb, plan, color=color)
+        return plt
+
+    def visualize_robot(self, plt, config):
+        """The arm at ``config`` (4,) and, on a map with inspection points, its field of view."""
+        ax = plt.gca()
+        if len(self.bb.env.inspection_points):
+            draw_view(ax, self.bb, config)
+        draw_arm(ax, self.bb, config)
+        return plt
+
+    def visualize_point_location(self, plt, config, color):
+        """A dot of ``color`` at the end effector of ``config`` (4,)."""
+        tip = self.bb.compute_forward_kinematics(np.asarray(config, dtype=float))[-1]
+        plt.gca().add_patch(Circle(tip, radius=5, color=color, zorder=8))
+        return plt
+
+    def interpolate_plan(self, plan_configs) -> list:
+        """Configurations along the plan about PLAN_STEP radians apart (every waypoint kept, as
+        ``interpolate_path``): a list of (4,) arrays, first and last the plan's ends."""
+        plan = np.atleast_2d(np.asarray(plan_configs, dtype=float))
+        return list(interpolate_path(plan, _plan_frames(self.bb, plan)))
+
+    def visualize_plan_as_gif(self, plan) -> Path:
+        """Write ``plan_<timestamp>.gif`` of the arm moving along ``plan``, one frame per
+        configuration of ``interpolate_plan``; returns its path."""
+        if len(plan) == 0:
+            raise ValueError("plan is empty: there is no motion to animate")
+        plan = np.atleast_2d(np.asarray(plan, dtype=float))
+        path = timestamped_path(self._folder(), "plan", ".gif")
+        with atomic_path(path) as tmp:
+            animate_path(self.bb.env, self.bb, plan, tmp, frames=_plan_frames(self.bb, plan))
+        print(f"saved {path}")
+        return path

@@ -105,3 +105,77 @@ def test_command_line_rejects_bad_sample_count(tmp_path, capsys):
     assert run.main(["inflation-study", "--samples", "0", "--out", str(tmp_path)]) == 2
     assert "number of samples" in capsys.readouterr().err
     assert not tmp_path.exists() or not any(tmp_path.iterdir())
+
+
+# --- samples files: the course's random_samples_100k.npy or any (N, 6) array -------------------
+
+
+def test_load_samples_reads_a_plain_float_array(tmp_path):
+    samples = np.random.default_rng(1).uniform(-3, 3, size=(40, 6)).astype(np.float32)
+    np.save(tmp_path / "s.npy", samples)
+    loaded = inf.load_samples(tmp_path / "s.npy")
+    assert loaded.dtype == np.float64 and np.array_equal(loaded, samples)
+
+
+def _nan_row():
+    a = np.zeros((5, 6))
+    a[2, 4] = np.nan
+    return a
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (np.array([[1, 2]], dtype=object), "Python objects"),
+        (np.zeros((10, 5)), r"shape \(10, 5\)"),
+        (np.zeros((0, 6)), r"shape \(0, 6\)"),
+        (np.zeros(6), r"shape \(6,\)"),
+        (np.zeros((4, 6), dtype=int), "int64 values"),
+        (_nan_row(), "non-finite value in row 2"),
+        (b"not numpy at all", "not a .npy file"),
+        (b"\x93NUMPY\x01\x00", "damaged"),
+    ],
+)
+def test_bad_samples_files_are_one_clear_line(tmp_path, content, message):
+    path = tmp_path / "bad.npy"
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        np.save(path, content, allow_pickle=True)
+    with pytest.raises(ValueError, match=message) as info:
+        inf.load_samples(path)
+    text = str(info.value)
+    assert "\n" not in text and str(path) in text and "(N, 6)" in text
+    with pytest.raises(FileNotFoundError, match="missing.npy"):
+        inf.load_samples(tmp_path / "missing.npy")
+
+
+def test_study_samples_prefers_the_course_file(tmp_path):
+    course = np.random.default_rng(2).uniform(-3, 3, size=(50, 6))
+    np.save(tmp_path / "random_samples_100K.npy", course)
+    spellings = [tmp_path / "random_samples_100k.npy", tmp_path / "random_samples_100K.npy"]
+    samples, source = inf.study_samples(20, course_files=spellings)
+    assert np.array_equal(samples, course[:20]) and source == f"file {spellings[1]}"
+    assert "stand-in" not in inf.describe_samples(samples, source)
+    with pytest.raises(ValueError, match=r"\[1, 50\]"):
+        inf.study_samples(51, course_files=spellings)
+    samples, source = inf.study_samples(7, course_files=[tmp_path / "none.npy"])
+    assert source == inf.STAND_IN and np.array_equal(samples, inf.random_samples(7))
+    assert "stand-in" in inf.describe_samples(samples, source)
+
+
+def test_command_line_samples_file_is_recorded(tmp_path, capsys):
+    import run
+
+    samples = np.random.default_rng(3).uniform(-3, 3, size=(120, 6))
+    np.save(tmp_path / "mine.npy", samples)
+    argv = ["inflation-study", "--samples-file", str(tmp_path / "mine.npy"), "--envs", "1"]
+    assert run.main([*argv, "--out", str(tmp_path / "out")]) == 0
+    entry = json.loads((tmp_path / "out" / "inflation_study.json").read_text())["1"]
+    assert entry["samples_source"] == f"file {tmp_path / 'mine.npy'}" and entry["n_samples"] == 120
+    assert f"120 samples, file {tmp_path / 'mine.npy'}" in capsys.readouterr().out
+    np.save(tmp_path / "five.npy", np.zeros((10, 5)))
+    bad = ["inflation-study", "--samples-file", str(tmp_path / "five.npy")]
+    assert run.main([*bad, "--out", str(tmp_path / "none")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "five.npy" in err and not (tmp_path / "none").exists()

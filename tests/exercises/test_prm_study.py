@@ -10,7 +10,7 @@ import run
 from exercises import prm_study
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
-from twoD.prm import PRMController, resolve_k
+from twoD.prm import SPEC_K_RULES, PRMController, resolve_k
 
 
 @pytest.fixture(scope="module")
@@ -43,9 +43,8 @@ class SlowSquare:
 
 
 def test_milestones_are_the_seeds_samples_in_chunks(arm):
-    milestones, sample_s = prm_study.sample_milestones(
-        arm, prm_study.START, prm_study.GOAL, (100, 300), seed=3
-    )
+    prm = PRMController(prm_study.START, prm_study.GOAL, arm, seed=3)
+    milestones, sample_s = prm.sample_milestones((100, 300))
     # The same generator drawn by hand: 100, then 200 more.
     sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=3)
     by_hand = np.vstack([sampler.gen_coords(100), sampler.gen_coords(200)])
@@ -77,7 +76,7 @@ def test_points_are_fresh_run_prm_builds(arm):
                 path = prm.run_PRM(n, k)
                 (got,) = [r for r in runs if (r["seed"], r["k_rule"], r["n"]) == (seed, rule, n)]
                 assert got["k"] == k
-                assert got["success"] == (path is not None)
+                assert got["success"] == bool(path)
                 assert got["cost"] == prm.cost
                 assert got["edges"] == prm.edges
                 # The roadmap grown 100 milestones at a time is another graph: this test tells
@@ -87,13 +86,13 @@ def test_points_are_fresh_run_prm_builds(arm):
     assert differs > 0
 
 
-def test_fresh_run_rejects_an_n_between_chunks(arm):
-    milestones, sample_s = prm_study.sample_milestones(
-        arm, prm_study.START, prm_study.GOAL, (100,), seed=0
-    )
-    prm = PRMController(prm_study.START, prm_study.GOAL, arm)
-    with pytest.raises(ValueError, match="n = 50"):
-        prm_study.fresh_run(prm, milestones, sample_s, 50, "5", 0)
+def test_a_run_needs_enough_milestones(arm):
+    prm = PRMController(prm_study.START, prm_study.GOAL, arm, seed=0)
+    milestones, _ = prm.sample_milestones((100,))
+    with pytest.raises(ValueError, match="100 milestones given, 150 asked for"):
+        prm.plan(150, 5, milestones)
+    with pytest.raises(ValueError, match="ns must be increasing"):
+        prm.sweep((200, 100))
 
 
 def test_runtime_counts_sampling_connecting_and_query():
@@ -215,3 +214,19 @@ def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
     assert v["prm.fail.kok"] == str(resolve_k("10logn", 100, 4))
     later = v["prm.fail.later"]
     assert later.startswith("The other 1 is $k=\\lceil 10\\ln n\\rceil$, seed 1, at $n=300$ after")
+
+
+def test_create_graph_is_the_study_on_the_spec_rules(arm):
+    # The course's P1/P2 helper and the study run the same fresh runs on the same milestones.
+    graph = PRMController(prm_study.START, prm_study.GOAL, arm, seed=2).create_graph(
+        base_number=100, how_many_to_add=100, num_searches=2
+    )
+    runs = prm_study.run_study(arm, ns=(100, 200), rules=SPEC_K_RULES, seeds=[2])
+    assert list(graph) == list(SPEC_K_RULES) == ["5", "10", "logn", "10logn", "n/10"]
+    for rule, rows in graph.items():
+        mine = [r for r in runs if r["k_rule"] == rule]
+        assert rows["n"] == [100, 200]
+        assert rows["k"] == [r["k"] for r in mine] == [resolve_k(rule, n, 4) for n in (100, 200)]
+        assert rows["cost"] == [r["cost"] for r in mine]
+        assert all(t > 0 for t in rows["runtime_s"])
+    assert graph["10logn"]["k"] == [47, 53] and graph["n/10"]["k"] == [10, 20]

@@ -192,21 +192,35 @@ def test_environments():
     assert np.allclose(e1.obstacles.max(axis=0), [-0.17, 0.0, 0.45])
     assert e2.obstacles.shape == (42, 3)
     assert Environment(0).obstacles.shape == (0, 3)
-    # env 3, r = 0.025 (2 r = 0.05): box 1 has its +x wall (8 x 5), two y walls (5 x 5) and
-    # a top (5 x 8) = 130 centres, less 28 shared along edges plus 2 corners shared by three
-    # faces = 104; box 2 likewise 104.
+    # env 3, r = 0.025 (2 r = 0.05), with the course's arithmetic (the reference): faces keep
+    # the centres they share with their neighbours, and plain floating point gives box 1's x
+    # extent (-0.3 + 0.075) - (-0.3 - 0.075) = 0.15000000000000002 a sixth row. Box 1: +x wall
+    # 8 x 5, -y and +y walls 6 x 5 each, top 6 x 8 = 148 centres (120 distinct); box 2: -x and
+    # +x walls 5 x 5, +y wall 8 x 5, top 8 x 5 = 130 (104 distinct): 278 centres, 224 distinct.
     e3 = Environment(3)
-    assert e3.obstacles.shape == (208, 3) and e3.radius == 0.025
+    assert e3.obstacles.shape == (278, 3) and e3.radius == 0.025
+    assert len(np.unique(e3.obstacles, axis=0)) == 224
     box1 = e3.obstacles[e3.obstacles[:, 1] > -0.5]
     inside_y = (box1[:, 1] > -0.44) & (box1[:, 1] < -0.16) & (box1[:, 2] < 0.14)
     assert not np.any(np.isclose(box1[:, 0], -0.375) & inside_y)  # the -x wall is open
     assert np.sum(np.isclose(box1[:, 0], -0.225) & inside_y) == 6 * 4  # the +x wall is not
 
 
-@pytest.mark.parametrize("env_idx", [4, -1, 1.5, "1", True])
-def test_unknown_environment_lists_the_valid_ones(env_idx):
-    with pytest.raises(ValueError, match=r"\[0, 1, 2, 3\]"):
+@pytest.mark.parametrize("env_idx", [1.5, "1", True])
+def test_environment_index_must_be_an_integer(env_idx):
+    with pytest.raises(ValueError, match=r"integer, one of \[0, 1, 2, 3\]"):
         Environment(env_idx)
+
+
+@pytest.mark.parametrize("env_idx", [4, -1])
+def test_other_environment_indices_warn_and_have_no_obstacles(env_idx):
+    # The course's code builds obstacles for 1, 2 and 3 only; its IK example uses env_idx = 4.
+    with pytest.warns(UserWarning, match=r"only 1, 2 and 3 have obstacles"):
+        env = Environment(env_idx)
+    assert env.obstacles.shape == (0, 3) and env.radius == 0.05
+    # Our own constructor of building blocks takes the homework's environments only.
+    with pytest.raises(ValueError, match=r"\[0, 1, 2, 3\]"):
+        BuildingBlocks3D.for_env(env_idx)
 
 
 def test_certified_edges_hold_along_the_whole_edge():
@@ -248,5 +262,9 @@ def test_bad_certify_margin_is_a_value_error(margin):
 
 
 def test_params_must_match_the_transform():
-    with pytest.raises(ValueError, match="inflation_factor"):
+    with pytest.raises(ValueError, match=r"sphere_radius .*\(ur_params\) vs .*\(transform.ur\)"):
         BuildingBlocks3D(Transform(UR5e_PARAMS(1.0)), UR5e_PARAMS(2.0), Environment(0))
+    with pytest.raises(ValueError, match="ur_geometry"):
+        BuildingBlocks3D(
+            Transform(UR5e_PARAMS(tool_length=0.1)), UR5e_PARAMS(tool_length=0.2), Environment(0)
+        )

@@ -28,7 +28,7 @@ PAIRS = [
 def reference_in_collision(transform, env, q):
     """The facts' rules, one sphere pair at a time (each step vectorised over configurations)."""
     centres = transform.sphere_centres(q)
-    radius = transform.sphere_radius
+    radius = transform.sphere_radii
     hit = np.zeros(len(q), dtype=bool)
     for link_a, link_b in PAIRS:
         sa, sb = transform.link_slices[link_a], transform.link_slices[link_b]
@@ -51,7 +51,7 @@ def make_bb(env_idx, inflation=1.0):
 
 
 def test_the_checked_pairs_are_the_nine_of_the_model():
-    assert list(UR5e_PARAMS().self_collision_pairs) == PAIRS
+    assert make_bb(0).possible_link_collisions == [list(pair) for pair in PAIRS]
 
 
 def test_spheres_at_exactly_the_sum_of_radii_do_not_collide():

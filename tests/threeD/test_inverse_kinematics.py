@@ -7,6 +7,7 @@ import pytest
 
 from threeD import inverse_kinematics as ik
 from threeD.inverse_kinematics import forward_kinematics, inverse_kinematics
+from threeD.kinematics import Transform, UR5e_PARAMS
 
 
 def wrapped_gap(a, b):
@@ -37,13 +38,20 @@ def test_batch_pose_equals_single():
 
 
 def test_standard_table_gives_the_modified_chain_pose():
-    # The IK works in the standard-DH table it derives from UR5e_PARAMS.ur_dh; its chain of joint
-    # transforms must end in the wrist_3 frame of the modified-DH chain.
+    # The IK works in the standard-DH table it derives from UR5e_PARAMS.ur_DH; its chain of joint
+    # transforms must end in the wrist_3 frame of the modified-DH chain (Transform), moved by the
+    # tool along its z axis.
+    transform = Transform(UR5e_PARAMS())
+    table = ik.dh_matrix(0.0)
+    tool = np.eye(4)
+    tool[2, 3] = 0.135
     for conf in np.random.default_rng(3).uniform(-math.pi, math.pi, size=(200, 6)):
         chain = np.eye(4)
-        for i, theta in enumerate(conf):
-            chain = chain @ ik._std_dh(i, theta)
-        np.testing.assert_allclose(chain, forward_kinematics(conf, tool_length=0.0), atol=1e-12)
+        for n in range(1, 7):
+            chain = chain @ np.asarray(ik.mat_transtorm_DH(table, n, conf))
+        wrist_3 = transform.get_trans_matrix(conf)["wrist_3_link"]
+        np.testing.assert_allclose(chain, wrist_3, atol=1e-12)
+        np.testing.assert_allclose(forward_kinematics(conf), wrist_3 @ tool, atol=1e-12)
 
 
 @pytest.mark.parametrize("tool_length", [0.135, 0.0])

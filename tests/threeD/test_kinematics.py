@@ -24,7 +24,8 @@ def test_sphere_counts_at_inflation_1():
     # 0.11/0.04 -> 4, 0.05/0.04 -> 3; wrist 2 0.0825/0.04 -> 4, 0.05/0.04 -> 3;
     # wrist 3 (tool 0.135) 0.135/0.04 = 3.4 -> 5.
     params = UR5e_PARAMS(inflation_factor=1.0)
-    counts = {link: len(params.local_sphere_coords(link)) for link in LINKS}
+    local = Transform(params).local_sphere_coords
+    counts = {link: len(local[link]) for link in LINKS}
     assert counts == {
         "shoulder_link": 4,
         "upper_arm_link": 14,
@@ -41,7 +42,8 @@ def test_sphere_counts_at_inflation_3():
     # upper arm 2.83 -> 4 and 0.9 -> 3; forearm 0.9 -> 3 and 2.61 -> 4; wrist 1 three
     # segments under one radius -> 3 each; wrist 2 -> 3 + 3; wrist 3 1.125 -> 3.
     params = UR5e_PARAMS(inflation_factor=3.0)
-    counts = {link: len(params.local_sphere_coords(link)) for link in LINKS}
+    local = Transform(params).local_sphere_coords
+    counts = {link: len(local[link]) for link in LINKS}
     assert counts == {
         "shoulder_link": 3,
         "upper_arm_link": 7,
@@ -121,7 +123,7 @@ def test_batch_sphere_centres_match_a_per_configuration_loop():
         expected = []
         for (alpha, a, d), theta, link in zip(TABLE, conf, LINKS, strict=True):
             pose = pose @ _dh(alpha, a, d, theta)
-            local = params.local_sphere_coords(link)
+            local = np.concatenate(params.local_sphere_segments(link))
             expected.append(local @ pose[:3, :3].T + pose[:3, 3])
         assert np.allclose(batch[n], np.concatenate(expected), atol=1e-12)
         single = transform.conf2sphere_coords(conf)

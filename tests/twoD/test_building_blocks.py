@@ -170,8 +170,22 @@ def test_validate_robot_batch_equals_single(bb):
 
 
 def test_validate_robot_rejects_bad_shape(bb):
-    with pytest.raises(ValueError, match="positions must have shape"):
-        bb.validate_robot(np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="robot_positions must have shape"):
+        bb.validate_robot(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="robot_positions must be finite"):
+        bb.validate_robot([[0, 0], [80, 0], [80, np.nan], [40, 60], [40, 1]])
+
+
+def test_validate_robot_takes_the_kinematics_output_without_the_base(bb):
+    q = mixed_configurations(np.random.default_rng(3), 300)
+    fk = bb.compute_forward_kinematics(q)  # (N, 4, 2), base excluded
+    with_base = np.concatenate([np.zeros((len(q), 1, 2)), fk], axis=1)
+    np.testing.assert_array_equal(bb.validate_robot(fk), bb.validate_robot(with_base))
+    assert all(bb.validate_robot(fk[i]) == bb.validate_robot(with_base[i]) for i in range(50))
+    # Known answer: links 3 and 4 point down from (23.9, 41.9) and link 4 crosses link 1 near
+    # x = 36 (links 2 and 3 turn by 2.5 rad each).
+    assert not bb.validate_robot(bb.compute_forward_kinematics([0.0, 2.5, 2.5, 0.0]))
+    assert bb.validate_robot(bb.compute_forward_kinematics([0.78, -0.78, 0.0, 0.0]))
 
 
 # --- segment tests against shapely (exact on small integer coordinates) ---------------------
@@ -219,7 +233,7 @@ def test_points_in_polygon_matches_shapely(env):
     poly = env.obstacle_polygons[0]
     expected = shapely.contains_xy(poly, pts[:, 0], pts[:, 1])
     assert 300 < expected.sum() < 4700  # the ring covers about 10% of the map
-    np.testing.assert_array_equal(points_in_polygon(pts, env.obstacles[0]), expected)
+    np.testing.assert_array_equal(points_in_polygon(pts, env.obstacle_vertices[0]), expected)
 
 
 # --- validity of configurations ------------------------------------------------------------

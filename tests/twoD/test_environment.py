@@ -1,5 +1,6 @@
 """MapEnvironment: the shipped maps, open and closed polygons, and every bad-map message."""
 
+import itertools
 import json
 import re
 
@@ -32,17 +33,42 @@ def test_motion_planning_map():
     env = MapEnvironment(HERE / "map_mp.json")
     np.testing.assert_array_equal(env.xlimit, [0, 299])
     np.testing.assert_array_equal(env.ylimit, [0, 299])
-    assert len(env.obstacles) == 1
-    np.testing.assert_array_equal(env.obstacles[0], RING)
+    assert len(env.obstacle_vertices) == 1
+    np.testing.assert_array_equal(env.obstacle_vertices[0], RING)
     assert env.obstacle_polygons[0].area == 140 * 140 - 100 * 100 - 40 * 20  # ring minus gap
     np.testing.assert_array_equal(env.start, [0.78, -0.78, 0.0, 0.0])
     np.testing.assert_array_equal(env.goal, [0.8, 0.8, 0.3, 0.5])
     assert env.inspection_points.shape == (0, 2)
 
 
+def test_course_attributes_closed_lists_and_edges():
+    env = MapEnvironment(HERE / "map_mp.json")
+    assert env.xlimit == [0, 299] and env.ylimit == [0, 299]
+    assert all(type(v) is int for v in env.xlimit + env.ylimit)
+    (ring,) = env.obstacles
+    assert ring == [*RING, RING[0]]  # closed: the first vertex repeated at the end
+    edges = env.obstacles_edges[0]
+    assert len(edges) == len(RING)
+    for (a, b), line in zip(itertools.pairwise(ring), edges, strict=True):
+        assert list(line.coords) == [tuple(a), tuple(b)]
+
+
+def test_load_obstacles_replaces_or_refuses(tmp_path):
+    env = MapEnvironment(write_map(tmp_path, **good()))
+    revision = env.revision
+    square = [[10, 10], [20, 10], [20, 20], [10, 20]]
+    env.load_obstacles([square])
+    assert env.obstacles == [[*square, square[0]]] and env.revision == revision + 1
+    np.testing.assert_array_equal(env.obstacle_vertices[0], square)
+    assert env.obstacle_polygons[0].area == 100
+    with pytest.raises(ValueError, match=r"OBSTACLES\[1\] has vertex \(300, 10\) outside the map"):
+        env.load_obstacles([square, [[290, 10], [300, 10], [295, 20]]])
+    assert env.obstacles == [[*square, square[0]]]  # unchanged after a refused load
+
+
 def test_inspection_map():
     env = MapEnvironment(HERE / "map_ip.json")
-    np.testing.assert_array_equal(env.obstacles[0], RING)
+    np.testing.assert_array_equal(env.obstacle_vertices[0], RING)
     assert env.goal is None
     assert BuildingBlocks2D(env).config_validity_checker(env.start)
     pts = env.inspection_points
@@ -55,14 +81,16 @@ def test_inspection_map():
 def test_open_and_closed_polygons_load_alike(tmp_path):
     open_env = MapEnvironment(write_map(tmp_path, **good()))
     closed_env = MapEnvironment(write_map(tmp_path, **good(OBSTACLES=[[*RING, RING[0]]])))
-    np.testing.assert_array_equal(open_env.obstacles[0], closed_env.obstacles[0])
-    assert len(closed_env.obstacles[0]) == 12
+    np.testing.assert_array_equal(open_env.obstacle_vertices[0], closed_env.obstacle_vertices[0])
+    assert len(closed_env.obstacle_vertices[0]) == 12
 
 
 def test_repeated_vertices_are_dropped(tmp_path):
     square = [[10, 10], [20, 10], [20, 10], [20, 20], [10, 20], [10, 10], [10, 10]]
     env = MapEnvironment(write_map(tmp_path, **good(OBSTACLES=[square])))
-    np.testing.assert_array_equal(env.obstacles[0], [[10, 10], [20, 10], [20, 20], [10, 20]])
+    np.testing.assert_array_equal(
+        env.obstacle_vertices[0], [[10, 10], [20, 10], [20, 20], [10, 20]]
+    )
 
 
 def test_extra_keys_are_kept(tmp_path):
@@ -106,6 +134,7 @@ def test_missing_key(tmp_path, key):
         ("WIDTH", True, r"WIDTH must be a finite number, got True"),
         ("WIDTH", -5, r"WIDTH must be positive, got -5"),
         ("HEIGHT", 1, r"WIDTH and HEIGHT must exceed 1"),
+        ("WIDTH", 300.5, r"WIDTH must be a whole number of map units, got 300.5"),
         ("OBSTACLES", {"a": 1}, r"OBSTACLES must be a list of polygons"),
     ],
 )

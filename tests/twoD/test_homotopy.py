@@ -80,8 +80,8 @@ def test_loop_through_a_point_on_the_ray_crosses_once():
 
 def test_reference_points_are_inside_with_distinct_x_off_vertices():
     tmap = load_tether_map(HERE / "map_tether_many.json")
-    obstacles = [*tmap.env.obstacles, np.array([[20, 90], [30, 90], [30, 92], [22, 92], [22, 99],
-                                                [20, 99]], float)]  # fmt: skip
+    notch = np.array([[20, 90], [30, 90], [30, 92], [22, 92], [22, 99], [20, 99]], float)
+    obstacles = [*tmap.env.obstacle_vertices, notch]
     refs = reference_points(obstacles, avoid_x=[tmap.base[0]])
     vertex_x = np.concatenate([p[:, 0] for p in obstacles] + [[tmap.base[0]]])
     for pts, ref in zip(obstacles, refs, strict=True):
@@ -106,9 +106,9 @@ def test_visibility_by_hand():
 
 def test_visibility_matches_relate_reference():
     tmap = load_tether_map(HERE / "map_tether_many.json")
-    polygons = [shapely.Polygon(p) for p in tmap.env.obstacles]
+    polygons = [shapely.Polygon(p) for p in tmap.env.obstacle_vertices]
     rng = np.random.default_rng(2)
-    pts = np.vstack([*tmap.env.obstacles, rng.uniform(0, 100, (40, 2))])
+    pts = np.vstack([*tmap.env.obstacle_vertices, rng.uniform(0, 100, (40, 2))])
     i, j = np.triu_indices(len(pts), k=1)
     free = segments_free(pts[i], pts[j], polygons)
     expected = [

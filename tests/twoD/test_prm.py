@@ -131,7 +131,7 @@ def test_resolve_k_rules_by_hand():
     assert resolve_k(12, 300, 4) == 12
 
 
-@pytest.mark.parametrize("rule", ["0", 0, -3, "logk", "n/0", 2.5, True])
+@pytest.mark.parametrize("rule", ["0", 0, -3, "logk", "n/0", -2.5, 0.0, math.nan, math.inf, True])
 def test_resolve_k_rejects_bad_rules(rule):
     with pytest.raises(ValueError, match="k"):
         resolve_k(rule, 100, 4)
@@ -289,13 +289,35 @@ def test_same_seed_same_path():
     assert not np.array_equal(a, c)
 
 
+def test_without_a_seed_numpy_global_state_decides():
+    bb = weighted_world()
+
+    def run(global_seed, seed=None):
+        np.random.seed(global_seed)  # noqa: NPY002 (the course seeds this way)
+        prm = PRMController(START3, GOAL3, bb, seed=seed)
+        return np.array(prm.run_PRM(200, 10)), np.array(prm.coordinates_history)
+
+    (pa, ma), (pb, mb), (_, mc) = run(5), run(5), run(6)
+    np.testing.assert_array_equal(ma, mb)
+    np.testing.assert_array_equal(pa, pb)
+    assert not np.array_equal(ma, mc)
+    # An explicit seed wins over the global state.
+    np.testing.assert_array_equal(run(5, seed=9)[1], run(6, seed=9)[1])
+    np.random.seed(1)  # noqa: NPY002 (the course seeds this way)
+    first = PRMController(START3, GOAL3, bb).gen_coords()
+    np.random.seed(1)  # noqa: NPY002 (the course seeds this way)
+    np.testing.assert_array_equal(PRMController(START3, GOAL3, bb).gen_coords(), first)
+    assert first.shape == (5, 3)
+
+
 def test_run_prm_reports_no_path_through_a_wall():
     # Touching discs of radius 0.1 along x = 0.5 close the square off from one side to the other.
     ys = np.linspace(-0.05, 1.05, 12)
     bb = BallWorld(np.column_stack([np.full_like(ys, 0.5), ys]), np.full(12, 0.1), [1.0, 1.0])
     prm = PRMController([0.1, 0.5], [0.9, 0.5], bb, seed=0)
-    assert prm.run_PRM(300, 20) is None
+    assert prm.run_PRM(300, 20) == []
     assert prm.cost is None and prm.edges > 0
+    assert prm.plan(300, 20).path is None and prm.shortest_path() == []
 
 
 def test_run_prm_discards_the_previous_roadmap():
@@ -319,15 +341,38 @@ def test_invalid_query_configuration_names_it(which):
 
 
 def test_negative_seed_is_named():
-    with pytest.raises(ValueError, match="seed must be a non-negative integer, got -1"):
-        PRMController(START2, GOAL2, plane_world(), seed=-1)
+    for bad in (-1, 1.5, True, "3"):
+        with pytest.raises(
+            ValueError,
+            match=f"seed must be None, a non-negative integer or a numpy Generator, got {bad!r}",
+        ):
+            PRMController(START2, GOAL2, plane_world(), seed=bad)
 
 
-@pytest.mark.parametrize("n,k", [(0, 5), (-1, 5), (10, 0), (10, -2), (2.5, 5), (10, 1.5)])
+@pytest.mark.parametrize(
+    "n,k", [(0, 5), (-1, 5), (10, 0), (10, -2), (2.5, 5), (10, 0.0), (10, math.nan), (10, "5")]
+)
 def test_run_prm_rejects_non_positive_n_or_k(n, k):
     prm = PRMController(START2, GOAL2, plane_world(), seed=0)
     with pytest.raises(ValueError, match="must be a positive integer"):
         prm.run_PRM(n, k)
+
+
+@pytest.mark.parametrize("real, whole", [(1.5, 2), (46.0517, 47), (10.0, 10), (0.2, 1)])
+def test_a_real_k_is_rounded_up(real, whole):
+    bb = weighted_world()
+    a = PRMController(START3, GOAL3, bb, seed=4)
+    b = PRMController(START3, GOAL3, bb, seed=4)
+    pa, pb = a.run_PRM(num_coords=150, k=real), b.run_PRM(num_coords=150, k=whole)
+    assert isinstance(pa, list) and all(q.shape == (3,) for q in pa)
+    np.testing.assert_array_equal(np.array(pa), np.array(pb))
+    assert a.edges == b.edges and len(a.coordinates_history) == 150
+    assert resolve_k(real, 150, 3) == whole
+    # The course's drivers pass 10 ln n and n / 10: the same k as the rules.
+    for n in (100, 250, 700):
+        assert resolve_k(10 * np.log(n), n, 4) == resolve_k("10logn", n, 4)
+        assert resolve_k(n / 10, n, 4) == resolve_k("n/10", n, 4)
+        assert resolve_k(np.log(n), n, 4) == resolve_k("logn", n, 4)
 
 
 # --- the planar arm ---------------------------------------------------------------------------
@@ -367,7 +412,7 @@ def test_arm_paths_are_collision_free_along_their_length(arm):
         if found == RECHECK_PATHS:
             break
         prm = PRMController(env.start, env.goal, bb, seed=seed)
-        path = prm.run_PRM(300, 10)
+        path = prm.plan(300, 10).path
         if path is None:
             continue
         found += 1

@@ -1,0 +1,125 @@
+"""Edge checks of the UR5e: the spec's local planner, and whole edges certified by clearance.
+
+An edge is the straight joint-space segment q1 -> q2 (radians, angles not wrapped). Both checks
+test evenly spaced configurations of the edge with a batch collision checker
+(``threeD.collision.SphereCollisionChecker``), many edges at once:
+
+- the local planner (section 5.2.4): m = max(min_configs, ceil(||q2 - q1|| / resolution) + 1)
+  configurations, so neighbouring ones are at most ``resolution`` apart; a collision between two
+  of them goes unseen;
+- certified: every arm sphere grown by a margin, configurations spaced so that no sphere centre
+  moves more than the margin between neighbours, so that every configuration of the edge is
+  collision free with the true radii when the checked ones are with the grown radii.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+
+def local_planner_counts(
+    q1: np.ndarray, q2: np.ndarray, resolution: float, min_configs: int
+) -> np.ndarray:
+    """m_e = max(min_configs, ceil(||q2[e] - q1[e]|| / resolution) + 1) for edges (E, 6).
+
+    Euclidean norm in joint space, radians: neighbouring checked configurations are at most
+    ``resolution`` apart.
+    """
+    length = np.linalg.norm(q2 - q1, axis=1)
+    # Rounding keeps an exact multiple of the resolution from gaining a configuration.
+    steps = np.ceil(np.round(length / resolution, 9)).astype(int)
+    return np.maximum(min_configs, steps + 1)
+
+
+def certified_counts(
+    q1: np.ndarray, q2: np.ndarray, joint_reach: np.ndarray, margin: float
+) -> np.ndarray:
+    """Configurations per edge (E,) so that no sphere centre moves over ``margin`` [m] between.
+
+    Along an edge a sphere centre moves at most sum_i reach_i |q2_i - q1_i| (``joint_reach``
+    (S, 6), ``Transform.sphere_joint_reach``); with m evenly spaced configurations every point of
+    the edge is within half a step of one of them, so m = ceil(motion / (2 margin)) + 1.
+    """
+    motion = (np.abs(q2 - q1) @ joint_reach.T).max(axis=1)
+    steps = np.ceil(np.round(motion / (2 * margin), 9)).astype(int)
+    return np.maximum(2, steps + 1)
+
+
+def edge_configs(q1: np.ndarray, q2: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """m[e] evenly spaced configurations on each edge q1[e] -> q2[e], both ends included.
+
+    Returns
+    -------
+    configs : ndarray, shape (sum m, 6)
+        Edge by edge, from q1[e] to q2[e], radians.
+    edge : ndarray of int, shape (sum m,)
+        The edge of each row.
+    """
+    edge = np.repeat(np.arange(len(q1)), m)
+    first = np.cumsum(m) - m
+    frac = (np.arange(len(edge)) - first[edge]) / (m[edge] - 1)
+    # (1 - f) q1 + f q2 gives both end points exactly.
+    configs = (1 - frac)[:, None] * q1[edge] + frac[:, None] * q2[edge]
+    return configs, edge
+
+
+def edge_groups(counts: np.ndarray, max_configs: int) -> Iterator[tuple[int, int]]:
+    """(start, stop) of runs of edges whose configurations fit in max_configs (>= 1 edge)."""
+    start = 0
+    while start < len(counts):
+        stop = start + max(1, int(np.searchsorted(np.cumsum(counts[start:]), max_configs)))
+        yield start, stop
+        start = stop
+
+
+def edges_free_at(checker, a, b, counts: np.ndarray, max_configs: int) -> np.ndarray:
+    """True (E,) where no one of ``counts[e]`` configurations of edge a[e] -> b[e] collides."""
+    valid = np.empty(len(a), dtype=bool)
+    for start, stop in edge_groups(counts, max_configs):
+        configs, edge = edge_configs(a[start:stop], b[start:stop], counts[start:stop])
+        hit = checker.collide(configs)
+        valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+    return valid
+
+
+def certified_edges(checker, models, joint_reach, a, b, max_configs: int) -> np.ndarray:
+    """True (E,) where the whole edge a[e] -> b[e] is certified collision free.
+
+    ``models`` are the checker's margin models (``checker.model(margin)``), coarsest first:
+    edges not certified with one are retried with the next, unless a checked configuration
+    already collides with the true radii. The answer may be a false "invalid" within the last
+    margin, never a false "valid".
+    """
+    valid = np.zeros(len(a), dtype=bool)
+    todo = np.arange(len(a))
+    for model in models:
+        if not len(todo):
+            break
+        counts = certified_counts(a[todo], b[todo], joint_reach, model.margin)
+        certified, colliding = _certify(checker, a[todo], b[todo], counts, model, max_configs)
+        valid[todo[certified]] = True
+        todo = todo[~certified & ~colliding]
+    return valid
+
+
+def _certify(checker, a, b, counts, model, max_configs: int) -> tuple[np.ndarray, np.ndarray]:
+    """Edges (E, 6) certified free under ``model``'s margin, and edges seen to collide.
+
+    Returns
+    -------
+    certified, colliding : ndarray of bool, shape (E,)
+        ``colliding``: some checked configuration collides with the true radii.
+    """
+    certified = np.empty(len(a), dtype=bool)
+    colliding = np.zeros(len(a), dtype=bool)
+    for start, stop in edge_groups(counts, max_configs):
+        configs, edge = edge_configs(a[start:stop], b[start:stop], counts[start:stop])
+        hit = checker.collide(configs, model)
+        certified[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+        # Only configurations flagged with the margin can collide with the true radii.
+        flagged = np.flatnonzero(hit)
+        truly = flagged[checker.collide(configs[flagged])]
+        colliding[start + edge[truly]] = True
+    return certified, colliding
