@@ -20,9 +20,10 @@ NO_PARENT = -1
 
 
 class RRTVertex:
-    """A view of one vertex of an ``RRTTree``: ``config`` (read-only (dof,) array), ``cost``
-    (read and write: the cost of the tree path from the root, the building blocks' metric) and,
-    for the inspection task, ``inspected_points``."""
+    """A view of one vertex of an ``RRTTree``: ``config`` ((dof,) array, the tree's own row, as
+    the course's vertex holds its array), ``cost`` (the cost of the tree path from the root, in
+    the building blocks' metric) and, for the inspection task, ``inspected_points``; ``config``
+    and ``cost`` may be read and assigned."""
 
     __slots__ = ("_tree", "_id")
 
@@ -31,9 +32,11 @@ class RRTVertex:
 
     @property
     def config(self) -> np.ndarray:
-        row = self._tree._configs[self._id]
-        row.flags.writeable = False
-        return row
+        return self._tree._configs[self._id]
+
+    @config.setter
+    def config(self, value) -> None:
+        self._tree._configs[self._id] = self._tree._as_config(value)
 
     @property
     def cost(self) -> float:
@@ -72,6 +75,10 @@ class _Vertices(Mapping):
     def __len__(self) -> int:
         return len(self._tree)
 
+    def copy(self) -> dict:
+        """A plain dict id -> vertex, as ``dict.copy`` gives."""
+        return dict(self)
+
 
 class _Edges(MutableMapping):
     """``RRTTree.edges``: child id -> parent id, for every vertex with a parent. Assigning
@@ -99,6 +106,10 @@ class _Edges(MutableMapping):
 
     def __len__(self) -> int:
         return int(np.count_nonzero(self._tree.parents != NO_PARENT))
+
+    def copy(self) -> dict:
+        """A plain dict child id -> parent id, as ``dict.copy`` gives."""
+        return dict(self)
 
 
 class RRTTree:

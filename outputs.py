@@ -1,9 +1,12 @@
-"""Output files written whole or not at all: write to a temporary sibling, then rename."""
+"""Output files written whole or not at all (a temporary sibling, then a rename); the command
+lines' one-line errors."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
+import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -74,3 +77,12 @@ def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:
     finally:
         plt.close(fig)
     return Path(path)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are a single line on stderr and exit status 2 (the
+    convention of ``run.py`` and ``threeD/exercise_5_graph.py``)."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)

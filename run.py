@@ -10,16 +10,10 @@ import argparse
 import sys
 from pathlib import Path
 
+from outputs import OneLineParser
+
 ROOT = Path(__file__).resolve().parent
 DEFAULT_OUT = Path("out")
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are a single line on stderr and exit status 2."""
-
-    def error(self, message: str):
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
 
 
 def _add_out(parser: argparse.ArgumentParser) -> None:

@@ -133,8 +133,12 @@ def test_course_interface_reads_and_writes_the_same_arrays():
     assert vid == 1 and conf.tolist() == [3.0, 4.0]
     with pytest.raises(KeyError):
         tree.vertices[3]
-    with pytest.raises(ValueError):
-        tree.vertices[0].config[0] = 1.0  # a read-only view
+    assert tree.edges.copy() == {1: 0, 2: 0} and isinstance(tree.edges.copy(), dict)
+    # A vertex's config is the tree's row, as the course's vertex holds its array.
+    tree.vertices[1].config = [3.0, 4.5]
+    np.testing.assert_array_equal(tree.configs[1], [3.0, 4.5])
+    with pytest.raises(ValueError, match="finite configuration"):
+        tree.vertices[1].config = [np.nan, 1.0]
 
 
 def test_k_nearest_matches_a_brute_force_loop():

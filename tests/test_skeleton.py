@@ -971,7 +971,7 @@ def test_bb3d_attributes(bb3d, ur):
     assert bb3d.resolution == pytest.approx(0.1)
     assert bb3d.p_bias == pytest.approx(0.05)
     assert np.allclose(np.asarray(bb3d.cost_weights, dtype=float), WEIGHTS_3D)
-    assert len(bb3d.cost_weights) == 6
+    assert bb3d.cost_weights == [0.4, 0.3, 0.2, 0.1, 0.07, 0.05]  # a list, as the facts write it
     assert bb3d.single_mechanical_limit == pytest.approx(PI)
     pairs = bb3d.possible_link_collisions
     assert isinstance(pairs, list)
@@ -1254,6 +1254,54 @@ def test_exercise_5_graph_runs_as_a_script(tmp_path, cwd, script):
     png = tmp_path / "inflation_study.png"
     assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert re.search(r"stand[- ]?in", proc.stdout, re.IGNORECASE), proc.stdout
+
+
+def test_ur5e_params_signature_defaults():
+    params = inspect.signature(UR5e_PARAMS).parameters
+    assert params["inflation_factor"].default == 1.0
+    assert params["tool_lenght"].default == 0.135
+
+
+def test_threed_modules_import_without_the_package_prefix(tmp_path):
+    """From inside threeD/ the course's templates import `kinematics`, `building_blocks`, ...;
+    a Transform made by the plain `kinematics` is the package's Transform."""
+    code = (
+        "from kinematics import UR5e_PARAMS, Transform\n"
+        "from environment import Environment\n"
+        "from building_blocks import BuildingBlocks3D\n"
+        "from visualizer import Visualize_UR\n"
+        "from inverse_kinematics import DH_matrix_UR5e, inverse_kinematic_solution\n"
+        "import threeD.kinematics\n"
+        "p = UR5e_PARAMS(inflation_factor=1); t = Transform(p)\n"
+        "bb = BuildingBlocks3D(transform=t, ur_params=p, env=Environment(env_idx=1))\n"
+        "assert Transform is threeD.kinematics.Transform and bb.transform is t\n"
+        "print(bb.is_in_collision([0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0]))\n"
+    )
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    env.pop("PYTHONPATH", None)
+    run = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=REPO / "threeD",
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.strip() == "False"
+    # The inverse-kinematics module's own example, run as the course runs it: a script in
+    # threeD/ (here with the working directory elsewhere, so that its PNG lands in tmp_path).
+    run = subprocess.run(
+        [sys.executable, str(REPO / "threeD" / "inverse_kinematics.py")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "8 of 8 columns reach the pose without collision" in run.stdout
+    assert len(list(tmp_path.glob("ur5e_conf_*.png"))) == 1
 
 
 # === RRTTree.py ===============================================================================

@@ -9,6 +9,11 @@ and the next homework's ``sample_random_config``, ``config_validity_checker``,
 
 from __future__ import annotations
 
+if not __package__:  # imported as a plain module from inside threeD/, as the course's templates do
+    import _flat
+
+    _flat.adopt(__name__)
+
 import math
 
 import numpy as np
@@ -100,8 +105,9 @@ class BuildingBlocks3D:
         Mechanical limits [low, high] per joint, radians (``ur_params.joint_limits``).
     single_mechanical_limit : float
         The last joint's upper limit, pi radians (every joint has [-pi, pi]).
-    cost_weights : ndarray, shape (6,)
-        w of ``compute_distance`` (``metric_weights`` is the same array).
+    cost_weights : list of 6 floats
+        w of ``compute_distance``, [0.4, 0.3, 0.2, 0.1, 0.07, 0.05] (``metric_weights`` is the
+        same numbers as an array).
     possible_link_collisions : list of [str, str]
         The link pairs checked for self-collision; the checker follows this list (assigning or
         changing it changes what is checked).
@@ -132,7 +138,7 @@ class BuildingBlocks3D:
         self.rng = make_rng(seed)
         self.limits = self.ur_params.joint_limits
         self.single_mechanical_limit = float(self.limits[-1, 1])
-        self.cost_weights = np.array(COST_WEIGHTS)
+        self.cost_weights = list(COST_WEIGHTS)
         self.certify_margin = _number(
             certify_margin, "certify_margin", "a positive number of metres", lambda v: v > 0
         )
@@ -192,8 +198,8 @@ class BuildingBlocks3D:
 
     @property
     def metric_weights(self) -> np.ndarray:
-        """``cost_weights``, the name the planners read."""
-        return self.cost_weights
+        """``cost_weights`` as a (6,) array, the name the planners read."""
+        return np.asarray(self.cost_weights, dtype=float)
 
     @property
     def checker(self) -> SphereCollisionChecker:
@@ -262,7 +268,7 @@ class BuildingBlocks3D:
         """
         a, single_a = as_conf_batch(conf1, name="conf1")
         b, single_b = as_conf_batch(conf2, name="conf2")
-        d = np.sqrt(((a - b) ** 2) @ self.cost_weights)
+        d = np.sqrt(((a - b) ** 2) @ self.metric_weights)
         return float(d[0]) if single_a and single_b else d
 
     def edge_cost(self, conf1, conf2):
@@ -270,7 +276,10 @@ class BuildingBlocks3D:
         return self.compute_distance(conf1, conf2)
 
     def compute_path_cost(self, path) -> float:
-        """Sum of ``compute_distance`` over consecutive rows of ``path`` (m, 6), radians."""
+        """Sum of ``compute_distance`` over consecutive configurations of ``path`` ((m, 6), or a
+        list of configurations), radians; 0 for fewer than two."""
+        if len(path) == 0:
+            return 0.0
         q, _ = as_conf_batch(path, name="path")
         if len(q) < 2:
             return 0.0

@@ -7,6 +7,11 @@ exactly as the course's code does (its environment is the reference).
 
 from __future__ import annotations
 
+if not __package__:  # imported as a plain module from inside threeD/, as the course's templates do
+    import _flat
+
+    _flat.adopt(__name__)
+
 import math
 import warnings
 
@@ -39,6 +44,8 @@ def query(env_idx: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 BOX_FACES = ("-x", "+x", "-y", "+y", "top")
+# Other names of the same faces in ``box``'s skip list.
+FACE_ALIASES = {"x": "+x", "y": "+y", "z": "top", "+z": "top"}
 
 
 class Environment:
@@ -119,9 +126,11 @@ class Environment:
 
         The box is centred at (x, y) with sizes dx, dy, dz [m]: walls '-x' and '+x' at x -+ dx/2
         spanning y -+ dy/2, walls '-y' and '+y' likewise, all from z = 0 to dz, and the 'top'
-        face at z = dz, in that order; the faces named in ``skip`` are left out.
+        face at z = dz, in that order; the faces named in ``skip`` are left out ('x', 'y', 'z'
+        and '+z' are other names of '+x', '+y' and 'top').
         """
-        unknown = set(skip) - set(BOX_FACES)
+        skip = {FACE_ALIASES.get(name, name) for name in skip}
+        unknown = skip - set(BOX_FACES)
         if unknown:
             raise ValueError(f"skip must name faces among {list(BOX_FACES)}, got {sorted(unknown)}")
         faces = {

@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script from threeD/: the packages live one level up
     sys.path.insert(0, str(ROOT))
 
-from run import OneLineParser  # noqa: E402
+from outputs import OneLineParser  # noqa: E402
 
 PROG = "exercise_5_graph.py"
 

@@ -18,6 +18,11 @@ Two faces of one core (``ik_branches``, ``_chain``): ours, ``forward_kinematics`
 
 from __future__ import annotations
 
+if not __package__:  # imported as a plain module from inside threeD/, as the course's templates do
+    import _flat
+
+    _flat.adopt(__name__)
+
 import math
 import warnings
 
@@ -299,3 +304,44 @@ def inverse_kinematic_solution(DH_matrix, transform_matrix) -> np.matrix:
     """
     candidates, _ = ik_branches(DH_matrix, transform_matrix)
     return _matrix(candidates.T)
+
+
+def _example(env_idx: int = 4) -> None:
+    """The course's example: every solution for one pose, checked, and a free one drawn.
+
+    The pose is the end effector of section 5.2.4's conf2; each column of
+    ``inverse_kinematic_solution`` is checked against the pose and for collisions in
+    ``Environment(env_idx)`` (4: no obstacles), and ``Visualize_UR.show_conf`` saves the first
+    free solution as a PNG in the working directory.
+    """
+    from threeD.building_blocks import BuildingBlocks3D
+    from threeD.environment import CONF2_DEG, Environment
+    from threeD.kinematics import Transform
+    from threeD.visualizer import Visualize_UR
+
+    ur_params = UR5e_PARAMS(inflation_factor=1)
+    transform = Transform(ur_params)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # env 4 is none of the homework's, on purpose
+        env = Environment(env_idx=env_idx)
+    bb = BuildingBlocks3D(transform=transform, ur_params=ur_params, env=env)
+    pose = forward_kinematic_solution(DH_matrix_UR5e, _matrix(np.deg2rad(CONF2_DEG)).T)
+    solutions = inverse_kinematic_solution(DH_matrix_UR5e, pose)
+    free = []
+    for i in range(solutions.shape[1]):
+        column = solutions[:, i]
+        error = np.abs(forward_kinematic_solution(DH_matrix_UR5e, column) - pose).max()
+        colliding = bb.is_in_collision(column)
+        print(
+            f"solution {i}: {np.round(np.asarray(column).ravel(), 3).tolist()} rad, "
+            f"pose error {error:.1e} m, {'in collision' if colliding else 'collision free'}"
+        )
+        if error < 1e-6 and not colliding:
+            free.append(column)
+    print(f"{len(free)} of {solutions.shape[1]} columns reach the pose without collision")
+    if free:
+        Visualize_UR(ur_params, env=env, transform=transform, bb=bb).show_conf(free[0])
+
+
+if __name__ == "__main__":
+    _example()

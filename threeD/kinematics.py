@@ -8,6 +8,11 @@ angles in radians. ``UR5e_PARAMS`` lives in ``threeD.ur5e_params`` and is re-exp
 
 from __future__ import annotations
 
+if not __package__:  # imported as a plain module from inside threeD/, as the course's templates do
+    import _flat
+
+    _flat.adopt(__name__)
+
 import math
 
 import numpy as np

@@ -82,7 +82,8 @@ class UR5e_PARAMS:
         Sphere radius used = minimum radius x inflation_factor; must be positive (default 1.0).
     tool_lenght, tool_length : float, optional
         Length of the tool along the wrist_3 z axis, metres (default 0.135, a gripper). The
-        first spelling is the course's; give one of the two, not both.
+        first spelling is the course's; ``tool_length``, when given, is used instead (giving
+        both with different values is a ValueError).
 
     Attributes
     ----------
@@ -108,13 +109,18 @@ class UR5e_PARAMS:
 
     ur_dim = 6
 
-    def __init__(self, inflation_factor: float = 1.0, tool_lenght=None, tool_length=None):
-        if tool_lenght is not None and tool_length is not None:
+    def __init__(
+        self,
+        inflation_factor: float = 1.0,
+        tool_lenght: float = DEFAULT_TOOL_LENGTH,
+        tool_length: float | None = None,
+    ):
+        if tool_length is not None and tool_lenght not in (DEFAULT_TOOL_LENGTH, tool_length):
             raise ValueError(
                 "give the tool length once, as tool_lenght or as tool_length, not both "
                 f"(got {tool_lenght!r} and {tool_length!r})"
             )
-        tool = next((t for t in (tool_length, tool_lenght) if t is not None), DEFAULT_TOOL_LENGTH)
+        tool = tool_lenght if tool_length is None else tool_length
         self.inflation_factor = _positive(inflation_factor, "inflation_factor")
         self.tool_length = _positive(tool, "tool_length")
         half_pi = np.pi / 2

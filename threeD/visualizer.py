@@ -8,6 +8,11 @@ other; faces are shaded by a fixed light for depth cues.
 
 from __future__ import annotations
 
+if not __package__:  # imported as a plain module from inside threeD/, as the course's templates do
+    import _flat
+
+    _flat.adopt(__name__)
+
 from pathlib import Path
 
 import matplotlib

@@ -61,8 +61,8 @@ def test_transform_and_params_must_agree():
 def test_course_attributes_of_the_building_blocks():
     bb = BuildingBlocks3D.for_env(1)
     assert (bb.resolution, bb.p_bias) == (0.1, 0.05)
-    assert bb.cost_weights.tolist() == [0.4, 0.3, 0.2, 0.1, 0.07, 0.05]
-    assert bb.metric_weights is bb.cost_weights
+    assert bb.cost_weights == [0.4, 0.3, 0.2, 0.1, 0.07, 0.05]
+    np.testing.assert_array_equal(bb.metric_weights, bb.cost_weights)
     assert bb.single_mechanical_limit == PI
     narrow = CourseParams(limit=2.0)
     small = BuildingBlocks3D(CourseTransform(narrow), narrow, Environment(0), seed=0)

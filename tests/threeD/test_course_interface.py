@@ -56,7 +56,8 @@ def test_tool_length_keywords():
     assert UR5e_PARAMS(tool_length=0.3).ur_geometry[-1][1][2] == 0.3
     assert UR5e_PARAMS().tool_lenght == 0.135
     with pytest.raises(ValueError, match="not both"):
-        UR5e_PARAMS(tool_lenght=0.1, tool_length=0.1)
+        UR5e_PARAMS(tool_lenght=0.1, tool_length=0.2)
+    assert UR5e_PARAMS(tool_lenght=0.2, tool_length=0.2).tool_length == 0.2  # the same value
 
 
 def test_params_from_fields_copies_and_checks():
