@@ -9,7 +9,7 @@ straightforward per-configuration loop with shapely objects (on a subset, rate e
 - edges: the roadmap edges of a PRM with 700 valid milestones, each joined to its k = 20 and
   k = 70 nearest neighbours. The loop checks each edge with shapely at a fixed joint step of
   0.02 rad (stopping at the first collision), which is only approximate; the batch checker is
-  certified (see ``BuildingBlocks2D.edge_validity_checker``).
+  certified (see ``twoD.edge_bounds``).
 """
 
 from __future__ import annotations

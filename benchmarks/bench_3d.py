@@ -23,7 +23,7 @@ import tracemalloc
 import numpy as np
 
 from threeD.building_blocks import BuildingBlocks3D
-from threeD.edge_checks import certified_counts, local_planner_counts
+from threeD.edge_checks import certified_counts
 from threeD.environment import Environment
 from threeD.kinematics import SELF_COLLISION_PAIRS, Transform, UR5e_PARAMS
 
@@ -102,12 +102,12 @@ def bench_edges() -> None:
         (
             "edge_validity_checker, local planner mode",
             bb.edge_validity_checker,
-            local_planner_counts(a, b, bb.resolution, bb.min_configs),
+            bb.local_check.counts(a, b),
         ),
         (
             "certified_edge_validity_checker",
             bb.certified_edge_validity_checker,
-            certified_counts(a, b, bb.transform.sphere_joint_reach, bb.certify_margin),
+            certified_counts(a, b, bb.transform.sphere_joint_reach, bb.certified_check.margins[0]),
         ),
     ):
         t0 = time.perf_counter()

@@ -18,8 +18,8 @@ import math
 
 import numpy as np
 
-from threeD import edge_checks
 from threeD.collision import SphereCollisionChecker, collision_report
+from threeD.edge_checks import CertifiedEdges, LocalPlannerEdges, edge_configs
 from threeD.environment import ENV_IDS, Environment
 from threeD.kinematics import (
     COST_WEIGHTS,
@@ -92,10 +92,9 @@ class BuildingBlocks3D:
         margin in between; edges it cannot certify are retried at a quarter and a sixteenth
         (default 0.01).
     certify_edges : bool
-        Whether ``edge_validity_checker``, the planners' edge test, certifies whole edges
-        (default True, so a planned path is collision free along its whole length). False makes
-        it check only the local planner's configurations, as section 5.2.4 describes, which is
-        faster but can miss a collision between two checked configurations.
+        Chooses ``edge_check``, the planners' edge test: True (default) certifies whole edges,
+        so a planned path is collision free all along; False checks the local planner's
+        configurations only (section 5.2.4): faster, but blind between them.
 
     Attributes
     ----------
@@ -111,6 +110,11 @@ class BuildingBlocks3D:
     possible_link_collisions : list of [str, str]
         The link pairs checked for self-collision; the checker follows this list (assigning or
         changing it changes what is checked).
+    local_check, certified_check : edge_checks.LocalPlannerEdges, edge_checks.CertifiedEdges
+        The rules of ``local_planner`` (``resolution`` and ``min_configs`` are its fields) and
+        of ``certified_edge_validity_checker`` (margins: ``certify_margin``, 1/4, 1/16 of it).
+    edge_check : the rule of ``edge_validity_checker``, one of the two (``certify_edges``); any
+        object with their method ``valid(checker, q1, q2, max_configs)`` may be assigned.
     """
 
     dof = 6
@@ -132,6 +136,7 @@ class BuildingBlocks3D:
         self.ur_params = UR5e_PARAMS.from_fields(ur_params)
         _check_same_arm(self.ur_params, self.transform)
         self.env = env
+        self.local_check = LocalPlannerEdges()
         self.resolution = resolution
         self.p_bias = p_bias
         self.min_configs = min_configs
@@ -142,11 +147,14 @@ class BuildingBlocks3D:
         self.certify_margin = _number(
             certify_margin, "certify_margin", "a positive number of metres", lambda v: v > 0
         )
-        self.certify_edges = bool(certify_edges)
+        # Finer margins retry the edges a coarser one cannot certify, so that near-contact edges
+        # are not rejected for the margin alone.
+        self.certified_check = CertifiedEdges.retrying(self.certify_margin, retries=2)
+        self.certify_edges = certify_edges
         self.possible_link_collisions = [list(pair) for pair in SELF_COLLISION_PAIRS]
         self._chunk_size = chunk_size
         self._built = None
-        self._checker_and_models()  # built now, so that bad arguments fail here
+        self.checker  # noqa: B018  built now, so that bad arguments fail here
 
     @classmethod
     def for_env(
@@ -168,11 +176,11 @@ class BuildingBlocks3D:
     @property
     def resolution(self) -> float:
         """Largest joint-space step (Euclidean norm, radians) between checked configurations."""
-        return self._resolution
+        return self.local_check.resolution
 
     @resolution.setter
     def resolution(self, value: float) -> None:
-        self._resolution = _number(
+        self.local_check.resolution = _number(
             value, "resolution", "a positive number of radians", lambda v: v > 0
         )
 
@@ -188,13 +196,22 @@ class BuildingBlocks3D:
     @property
     def min_configs(self) -> int:
         """Least number of configurations the local planner checks (2: only the end points)."""
-        return self._min_configs
+        return self.local_check.min_configs
 
     @min_configs.setter
     def min_configs(self, value: int) -> None:
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 2:
             raise ValueError(f"min_configs must be an integer >= 2, got {value!r}")
-        self._min_configs = int(value)
+        self.local_check.min_configs = int(value)
+
+    @property
+    def certify_edges(self) -> bool:
+        """Whether ``edge_check`` is ``certified_check``; assigning chooses between the two."""
+        return self.edge_check is self.certified_check
+
+    @certify_edges.setter
+    def certify_edges(self, value: bool) -> None:
+        self.edge_check = self.certified_check if value else self.local_check
 
     @property
     def metric_weights(self) -> np.ndarray:
@@ -203,26 +220,15 @@ class BuildingBlocks3D:
 
     @property
     def checker(self) -> SphereCollisionChecker:
-        """The batch collision checker of the current transform, env and link pairs."""
-        return self._checker_and_models()[0]
-
-    def _checker_and_models(self) -> tuple[SphereCollisionChecker, list]:
-        """The checker and its certification margin models, rebuilt whenever the transform, the
-        env or ``possible_link_collisions`` has changed since they were built."""
+        """The batch collision checker of the current transform, env and link pairs, rebuilt
+        whenever one of them has changed since it was built."""
         pairs = [list(pair) for pair in self.possible_link_collisions]
         built = self._built
-        if (
-            built is None
-            or built[0] is not self.transform
-            or built[1] is not self.env
-            or built[2] != pairs
-        ):
+        stale = built is None or built[0] is not self.transform or built[1] is not self.env
+        if stale or built[2] != pairs:
             checker = SphereCollisionChecker(self.transform, self.env, pairs, self._chunk_size)
-            # Finer margins (with denser configurations) retry the edges a coarser one cannot
-            # certify, so that near-contact edges are not rejected for the margin alone.
-            models = [checker.model(self.certify_margin / 4**k) for k in range(3)]
-            self._built = built = (self.transform, self.env, pairs, checker, models)
-        return built[3], built[4]
+            self._built = built = (self.transform, self.env, pairs, checker)
+        return built[3]
 
     # --- sampling and distance ------------------------------------------------------------------
 
@@ -343,8 +349,7 @@ class BuildingBlocks3D:
         q2, single2 = as_conf_batch(current_conf, name="current_conf")
         if not (single1 and single2):
             raise ValueError("prev_conf and current_conf must each have shape (6,)")
-        counts = edge_checks.local_planner_counts(q1, q2, self.resolution, self.min_configs)
-        return edge_checks.edge_configs(q1, q2, counts)[0]
+        return edge_configs(q1, q2, self.local_check.counts(q1, q2))[0]
 
     def local_planner(self, prev_conf, current_conf) -> bool:
         """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.
@@ -356,13 +361,12 @@ class BuildingBlocks3D:
         return not bool(np.any(self.is_in_collision(configs)))
 
     def edge_validity_checker(self, prev_conf, current_conf, max_configs: int = 1 << 18):
-        """Whether straight joint-space edges are collision free, for a batch of edges.
+        """Whether straight joint-space edges are collision free, by the rule of ``edge_check``.
 
-        With ``certify_edges`` (the default) the answer is ``certified_edge_validity_checker``,
-        which holds for every configuration of the edge. Without it each edge is checked at the
-        configurations of ``local_planner_configs`` (the section 5.2.4 rule at the planner's
-        resolution), all edges at once: the same verdicts as ``local_planner`` edge by edge, but
-        collisions between two checked configurations go unseen.
+        ``certified_check`` (the default) answers as ``certified_edge_validity_checker``, for
+        every configuration of the edge; ``local_check`` checks the configurations of
+        ``local_planner_configs``, all edges at once: the verdicts of ``local_planner`` edge by
+        edge, blind between two checked configurations.
 
         Parameters
         ----------
@@ -376,47 +380,28 @@ class BuildingBlocks3D:
         bool or ndarray of bool, shape (E,)
             True where the edge is valid.
         """
-        if self.certify_edges:
-            return self.certified_edge_validity_checker(prev_conf, current_conf, max_configs)
-        a, b, single = self._edge_batch(prev_conf, current_conf)
-        counts = edge_checks.local_planner_counts(a, b, self.resolution, self.min_configs)
-        valid = edge_checks.edges_free_at(self.checker, a, b, counts, max_configs)
-        return bool(valid[0]) if single else valid
+        return self._edges_by(self.edge_check, prev_conf, current_conf, max_configs)
 
     def certified_edge_validity_checker(self, prev_conf, current_conf, max_configs=1 << 18):
         """Whether whole straight joint-space edges are collision free (certified).
 
         Every arm sphere is grown by a margin and checked at configurations spaced so that no
-        sphere centre moves more than that margin in between (``edge_checks``): then every
-        configuration of the edge, not only the checked ones, is collision free with the true
-        radii. Edges not certified with ``certify_margin`` are retried with a quarter and a
-        sixteenth of it, unless a checked configuration already collides with the true radii.
-        The answer may be a false "invalid" within the last margin, never a false "valid".
-
-        Parameters
-        ----------
-        prev_conf, current_conf : array_like, shape (6,) or (E, 6)
-            Edge end points, radians. Angles are not wrapped: the edge is the straight segment.
-        max_configs : int
-            Configurations checked at once; edges are taken in groups to bound memory.
-
-        Returns
-        -------
-        bool or ndarray of bool, shape (E,)
-            True where the whole edge is valid.
+        sphere centre moves more than that margin in between (``edge_checks.CertifiedEdges``):
+        then every configuration of the edge, not only the checked ones, is collision free with
+        the true radii. Edges not certified with ``certify_margin`` are retried with a quarter
+        and a sixteenth of it, unless a checked configuration already collides with the true
+        radii. The answer may be a false "invalid" within the last margin, never a false
+        "valid". Arguments and answer as ``edge_validity_checker``'s.
         """
-        a, b, single = self._edge_batch(prev_conf, current_conf)
-        checker, models = self._checker_and_models()
-        reach = self.transform.sphere_joint_reach
-        valid = edge_checks.certified_edges(checker, models, reach, a, b, max_configs)
-        return bool(valid[0]) if single else valid
+        return self._edges_by(self.certified_check, prev_conf, current_conf, max_configs)
 
-    @staticmethod
-    def _edge_batch(prev_conf, current_conf) -> tuple[np.ndarray, np.ndarray, bool]:
+    def _edges_by(self, check, prev_conf, current_conf, max_configs: int):
+        """``check.valid`` on the edges prev_conf -> current_conf, answering in kind."""
         a, single_a = as_conf_batch(prev_conf, name="prev_conf")
         b, single_b = as_conf_batch(current_conf, name="current_conf")
         if a.shape != b.shape:
             raise ValueError(
                 f"prev_conf and current_conf must have the same shape, got {a.shape} and {b.shape}"
             )
-        return a, b, single_a and single_b
+        valid = check.valid(self.checker, a, b, max_configs)
+        return bool(valid[0]) if single_a and single_b else valid

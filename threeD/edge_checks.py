@@ -2,21 +2,99 @@
 
 An edge is the straight joint-space segment q1 -> q2 (radians, angles not wrapped). Both checks
 test evenly spaced configurations of the edge with a batch collision checker
-(``threeD.collision.SphereCollisionChecker``), many edges at once:
+(``threeD.collision.SphereCollisionChecker``), many edges at once, and both are strategy objects
+with one method ``valid(checker, q1, q2, max_configs) -> (E,) bool`` (``BuildingBlocks3D`` holds
+one of each and uses one of them as its ``edge_check``):
 
-- the local planner (section 5.2.4): m = max(min_configs, ceil(||q2 - q1|| / resolution) + 1)
-  configurations, so neighbouring ones are at most ``resolution`` apart; a collision between two
-  of them goes unseen;
-- certified: every arm sphere grown by a margin, configurations spaced so that no sphere centre
-  moves more than the margin between neighbours, so that every configuration of the edge is
-  collision free with the true radii when the checked ones are with the grown radii.
+- ``LocalPlannerEdges``, the local planner (section 5.2.4): m = max(min_configs,
+  ceil(||q2 - q1|| / resolution) + 1) configurations, so neighbouring ones are at most
+  ``resolution`` apart; a collision between two of them goes unseen;
+- ``CertifiedEdges``: every arm sphere grown by a margin, configurations spaced so that no sphere
+  centre moves more than the margin between neighbours, so that every configuration of the edge
+  is collision free with the true radii when the checked ones are with the grown radii.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass
 
 import numpy as np
+
+
+@dataclass
+class LocalPlannerEdges:
+    """The spec's local planner on batches of edges: ``local_planner_counts`` configurations.
+
+    Attributes
+    ----------
+    resolution : float
+        Largest joint-space step (Euclidean norm, radians) between checked configurations.
+    min_configs : int
+        Least number of configurations checked per edge, at least 2 (the end points).
+    """
+
+    resolution: float = 0.1
+    min_configs: int = 3
+
+    def counts(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+        """(E,) configurations checked on edges q1 -> q2, (E, 6) each [rad]."""
+        return local_planner_counts(q1, q2, self.resolution, self.min_configs)
+
+    def valid(self, checker, q1: np.ndarray, q2: np.ndarray, max_configs: int) -> np.ndarray:
+        """True (E,) where no checked configuration of edge q1[e] -> q2[e] collides; at most
+        ``max_configs`` configurations are checked at once."""
+        counts = self.counts(q1, q2)
+        valid = np.empty(len(q1), dtype=bool)
+        for start, stop in edge_groups(counts, max_configs):
+            configs, edge = edge_configs(q1[start:stop], q2[start:stop], counts[start:stop])
+            hit = checker.collide(configs)
+            valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
+        return valid
+
+
+class CertifiedEdges:
+    """Whole edges certified collision free by growing the arm's spheres (module docstring).
+
+    Parameters
+    ----------
+    margins : sequence of float
+        Sphere margins [m], coarsest first: edges not certified with one are retried with the
+        next (denser configurations), unless a checked configuration already collides with the
+        true radii. The answer may be a false "invalid" within the last margin, never a false
+        "valid".
+    """
+
+    def __init__(self, margins) -> None:
+        self.margins = tuple(float(m) for m in margins)
+        self._models = None  # (checker, its margin models), built on first use
+
+    @classmethod
+    def retrying(cls, margin: float, retries: int = 2) -> CertifiedEdges:
+        """``margin`` [m], then a quarter of it, a sixteenth, ... (``retries`` retries)."""
+        return cls([margin / 4**k for k in range(retries + 1)])
+
+    def models(self, checker) -> list:
+        """``checker.model(margin)`` for each margin, kept while the checker is the same."""
+        if self._models is None or self._models[0] is not checker:
+            self._models = (checker, [checker.model(m) for m in self.margins])
+        return self._models[1]
+
+    def valid(self, checker, q1: np.ndarray, q2: np.ndarray, max_configs: int) -> np.ndarray:
+        """True (E,) where the whole edge q1[e] -> q2[e] is certified collision free; at most
+        ``max_configs`` configurations are checked at once."""
+        reach = checker.transform.sphere_joint_reach
+        valid = np.zeros(len(q1), dtype=bool)
+        todo = np.arange(len(q1))
+        for model in self.models(checker):
+            if not len(todo):
+                break
+            a, b = q1[todo], q2[todo]
+            counts = certified_counts(a, b, reach, model.margin)
+            certified, colliding = _certify(checker, a, b, counts, model, max_configs)
+            valid[todo[certified]] = True
+            todo = todo[~certified & ~colliding]
+        return valid
 
 
 def local_planner_counts(
@@ -72,36 +150,6 @@ def edge_groups(counts: np.ndarray, max_configs: int) -> Iterator[tuple[int, int
         stop = start + max(1, int(np.searchsorted(np.cumsum(counts[start:]), max_configs)))
         yield start, stop
         start = stop
-
-
-def edges_free_at(checker, a, b, counts: np.ndarray, max_configs: int) -> np.ndarray:
-    """True (E,) where no one of ``counts[e]`` configurations of edge a[e] -> b[e] collides."""
-    valid = np.empty(len(a), dtype=bool)
-    for start, stop in edge_groups(counts, max_configs):
-        configs, edge = edge_configs(a[start:stop], b[start:stop], counts[start:stop])
-        hit = checker.collide(configs)
-        valid[start:stop] = np.bincount(edge, weights=hit, minlength=stop - start) == 0
-    return valid
-
-
-def certified_edges(checker, models, joint_reach, a, b, max_configs: int) -> np.ndarray:
-    """True (E,) where the whole edge a[e] -> b[e] is certified collision free.
-
-    ``models`` are the checker's margin models (``checker.model(margin)``), coarsest first:
-    edges not certified with one are retried with the next, unless a checked configuration
-    already collides with the true radii. The answer may be a false "invalid" within the last
-    margin, never a false "valid".
-    """
-    valid = np.zeros(len(a), dtype=bool)
-    todo = np.arange(len(a))
-    for model in models:
-        if not len(todo):
-            break
-        counts = certified_counts(a[todo], b[todo], joint_reach, model.margin)
-        certified, colliding = _certify(checker, a[todo], b[todo], counts, model, max_configs)
-        valid[todo[certified]] = True
-        todo = todo[~certified & ~colliding]
-    return valid
 
 
 def _certify(checker, a, b, counts, model, max_configs: int) -> tuple[np.ndarray, np.ndarray]:

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from twoD.edge_bounds import EdgeBounds, bisect_edges
 from twoD.environment import MapEnvironment
-from twoD.segments import EdgeSet, chain_self_tests, dot2, points_in_polygon
+from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
 EE_FOV = np.pi / 3  # end-effector field of view, radians (+-pi/6 around the last link)
@@ -37,57 +38,6 @@ def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     raise ValueError(f"{name} must have shape ({dof},) or (N, {dof}), got {arr.shape}")
 
 
-def _split_joint_terms(links, rates, radii, targets, reach=None):
-    """Coefficients of the split-joint speed bounds of ``BuildingBlocks2D._motion_bounds``.
-
-    For each target (a, j), the points of link j seen in the frame of link a (a = -1: the map's
-    frame), and each split joint m, a < m <= j, one bound
-    sum_{a < l < m} |w_l - w_a| L_l + |w_m - w_a| r_mj + sum_{m < i <= j} |dq_i| r_ij (r_jj = L_j),
-    a linear form in the rates |w_l - w_a| (``rates``: their (a, l), where (i - 1, i) is |dq_i|)
-    and in products of a rate with a radius r_ij (``radii``: their (i, j), i < j). With ``reach``
-    given, the radii are the constants reach[i, j] and the forms are linear.
-
-    Returns
-    -------
-    linear : (F, B * T) coefficients of the F rates in the bounds, T = len(targets): column
-        b * T + t is split number b of target t; targets with fewer than B splits repeat their
-        first one, so that the least bound of target t is the minimum over b.
-    prod_rate, prod_radius : (P,) rate and radius of each product needed.
-    prod : (P, B * T) coefficients of the products.
-    """
-    rate_index = {r: f for f, r in enumerate(rates)}
-    radius_index = {r: g for g, r in enumerate(radii)}
-    splits = max(j - a for a, j in targets)
-    linear = np.zeros((len(rates), splits, len(targets)))
-    prod = {}  # (rate, radius) -> (splits, T) coefficients
-    for t, (a, j) in enumerate(targets):
-        for b in range(splits):
-            m = a + 1 + b if a + 1 + b <= j else a + 1  # padding repeats the first split
-            for i in range(a + 1, m):  # links before the split turn rigidly
-                linear[rate_index[(a, i)], b, t] += links[i]
-            for rate, i in [((a, m), m)] + [((i - 1, i), i) for i in range(m + 1, j + 1)]:
-                if i == j or reach is not None:
-                    linear[rate_index[rate], b, t] += links[j] if i == j else reach[i, j]
-                else:
-                    key = (rate_index[rate], radius_index[(i, j)])
-                    prod.setdefault(key, np.zeros((splits, len(targets))))[b, t] += 1.0
-    keys = sorted(prod)
-    return (
-        linear.reshape(len(rates), -1),
-        np.array([f for f, _ in keys], dtype=int),
-        np.array([g for _, g in keys], dtype=int),
-        np.array([prod[key].ravel() for key in keys]).reshape(len(keys), linear[0].size),
-    )
-
-
-def _least_split(terms: np.ndarray, targets: int) -> np.ndarray:
-    """(S, B * T) split bounds (``_split_joint_terms`` layout) -> (S, T) least over the splits."""
-    least = terms[:, :targets].copy()
-    for b in range(targets, terms.shape[1], targets):
-        np.minimum(least, terms[:, b : b + targets], out=least)
-    return least
-
-
 class BuildingBlocks2D:
     """Distance, forward kinematics and validity of configurations and edges of the planar arm.
 
@@ -106,6 +56,7 @@ class BuildingBlocks2D:
     metric_weights : (4,) weights of ``compute_distance``, all ones (plain Euclidean norm).
     links : (4,) link lengths in map units.
     ee_fov, vis_dist : end-effector field of view (radians) and visibility distance (map units).
+    edge_bounds : ``twoD.edge_bounds.EdgeBounds``, the motion bound behind certified edges.
 
     The obstacles are read from ``env`` again whenever ``env.load_obstacles`` has replaced them.
     """
@@ -124,30 +75,7 @@ class BuildingBlocks2D:
         self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
         self._revision = None
         self._sync_obstacles()
-
-        # reach[i, j]: largest distance from joint i (the pivot of link i) to a point of link j
-        # over all configurations, L_i + ... + L_j (0 when i > j).
-        n = self.dof
-        self._reach = np.array(
-            [[self.links[i : j + 1].sum() if i <= j else 0.0 for j in range(n)] for i in range(n)]
-        )
-        # Pivot-link pairs (i, j), i < j, whose actual reach rho_ij each configuration records.
-        pairs = [(i, j) for j in range(n) for i in range(j)]
-        self._rho_pivot = np.array([i for i, _ in pairs])
-        self._rho_link = np.array([j for _, j in pairs])
-        self._rho_max = self._reach[self._rho_pivot, self._rho_link]
-        # Angular rates |w_c - w_a| of link c in the frame of link a (a = -1: the map's frame).
-        rates = [(a, c) for a in range(-1, n - 1) for c in range(a + 1, n)]
-        # w_c - w_a = dq_{a+1} + ... + dq_c: (S, 4) steps @ (4, F) -> (S, F) rates.
-        self._rate_matrix = np.array([[a < i <= c for a, c in rates] for i in range(n)], float)
-        # Speed bounds of the points of link j in the frame of link a (see _motion_bounds): of
-        # rho_ij, j in frame i, with reaches as radii; then of the links and of the link pairs,
-        # with the radii r_ij from the reaches at the step's ends.
-        self._rho_terms = _split_joint_terms(self.links, rates, pairs, pairs, self._reach)
-        self._move_terms = _split_joint_terms(
-            self.links, rates, pairs, [(-1, j) for j in range(n)] + list(SELF_PAIRS), None
-        )
-        self._n_clear = 2 * n + len(SELF_PAIRS)  # clearance columns before the reaches
+        self.edge_bounds = EdgeBounds(self.links, SELF_PAIRS, self.tol)
 
     def _sync_obstacles(self) -> None:
         """(Re)build the obstacle tests from ``env`` when its obstacles changed since last time."""
@@ -277,20 +205,16 @@ class BuildingBlocks2D:
     def _within_limits(self, q: np.ndarray) -> np.ndarray:
         return np.all((q >= self.limits[:, 0]) & (q <= self.limits[:, 1]), axis=1)
 
-    def _evaluate(self, q: np.ndarray, clearance: bool = False):
-        """Validity of (N, 4) configurations, cheapest tests first, in chunks.
+    def _arms_to_test(self, q: np.ndarray, valid: np.ndarray):
+        """The cheap filters of the validity test, then the arms left for the collision tests.
 
-        Returns valid (N,) and, if asked, clearances (N, 17) in map units, filled for valid rows
-        only: columns 0-3 distance of each link to the obstacles (to their bounding box, a
-        lower bound, for arms wholly outside it; see ``_collisions_and_clearances``), 4-7
-        distance of each moving joint to the map border, 8-10 distance between the links of
-        each non-adjacent pair, 11-16 the reaches rho_ij of ``_reaches`` (for
-        ``_motion_bounds``).
+        ``valid`` (N,) starts as the joint-limit test of the (N, 4) configurations ``q`` and is
+        cleared in place where a joint leaves the map (or the base lies in an obstacle); yields
+        (rows, pos, unit) chunks of at most CHUNK arms still valid: their indices, joints
+        (n, 5, 2) and link directions (n, 4, 2). Shared by ``_valid`` and
+        ``_valid_with_clearances``, which differ only in the collision test of the chunks.
         """
         self._sync_obstacles()
-        valid = self._within_limits(q)
-        cols = self._n_clear + len(self._rho_max)
-        clear = np.full((len(q), cols), np.nan) if clearance else None
         # The first joint's position costs two sines; most uniform samples fail already there
         # (the base sits in a corner), so the full kinematics runs only for the others.
         first = self.links[0] * np.stack([np.cos(q[:, 0]), np.sin(q[:, 0])], axis=-1)
@@ -306,14 +230,26 @@ class BuildingBlocks2D:
             inside, pos, unit = rows[inb], pos[inb], unit[inb]
             for start in range(0, len(inside), CHUNK):
                 sl = slice(start, start + CHUNK)
-                idx = inside[sl]
-                if clearance:
-                    bad, found = self._collisions_and_clearances(pos[sl], unit[sl])
-                    clear[idx[~bad]] = found
-                else:
-                    bad = self._collisions(pos[sl], unit[sl])
-                valid[idx[bad]] = False
-        return (valid, clear) if clearance else valid
+                yield inside[sl], pos[sl], unit[sl]
+
+    def _valid(self, q: np.ndarray) -> np.ndarray:
+        """(N, 4) configurations -> (N,) True where valid, cheapest tests first, in chunks."""
+        valid = self._within_limits(q)
+        for rows, pos, unit in self._arms_to_test(q, valid):
+            valid[rows[self._collisions(pos, unit)]] = False
+        return valid
+
+    def _valid_with_clearances(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``_valid`` of (N, 4) configurations and their clearance rows (N, 17), map units,
+        filled for valid rows only (NaN elsewhere); the columns are those of
+        ``twoD.edge_bounds``."""
+        valid = self._within_limits(q)
+        clear = np.full((len(q), self.edge_bounds.columns), np.nan)
+        for rows, pos, unit in self._arms_to_test(q, valid):
+            bad, found = self._collisions_and_clearances(pos, unit)
+            clear[rows[~bad]] = found
+            valid[rows[bad]] = False
+        return valid, clear
 
     def _collisions(self, pos: np.ndarray, unit: np.ndarray) -> np.ndarray:
         """(N, 5, 2) joints, (N, 4, 2) link directions -> (N,) True where the arm touches an
@@ -330,8 +266,9 @@ class BuildingBlocks2D:
         return hit
 
     def _collisions_and_clearances(self, pos: np.ndarray, unit: np.ndarray):
-        """Like ``_collisions``, plus the clearance rows (see ``_evaluate``) of the arms that are
-        free: returns bad (N,) and rows (number free, 17)."""
+        """Like ``_collisions``, plus the clearance rows (``twoD.edge_bounds``) of the arms that
+        are free: returns bad (N,) and rows (number free, 17). Obstacle clearances are exact for
+        arms reaching into the obstacles' bounding box, distances to the box otherwise."""
         n = len(pos)
         hits, obs = np.zeros(n, dtype=bool), np.full((n, self.dof), np.inf)
         if len(self.edges):
@@ -356,7 +293,7 @@ class BuildingBlocks2D:
                 obs[free],
                 self._border_clearance(pos[free]),
                 pair[free],
-                self._reaches(pos[free]),
+                self.edge_bounds.reaches(pos[free]),
             ],
             axis=1,
         )
@@ -386,7 +323,7 @@ class BuildingBlocks2D:
         too); no link touching or crossing an obstacle; no self-collision (``validate_robot``).
         """
         batch, single = _as_batch(config, self.dof, "config")
-        valid = self._evaluate(batch)
+        valid = self._valid(batch)
         return bool(valid[0]) if single else valid
 
     def invalidity_reasons(self, q) -> list[str]:
@@ -411,88 +348,16 @@ class BuildingBlocks2D:
 
     # --- validity of edges ---------------------------------------------------------------------
 
-    def _reaches(self, pos: np.ndarray) -> np.ndarray:
-        """(N, 5, 2) joint positions -> (N, 6) rho_ij = max(|J_j - J_i|, |J_{j+1} - J_i|), the
-        distance from pivot i to the farthest point of link j, for the pairs i < j."""
-        piv = pos[:, self._rho_pivot]
-        near = pos[:, self._rho_link] - piv
-        far = pos[:, self._rho_link + 1] - piv
-        return np.sqrt(np.maximum(dot2(near, near), dot2(far, far)))
-
-    def _motion_bounds(self, dq: np.ndarray, rho_a: np.ndarray, rho_b: np.ndarray) -> np.ndarray:
-        """Motion bounds of steps dq (S, 4) between configurations with reaches rho_a, rho_b
-        (S, 6): (S, 4 + 4 + 3), matching the clearance columns, map units.
-
-        Along the step, link l turns at the constant absolute rate w_l = dq_1 + ... + dq_l, and
-        a point p of link j, seen in the frame of link a (a = 0: the map's frame, w_0 = 0), moves
-        with velocity v = sum_{a < i <= j} dq_i perp(p - J_i) (joint i turns p about its pivot
-        J_i). Writing p - J_i = l_i + ... + l_{m-1} + (p - J_m) for i < m, with the link vectors
-        l_i of length L_i, gives v = perp(sum_{a < i < m} (w_i - w_a) l_i + (w_m - w_a) (p - J_m)
-        + sum_{m < i <= j} dq_i (p - J_i)) for every split joint m, a < m <= j, hence
-        |v| <= sum_{a < i < m} |w_i - w_a| L_i + |w_m - w_a| |p - J_m| + sum_{m < i <= j} |dq_i|
-        |p - J_i|; each bound is the least of these over m (m = a + 1 turns each joint about its
-        pivot, m = j turns each link rigidly). The radii: |p - J_i| <= rho_ij, which changes only
-        through the motion of link j in the frame of link i, at a rate S_ij bounded as above with
-        the reaches L_i + ... + L_j as radii; so along the step
-        rho_ij(t) <= min(rho_ij(0) + S_ij t, rho_ij(1) + S_ij (1 - t), reach[i, j])
-        <= min((rho_ij(0) + rho_ij(1) + S_ij) / 2, reach[i, j]) =: r_ij, and r_jj = L_j. Hence:
-        link j moves (path length over the step) at most D_j, the bound in the map's frame; its
-        end joint likewise; link c moves relative to link a at most the bound in a's frame.
-        """
-        n = self.dof
-        rate = np.abs(dq @ self._rate_matrix)  # (S, F)
-        speed = _least_split(rate @ self._rho_terms[0], len(self._rho_max))
-        rho = np.minimum(self._rho_max, 0.5 * (rho_a + rho_b + speed))
-        linear, prod_rate, prod_radius, prod = self._move_terms
-        terms = rate @ linear + (rate[:, prod_rate] * rho[:, prod_radius]) @ prod
-        bound = _least_split(terms, n + len(SELF_PAIRS))
-        return np.concatenate([bound[:, :n], bound], axis=1)
-
-    def _bounds(self, qa, qb, ca, cb) -> np.ndarray:
-        k = self._n_clear
-        return self._motion_bounds(qb - qa, ca[:, k:], cb[:, k:])
-
-    def _certified(self, ca, cb, bound) -> np.ndarray:
-        """(S,) True where clearances at both ends of a step cover its motion bound."""
-        n = self.dof
-        k = self._n_clear
-        slack = ca[:, :k] + cb[:, :k] - bound * (1 + 1e-9)
-        # Obstacles and links must stay strictly apart (touching is a collision), with a margin
-        # far above the rounding error of the distances; joints may reach the border (the
-        # bounds are closed), so a joint that does not move passes.
-        strict = np.concatenate([slack[:, :n], slack[:, 2 * n :]], axis=1)
-        return np.all(strict > 1e-3 * self.tol, axis=1) & np.all(slack[:, n : 2 * n] >= 0, axis=1)
-
     def edge_validity_checker(self, config1, config2):
         """True where the whole straight joint-space segment config1 -> config2 is valid.
 
         (4,), (4,) -> bool; (E, 4), (E, 4) -> (E,) bool. Both end points must be valid
-        (``config_validity_checker``); joint limits then hold all along, the box being convex.
-
-        Step rule (adaptive bisection with a certified motion bound). Along the segment
-        q(t) = a + t (b - a), t in [0, 1], a point p of link j moves with speed
-        |dp/dt| <= sum_{i <= j} |b_i - a_i| |p - J_i| (turning joint i moves p on a circle of
-        radius |p - J_i| about the joint's pivot J_i), and likewise with the joints before any
-        split joint replaced by the rigid turns of their links (``_motion_bounds``, which takes
-        the least of these bounds and bounds |p - J_i| along the step by r_ij <= L_i + ... + L_j,
-        using the arm's actual reach at both ends). So the speed is at most a constant D_j, and
-        p(t) lies within D_j t of p(0) and within D_j (1 - t) of p(1). If link j's clearance
-        from the obstacles is at least c(a) at a and at least c(b) at b (``_evaluate``'s lower
-        bounds), and c(a) + c(b) > D_j, every t has D_j t < c(a) or D_j (1 - t) < c(b): no
-        point of the link reaches an obstacle anywhere on the step, not merely at sampled
-        configurations and not merely along the joints' traces. The same argument with the
-        joints' distances to the (closed, convex) map border and with the distances between
-        non-adjacent links (whose relative motion only the joints between them cause) covers
-        bounds and self-collision; adjacent links would have to fold to an angle of pi, which a
-        segment between valid end points (|q_i| < pi) never reaches. A step that is not
-        certified is split at its midpoint, which is checked exactly (and its clearances
-        computed); any invalid midpoint rejects the edge, and an edge still not certified after
-        ``max_depth`` halvings is rejected as well. Hence nothing slips between checks: a True
-        answer is a proof, and a False answer is a false positive only for an edge that passes
-        within about D / 2**max_depth of a collision, or for an edge leaving a configuration
-        with a joint exactly on the map border (clearance 0 there, so no step from it is ever
-        certified; random samples hit the border with probability zero). All pending steps of
-        all edges are processed together, one batch per level.
+        (``config_validity_checker``), and every configuration between them is proven valid by
+        an adaptive bisection with a certified motion bound, all edges together
+        (``twoD.edge_bounds``, which states the bound, the clearances it is compared with and
+        the proof). A True answer is a proof; a False answer is a false positive only for an
+        edge that passes within about D / 2**max_depth of a collision (D: the motion bound of
+        the edge) or that leaves a configuration with a joint exactly on the map border.
         """
         valid, _ = self.edge_check_steps(config1, config2)
         return bool(valid[0]) if np.ndim(config1) == 1 and np.ndim(config2) == 1 else valid
@@ -512,35 +377,7 @@ class BuildingBlocks2D:
         steps = np.ones(len(a), dtype=np.int64)
         for lo in range(0, len(a), EDGE_CHUNK):
             sl = slice(lo, lo + EDGE_CHUNK)  # bisection work grows with the number of edges
-            ok[sl], steps[sl] = self._edges_valid(a[sl], b[sl])
+            ok[sl], steps[sl] = bisect_edges(
+                self.edge_bounds, self._valid_with_clearances, a[sl], b[sl], self.max_depth
+            )
         return ok, steps
-
-    def _edges_valid(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        # Roadmap edges share their end points: evaluate each distinct configuration once.
-        ends, inverse = np.unique(np.vstack([a, b]), axis=0, return_inverse=True)
-        inverse = inverse.ravel()
-        v_end, c_end = self._evaluate(ends, clearance=True)
-        ia, ib = inverse[: len(a)], inverse[len(a) :]
-        ok = v_end[ia] & v_end[ib]
-        depth = np.zeros(len(a), dtype=np.int64)
-        eid = np.flatnonzero(ok)
-        qa, qb, ca, cb = a[eid], b[eid], c_end[ia[eid]], c_end[ib[eid]]
-        for level in range(1, self.max_depth + 1):
-            open_ = ~self._certified(ca, cb, self._bounds(qa, qb, ca, cb)) & ok[eid]
-            eid, qa, qb, ca, cb = eid[open_], qa[open_], qb[open_], ca[open_], cb[open_]
-            if len(eid) == 0:
-                break
-            depth[eid] = level
-            qm = 0.5 * (qa + qb)
-            vm, cm = self._evaluate(qm, clearance=True)
-            ok[eid[~vm]] = False
-            keep = ok[eid]  # drop every step of an edge just rejected
-            eid, qa, qb, ca, cb = eid[keep], qa[keep], qb[keep], ca[keep], cb[keep]
-            qm, cm = qm[keep], cm[keep]
-            eid = np.concatenate([eid, eid])
-            qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
-            ca, cb = np.concatenate([ca, cm]), np.concatenate([cm, cb])
-        else:
-            open_ = ~self._certified(ca, cb, self._bounds(qa, qb, ca, cb))
-            ok[eid[open_]] = False  # still not certified after max_depth halvings
-        return ok, 2**depth

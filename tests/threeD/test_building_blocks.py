@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from threeD.building_blocks import BuildingBlocks3D
+from threeD.edge_checks import CertifiedEdges, LocalPlannerEdges
 from threeD.environment import Environment
 from threeD.kinematics import Transform, UR5e_PARAMS
 
@@ -253,6 +254,72 @@ def test_certified_spec_edge_is_invalid_and_a_clear_edge_valid():
     assert bb.certified_edge_validity_checker(CONF1, CONF2) is False
     upright = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
     assert bb.certified_edge_validity_checker(upright, upright + [0.3, 0, 0, 0, 0, 0.5]) is True
+
+
+def test_the_keyword_chooses_the_edge_strategy():
+    certified = make_bb(1, certify_margin=0.02)
+    assert isinstance(certified.edge_check, CertifiedEdges) and certified.certify_edges
+    assert certified.edge_check is certified.certified_check
+    assert certified.certified_check.margins == (0.02, 0.005, 0.00125)
+    local = make_bb(1, resolution=0.3, min_configs=4, certify_edges=False)
+    assert isinstance(local.edge_check, LocalPlannerEdges) and not local.certify_edges
+    assert local.edge_check is local.local_check
+    assert (local.local_check.resolution, local.local_check.min_configs) == (0.3, 4)
+    # The building blocks' parameters are the strategy's fields, so a resolution study that
+    # changes them changes what both the local planner and the batched check test.
+    local.resolution, local.min_configs = 1.3, 2
+    assert (local.local_check.resolution, local.local_check.min_configs) == (1.3, 2)
+    assert local.edge_validity_checker(CONF1, CONF2) is True  # only the two ends: both free
+    local.certify_edges = True  # choosing again after construction
+    assert local.edge_check is local.certified_check
+    assert local.edge_validity_checker(CONF1, CONF2) is False
+
+
+def test_the_strategies_answer_as_the_building_blocks_do():
+    bb = make_bb(1, resolution=0.2, certify_edges=False)
+    rng = np.random.default_rng(21)
+    q = rng.uniform(-math.pi, math.pi, size=(3000, 6))
+    free = q[bb.config_validity_checker(q)]
+    a, b = free[:120], free[:120] + 0.3 * (free[120:240] - free[:120])
+    local = LocalPlannerEdges(resolution=0.2, min_configs=3)
+    looped = [bb.local_planner(x, y) for x, y in zip(a, b, strict=True)]
+    assert np.array_equal(local.valid(bb.checker, a, b, 1 << 18), looped)
+    assert np.array_equal(
+        local.counts(a, b), [len(bb.local_planner_configs(x, y)) for x, y in zip(a, b, strict=True)]
+    )
+    certified = CertifiedEdges.retrying(0.01, retries=2)
+    verdicts = certified.valid(bb.checker, a, b, 1 << 18)
+    assert np.array_equal(verdicts, bb.certified_edge_validity_checker(a, b))
+    assert 0 < verdicts.sum() < len(a)
+    assert not np.any(verdicts & ~np.array(looped))  # certified edges pass the local planner
+    # One strict margin alone certifies no more edges than with its finer retries.
+    assert np.all(CertifiedEdges([0.01]).valid(bb.checker, a, b, 1 << 18) <= verdicts)
+
+
+def test_any_strategy_object_can_be_assigned():
+    class Record:
+        def valid(self, checker, q1, q2, max_configs):
+            self.seen = (checker, q1.shape, q2.shape, max_configs)
+            return np.arange(len(q1)) % 2 == 0
+
+    bb = make_bb(0)
+    bb.edge_check = record = Record()
+    assert np.array_equal(bb.edge_validity_checker(np.zeros((3, 6)), np.ones((3, 6))), [1, 0, 1])
+    assert record.seen == (bb.checker, (3, 6), (3, 6), 1 << 18)
+    assert bb.edge_validity_checker(np.zeros(6), np.ones(6), max_configs=7) is True
+    assert record.seen[1:] == ((1, 6), (1, 6), 7)
+    assert not bb.certify_edges
+
+
+def test_certified_models_follow_the_checker():
+    bb = make_bb(1)
+    models = bb.certified_check.models(bb.checker)
+    assert [m.margin for m in models] == [0.01, 0.0025, 0.000625]
+    assert bb.certified_check.models(bb.checker) is models  # kept while the checker is the same
+    bb.possible_link_collisions = bb.possible_link_collisions[:3]
+    fresh = bb.certified_check.models(bb.checker)
+    assert fresh is not models
+    assert len(fresh[0].reach2) < len(models[0].reach2)  # fewer pairs checked
 
 
 @pytest.mark.parametrize("margin", [0.0, -0.01, float("inf")])

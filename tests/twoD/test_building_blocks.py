@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
+from twoD.edge_bounds import Steps, bisect_edges
 from twoD.environment import MapEnvironment
 from twoD.segments import EdgeSet, points_in_polygon
 
@@ -301,7 +302,8 @@ def test_motion_bounds_hold(bb):
         np.concatenate([np.zeros((300, 1, 2)), bb.compute_forward_kinematics(x)], axis=1)
         for x in (q, q + dq)
     ]
-    bound = bb._motion_bounds(dq, bb._reaches(ends[0]), bb._reaches(ends[1]))
+    bounds = bb.edge_bounds
+    bound = bounds.motion(dq, bounds.reaches(ends[0]), bounds.reaches(ends[1]))
     t = np.linspace(0, 1, 401)
     qt = (q[:, None] + t[None, :, None] * dq[:, None]).reshape(-1, 4)
     traj = bb.compute_forward_kinematics(qt).reshape(300, len(t), 4, 2)
@@ -331,7 +333,8 @@ def test_motion_bounds_of_a_rigid_turn(bb):
     q = np.array([[0.3, 0.0, 0.0, 0.0]])
     dq = np.array([[1.0, -1.0, 0.0, 0.0]])
     ends = [with_base(bb, x[0])[None] for x in (q, q + dq)]
-    bound = bb._motion_bounds(dq, bb._reaches(ends[0]), bb._reaches(ends[1]))
+    bounds = bb.edge_bounds
+    bound = bounds.motion(dq, bounds.reaches(ends[0]), bounds.reaches(ends[1]))
     np.testing.assert_allclose(bound[0], [80] * 8 + [110, 150, 0], atol=1e-9)
 
 
@@ -340,7 +343,7 @@ def test_clearances_bound_the_shapely_distances(bb, env):
     distances to the obstacles' bounding box and to the obstacles (shapely), exact for arms
     reaching into the box; map-border and link-pair distances exact."""
     q = mixed_configurations(np.random.default_rng(10), 15000)
-    valid, clear = bb._evaluate(q, clearance=True)
+    valid, clear = bb._valid_with_clearances(q)
     q, clear = q[valid], clear[valid]
     ring = env.obstacle_polygons[0]
     (x0, y0), (x1, y1) = ring.bounds[:2], ring.bounds[2:]
@@ -361,6 +364,71 @@ def test_clearances_bound_the_shapely_distances(bb, env):
         pairs = [links[a].distance(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)]]
         np.testing.assert_allclose(row[8:11], pairs, atol=1e-9)
     assert inside > 100 and below > 100  # both kinds well represented
+
+
+def test_validity_with_and_without_clearances_agree(bb):
+    q = mixed_configurations(np.random.default_rng(11), 30000)
+    valid = bb._valid(q)
+    again, clear = bb._valid_with_clearances(q)
+    assert valid.dtype == bool and valid.shape == (len(q),)
+    assert np.array_equal(again, valid) and np.array_equal(valid, bb.config_validity_checker(q))
+    assert 0.1 < valid.mean() < 0.9
+    assert clear.shape == (len(q), bb.edge_bounds.columns) == (len(q), 17)
+    assert np.all(np.isfinite(clear[valid])) and np.all(np.isnan(clear[~valid]))
+    assert np.all(clear[valid][:, :11] > 0)  # valid arms keep clear of everything
+
+
+def make_steps(n):
+    rng = np.random.default_rng(n)
+    return Steps(
+        np.arange(n) * 10,
+        rng.normal(size=(n, 4)),
+        rng.normal(size=(n, 4)),
+        rng.normal(size=(n, 17)),
+        rng.normal(size=(n, 17)),
+    )
+
+
+def test_steps_take_filters_every_field_alike():
+    steps = make_steps(6)
+    mask = np.array([True, False, True, True, False, False])
+    for rows in (mask, np.flatnonzero(mask)):
+        kept = steps.take(rows)
+        assert len(kept) == 3 and np.array_equal(kept.edge, [0, 20, 30])
+        for name in ("qa", "qb", "ca", "cb"):
+            np.testing.assert_array_equal(getattr(kept, name), getattr(steps, name)[[0, 2, 3]])
+    assert len(steps.take(np.zeros(6, dtype=bool))) == 0
+
+
+def test_steps_halves_split_each_step_at_its_midpoint():
+    steps = make_steps(3)
+    qm = 0.5 * (steps.qa + steps.qb)
+    cm = np.full((3, 17), 7.0)
+    halves = steps.halves(qm, cm)
+    assert np.array_equal(halves.edge, [0, 10, 20, 0, 10, 20])
+    np.testing.assert_array_equal(halves.qa, np.vstack([steps.qa, qm]))
+    np.testing.assert_array_equal(halves.qb, np.vstack([qm, steps.qb]))
+    np.testing.assert_array_equal(halves.ca, np.vstack([steps.ca, cm]))
+    np.testing.assert_array_equal(halves.cb, np.vstack([cm, steps.cb]))
+
+
+def test_bisection_evaluates_each_end_once_and_stops_at_max_depth(bb):
+    calls = []
+
+    def evaluate(q):
+        calls.append(len(q))
+        return bb._valid_with_clearances(q)
+
+    qa = np.array([[0.2, 0, 0, 0], [0.2, 0, 0, 0], [0.2, 0, 0, 0]])
+    qb = np.array([[1.4, 0, 0, 0], [0.25, 0, 0, 0], [0.2, 0, 0, 0]])  # through the ring, short, 0
+    ok, steps = bisect_edges(bb.edge_bounds, evaluate, qa, qb, bb.max_depth)
+    assert calls[0] == 3  # three distinct end points for six ends
+    assert np.array_equal(ok, [False, True, True]) and steps[2] == 1
+    assert np.array_equal(ok, bb.edge_validity_checker(qa, qb))
+    # With no halving allowed, only the edges certified in one step remain valid.
+    ok0, steps0 = bisect_edges(bb.edge_bounds, bb._valid_with_clearances, qa, qb, 0)
+    assert np.array_equal(steps0, [1, 1, 1]) and ok0[2] and not ok0[0]
+    assert np.all(ok0 <= ok)
 
 
 def test_edge_through_the_ring_is_rejected(bb):
