@@ -1,9 +1,10 @@
 """RRTTree: the vertices, parent links and costs of a rapidly-exploring random tree.
 
-The tree knows the robot only through the building blocks' metric: ``bb.metric_weights`` (w, shape
-(dof,)) with distance(a, b) = sqrt(sum_i w_i (a_i - b_i)^2), the same metric as
-``bb.compute_distance``. Vertices live in one growing (capacity, dof) array, so a nearest-vertex
-query is a single vectorised pass over the tree instead of a Python loop over its vertices.
+The tree knows the robot only through the metric of its planning space
+(``twoD.planning.PlanningSpace``): ``bb.metric_weights`` (w, shape (dof,)) with distance(a, b) =
+sqrt(sum_i w_i (a_i - b_i)^2), the same metric as ``bb.compute_distance``. Vertices live in one
+growing (capacity, dof) array, so a nearest-vertex query is a single vectorised pass over the tree
+instead of a Python loop over its vertices.
 
 The course's interface (``vertices`` and ``edges`` as mappings, ``add_vertex`` / ``add_edge``,
 ``get_nearest_config`` -> (id, config), ``get_k_nearest_neighbors``, ...) reads and writes the same
@@ -13,8 +14,12 @@ arrays: ``vertices[i]`` is a small view of row i, ``edges`` maps each attached v
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, MutableMapping
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from twoD.planning import PlanningSpace
 
 NO_PARENT = -1
 
@@ -22,7 +27,7 @@ NO_PARENT = -1
 class RRTVertex:
     """A view of one vertex of an ``RRTTree``: ``config`` ((dof,) array, the tree's own row, as
     the course's vertex holds its array), ``cost`` (the cost of the tree path from the root, in
-    the building blocks' metric) and, for the inspection task, ``inspected_points``; ``config``
+    the space's metric) and, for the inspection task, ``inspected_points``; ``config``
     and ``cost`` may be read and assigned."""
 
     __slots__ = ("_tree", "_id")
@@ -117,9 +122,9 @@ class RRTTree:
 
     Parameters
     ----------
-    bb : building blocks
-        Supplies ``dof`` (number of joints) and ``metric_weights`` ((dof,) weights of the
-        configuration metric).
+    bb : PlanningSpace
+        The tree reads only its ``dof`` (number of joints) and ``metric_weights`` ((dof,)
+        weights of the configuration metric).
     task : {"mp", "ip"}
         The course's task name: motion planning, or inspection planning (whose vertices may
         carry ``inspected_points``).
@@ -134,10 +139,10 @@ class RRTTree:
     parents : (n,) int array, read-only: parent id of every vertex; -1 for the root and for
         vertices not attached yet.
     costs : (n,) float array, read-only: cost of the tree path from the root to every vertex,
-        in the building blocks' metric (radians, weighted).
+        in the space's metric (radians, weighted).
     """
 
-    def __init__(self, bb, task: str = "mp", capacity: int = 1024):
+    def __init__(self, bb: PlanningSpace, task: str = "mp", capacity: int = 1024):
         if task not in ("mp", "ip"):
             raise ValueError(
                 f"task must be 'mp' (motion planning) or 'ip' (inspection), got {task!r}"
@@ -231,7 +236,7 @@ class RRTTree:
 
     def add_edge(self, sid: int, eid: int, edge_cost: float = 0) -> None:
         """Make vertex ``sid`` the parent of vertex ``eid``; eid's cost becomes sid's cost plus
-        ``edge_cost`` (non-negative, the building blocks' metric)."""
+        ``edge_cost`` (non-negative, the space's metric)."""
         sid, eid = self._check_id(sid), self._check_id(eid)
         if sid == eid:
             raise ValueError(f"a vertex cannot be its own parent, got sid = eid = {sid}")
@@ -257,7 +262,7 @@ class RRTTree:
         return np.sqrt((diff * diff) @ self.weights)
 
     def nearest(self, config) -> tuple[int, np.ndarray, float]:
-        """The vertex nearest to ``config`` ((dof,), radians) in the building blocks' metric.
+        """The vertex nearest to ``config`` ((dof,), radians) in the space's metric.
 
         Returns
         -------

@@ -23,6 +23,7 @@ import numpy as np
 
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import query
+from twoD.planning import PlanResult
 from twoD.prm import PRMController, resolve_k
 from twoD.rrt import RRTPlanner
 
@@ -43,39 +44,38 @@ def _median(values) -> str:
     return f"{np.median(values):.3f}" if len(values) else "-"
 
 
+def _times_and_costs(results: list[PlanResult]) -> tuple[list[float], list[float]]:
+    """Wall time (s) of every run, and the cost of every run that found a path."""
+    return [r.runtime_s for r in results], [r.cost for r in results if r.success]
+
+
 def bench_prm(edges: str) -> None:
     bb = blocks(certify_edges=edges == "certified")
     print(f"PRM, env 1, conf1 -> conf2, k-PRM* rule, {edges} edges, seeds 0..{SEEDS - 1}:")
     for n in PRM_NS[edges]:
         k = resolve_k("kprm", n, bb.dof)
-        times, costs, edges = [], [], []
-        for seed in range(SEEDS):
-            plan = PRMController(CONF1, CONF2, bb, seed=seed).plan(n, k)
-            times.append(plan.runtime_s)
-            edges.append(plan.edges)
-            if plan.success:
-                costs.append(plan.cost)
+        plans = [PRMController(CONF1, CONF2, bb, seed=seed).plan(n, k) for seed in range(SEEDS)]
+        times, costs = _times_and_costs(plans)
         print(
             f"  n = {n:4d}, k = {k}: success {len(costs)}/{SEEDS}, median time "
-            f"{_median(times)} s, median cost {_median(costs)}, median edges {np.median(edges):.0f}"
+            f"{_median(times)} s, median cost {_median(costs)}, median edges "
+            f"{np.median([p.edges for p in plans]):.0f}"
         )
 
 
 def bench_rrt() -> None:
     print(f"RRT, env 1, conf1 -> conf2, max step 0.5, certified edges, seeds 0..{RRT_SEEDS - 1}:")
+    bb = blocks(certify_edges=True)
     for p_bias in RRT_P_BIAS:
-        times, costs, samples = [], [], []
-        for seed in range(RRT_SEEDS):
-            bb = blocks(p_bias=p_bias, seed=seed, certify_edges=True)
-            result = RRTPlanner(bb, CONF1, CONF2, max_step=0.5, sampler=bb.sample).plan()
-            times.append(result.runtime_s)
-            samples.append(result.iterations)
-            if result.success:
-                costs.append(result.cost)
+        results = [
+            RRTPlanner(bb, CONF1, CONF2, max_step=0.5, p_bias=p_bias, seed=seed).plan()
+            for seed in range(RRT_SEEDS)
+        ]
+        times, costs = _times_and_costs(results)
         print(
             f"  p_bias {p_bias:.2f}: success {len(costs)}/{RRT_SEEDS}, median time "
             f"{_median(times)} s (worst {max(times):.3f} s), median samples "
-            f"{np.median(samples):.0f}, median cost {_median(costs)}"
+            f"{np.median([r.iterations for r in results]):.0f}, median cost {_median(costs)}"
         )
 
 

@@ -1,49 +1,14 @@
-"""RRTTree and the goal-biased RRT, on a toy point robot among boxes (exact shapely geometry)."""
+"""RRTTree and the goal-biased RRT, on the point robot of tests/conftest.py among boxes (exact
+geometry), the planar arm and the UR5e."""
 
 import math
 
 import numpy as np
 import pytest
-import shapely
 
 from RRTTree import RRTTree
+from tests.conftest import PointSpace
 from twoD.rrt import RRTPlanner, goal_biased_sampler
-
-
-class PointBlocks:
-    """Building blocks of a point robot in the square [0, 10]^2 among polygon obstacles.
-
-    Validity is exact: a point or a whole segment is valid when it stays in the square and touches
-    no obstacle (shapely intersection tests). The metric is sqrt(sum_i w_i (a_i - b_i)^2).
-    """
-
-    dof = 2
-
-    def __init__(self, obstacles=(), weights=(1.0, 1.0)):
-        self.limits = np.array([[0.0, 10.0], [0.0, 10.0]])
-        self.metric_weights = np.asarray(weights, dtype=float)
-        self.obstacles = shapely.union_all([shapely.box(*b) for b in obstacles])
-        self.free = shapely.box(0, 0, 10, 10)
-        self.edge_checks = 0
-
-    def config_validity_checker(self, q):
-        q = np.asarray(q, dtype=float)
-        points = shapely.points(q)
-        return shapely.covered_by(points, self.free) & ~shapely.intersects(points, self.obstacles)
-
-    def edge_validity_checker(self, q1, q2):
-        self.edge_checks += 1
-        q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
-        lines = shapely.linestrings(np.stack([q1, q2], axis=-2))
-        return shapely.covered_by(lines, self.free) & ~shapely.intersects(lines, self.obstacles)
-
-    def compute_distance(self, a, b):
-        diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-        return np.sqrt(np.sum(self.metric_weights * diff**2, axis=-1))
-
-    def compute_path_cost(self, path):
-        path = np.asarray(path, dtype=float)
-        return float(np.sum(self.compute_distance(path[:-1], path[1:])))
 
 
 def loop_distance(w, a, b):
@@ -59,7 +24,7 @@ FULL_WALL = [(4, 0, 6, 10)]
 
 
 def test_tree_costs_parents_and_path_by_hand():
-    tree = RRTTree(PointBlocks())
+    tree = RRTTree(PointSpace.square())
     assert tree.add_vertex([0, 0]) == 0
     assert tree.add_vertex([3, 4], parent_id=0, edge_cost=5.0) == 1
     assert tree.add_vertex([3, 6], parent_id=1, edge_cost=2.0) == 2
@@ -77,7 +42,7 @@ def test_tree_costs_parents_and_path_by_hand():
 def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
     rng = np.random.default_rng(1)
     configs = rng.uniform(0, 10, size=(100, 2))
-    tree = RRTTree(PointBlocks(), capacity=2)
+    tree = RRTTree(PointSpace.square(), capacity=2)
     tree.add_vertex(configs[0])
     for i in range(1, 100):
         tree.add_vertex(configs[i], parent_id=i - 1, edge_cost=1.0)
@@ -88,7 +53,7 @@ def test_tree_grows_past_its_capacity_and_keeps_every_vertex():
 
 def test_nearest_matches_a_brute_force_loop_in_a_weighted_metric():
     rng = np.random.default_rng(2)
-    bb = PointBlocks(weights=(0.3, 2.5))
+    bb = PointSpace.square(weights=(0.3, 2.5))
     tree = RRTTree(bb)
     vertices = rng.uniform(0, 10, size=(300, 2))
     tree.add_vertex(vertices[0])
@@ -103,7 +68,7 @@ def test_nearest_matches_a_brute_force_loop_in_a_weighted_metric():
 
 
 def test_course_interface_reads_and_writes_the_same_arrays():
-    bb = PointBlocks(weights=(1.0, 4.0))
+    bb = PointSpace.square(weights=(1.0, 4.0))
     tree = RRTTree(bb, task="mp")
     assert tree.get_root_id() == 0 and len(tree.vertices) == 0 and len(tree.edges) == 0
     root = tree.add_vertex(np.array([0.0, 0.0]))
@@ -143,7 +108,7 @@ def test_course_interface_reads_and_writes_the_same_arrays():
 
 def test_k_nearest_matches_a_brute_force_loop():
     rng = np.random.default_rng(8)
-    bb = PointBlocks(weights=(0.3, 2.0))
+    bb = PointSpace.square(weights=(0.3, 2.0))
     tree = RRTTree(bb)
     configs = rng.uniform(0, 10, (60, 2))
     for q in configs:
@@ -159,7 +124,7 @@ def test_k_nearest_matches_a_brute_force_loop():
 
 
 def test_tree_rejects_bad_input():
-    tree = RRTTree(PointBlocks())
+    tree = RRTTree(PointSpace.square())
     with pytest.raises(ValueError, match="empty"):
         tree.nearest([1, 1])
     with pytest.raises(ValueError, match="its own parent"):
@@ -180,9 +145,9 @@ def test_tree_rejects_bad_input():
     with pytest.raises(ValueError, match="its own parent"):
         tree.add_edge(0, 0)
     with pytest.raises(ValueError, match="task"):
-        RRTTree(PointBlocks(), task="xx")
+        RRTTree(PointSpace.square(), task="xx")
     with pytest.raises(ValueError, match="metric_weights"):
-        RRTTree(PointBlocks(weights=(1.0, 0.0)))
+        RRTTree(PointSpace.square(weights=(1.0, 0.0)))
 
 
 # --- the sampler ----------------------------------------------------------------------------------
@@ -219,7 +184,9 @@ def test_default_sampler_bias_limits_and_seed():
 def test_rrt_in_free_space_with_full_bias_walks_straight_to_the_goal():
     # Start (1, 1) to goal (9, 7) is 10 long; steps of 3 go along (0.8, 0.6): after three steps the
     # vertex (8.2, 6.4) is 1 from the goal, which then joins directly.
-    result = RRTPlanner(PointBlocks(), [1, 1], [9, 7], max_step=3.0, p_bias=1.0, seed=0).plan()
+    result = RRTPlanner(
+        PointSpace.square(), [1, 1], [9, 7], max_step=3.0, p_bias=1.0, seed=0
+    ).plan()
     np.testing.assert_allclose(result.path, [[1, 1], [3.4, 2.8], [5.8, 4.6], [8.2, 6.4], [9, 7]])
     assert result.iterations == 3
     assert result.nodes == 5
@@ -227,7 +194,7 @@ def test_rrt_in_free_space_with_full_bias_walks_straight_to_the_goal():
 
 
 def test_rrt_start_next_to_goal_needs_no_sample():
-    result = RRTPlanner(PointBlocks(), [1, 1], [1.5, 1], max_step=1.0, seed=0).plan()
+    result = RRTPlanner(PointSpace.square(), [1, 1], [1.5, 1], max_step=1.0, seed=0).plan()
     np.testing.assert_array_equal(result.path, [[1, 1], [1.5, 1]])
     assert result.iterations == 0
 
@@ -235,7 +202,7 @@ def test_rrt_start_next_to_goal_needs_no_sample():
 @pytest.mark.parametrize("seed", range(8))
 @pytest.mark.parametrize("weights", [(1.0, 1.0), (0.25, 4.0)])
 def test_rrt_paths_through_a_gap_are_valid_and_respect_the_step(seed, weights):
-    bb = PointBlocks(WALL_WITH_GAP, weights)
+    bb = PointSpace.square(WALL_WITH_GAP, weights)
     start, goal = np.array([1.0, 1.0]), np.array([9.0, 1.0])
     result = RRTPlanner(bb, start, goal, max_step=0.7, p_bias=0.1, seed=seed).plan()
     assert result.success
@@ -257,7 +224,7 @@ def test_rrt_paths_through_a_gap_are_valid_and_respect_the_step(seed, weights):
 
 
 def test_every_tree_edge_is_valid_and_every_vertex_is_within_a_step_of_its_parent():
-    bb = PointBlocks(WALL_WITH_GAP, (0.5, 2.0))
+    bb = PointSpace.square(WALL_WITH_GAP, (0.5, 2.0))
     result = RRTPlanner(bb, [1, 1], [9, 1], max_step=0.7, seed=11).plan()
     tree = result.tree
     children = np.arange(1, len(tree))
@@ -271,7 +238,7 @@ def test_every_tree_edge_is_valid_and_every_vertex_is_within_a_step_of_its_paren
 
 def test_same_seed_same_path_other_seed_other_path():
     def plan(seed):
-        return RRTPlanner(PointBlocks(WALL_WITH_GAP), [1, 1], [9, 1], seed=seed).plan()
+        return RRTPlanner(PointSpace.square(WALL_WITH_GAP), [1, 1], [9, 1], seed=seed).plan()
 
     a, b, c = plan(5), plan(5), plan(6)
     np.testing.assert_array_equal(a.path, b.path)
@@ -280,7 +247,7 @@ def test_same_seed_same_path_other_seed_other_path():
 
 
 def test_rrt_gives_up_when_the_goal_is_cut_off():
-    bb = PointBlocks(FULL_WALL)
+    bb = PointSpace.square(FULL_WALL)
     seen = []
     result = RRTPlanner(bb, [1, 1], [9, 1], max_iterations=2500, seed=0).plan(
         lambda iterations, nodes: seen.append((iterations, nodes))
@@ -303,7 +270,9 @@ def test_rrt_draws_from_the_sampler_it_is_given():
         return rng.uniform(0, 10, size=2)
 
     goal = np.array([9.0, 9.0])
-    result = RRTPlanner(PointBlocks(), [1, 1], goal, sampler=sampler, max_iterations=2000).plan()
+    result = RRTPlanner(
+        PointSpace.square(), [1, 1], goal, sampler=sampler, max_iterations=2000
+    ).plan()
     assert result.success
     assert len(calls) == result.iterations > 0
     assert all(np.array_equal(c, goal) for c in calls)
@@ -336,7 +305,7 @@ def loop_rrt(bb, start, goal, max_step, sampler, max_iterations):
 
 
 def test_rrt_grows_the_same_tree_as_a_loop_reference():
-    bb = PointBlocks(WALL_WITH_GAP, (0.7, 1.6))
+    bb = PointSpace.square(WALL_WITH_GAP, (0.7, 1.6))
     start, goal = [1.0, 1.0], [9.0, 1.0]
     result = RRTPlanner(
         bb, start, goal, max_step=0.6, sampler=goal_biased_sampler(bb.limits, 0.05, 21)
@@ -349,7 +318,7 @@ def test_rrt_grows_the_same_tree_as_a_loop_reference():
 
 
 def test_rrt_rejects_bad_input():
-    bb = PointBlocks(WALL_WITH_GAP)
+    bb = PointSpace.square(WALL_WITH_GAP)
     with pytest.raises(ValueError, match="start"):
         RRTPlanner(bb, [5, 1], [9, 1])
     with pytest.raises(ValueError, match="goal"):
@@ -382,3 +351,52 @@ def test_rrt_plans_for_the_planar_arm_with_certified_edges():
     assert np.all(bb.edge_validity_checker(path[:-1], path[1:]))
     assert np.all(bb.compute_distance(path[:-1], path[1:]) <= 1.0 + 1e-9)
     assert result.cost == pytest.approx(bb.compute_path_cost(path))
+
+
+def test_rrt_returns_the_planners_one_result_type():
+    from twoD.planning import PlanResult
+    from twoD.rrt import RRTResult
+
+    result = RRTPlanner(PointSpace.square(WALL_WITH_GAP), [1, 1], [9, 1], seed=2).plan()
+    assert isinstance(result, PlanResult) and RRTResult is PlanResult
+    assert result.edges == result.nodes - 1 == len(result.tree) - 1
+    assert result.iterations > 0
+
+
+# --- the UR5e -------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("p_bias", [0.05, 0.2])
+@pytest.mark.parametrize("seed", [0, 1, 2, 7])
+def test_rrt_own_sampler_draws_as_the_ur5e_blocks_sample(seed, p_bias):
+    # The package plans with the RRT's own goal bias and generator; with the same p_bias and seed,
+    # the draws, hence the tree and the path, are those of BuildingBlocks3D.sample (which
+    # ``run.py ur5e-rrt`` used to pass as the sampler).
+    from threeD.building_blocks import BuildingBlocks3D
+    from threeD.environment import query
+
+    start, goal = query(1)
+    bb = BuildingBlocks3D.for_env(1, p_bias=p_bias, seed=seed)
+    old = RRTPlanner(bb, start, goal, 0.5, sampler=bb.sample).plan()
+    bb = BuildingBlocks3D.for_env(1)  # its own generator and p_bias play no part below
+    new = RRTPlanner(bb, start, goal, 0.5, p_bias=p_bias, seed=seed).plan()
+    assert new.success and old.success
+    assert new.iterations == old.iterations
+    np.testing.assert_array_equal(new.tree.configs, old.tree.configs)
+    np.testing.assert_array_equal(new.tree.parents, old.tree.parents)
+    np.testing.assert_array_equal(new.path, old.path)
+    assert new.cost == old.cost
+
+
+def test_rrt_without_a_seed_draws_as_the_ur5e_blocks_from_the_global_state():
+    from threeD.building_blocks import BuildingBlocks3D
+    from threeD.environment import query
+
+    start, goal = query(1)
+    bb = BuildingBlocks3D.for_env(1)
+    np.random.seed(4)  # noqa: NPY002 (the course seeds this way)
+    old = RRTPlanner(bb, start, goal, 0.5, sampler=bb.sample).plan()
+    np.random.seed(4)  # noqa: NPY002 (the course seeds this way)
+    new = RRTPlanner(bb, start, goal, 0.5, p_bias=bb.p_bias).plan()
+    np.testing.assert_array_equal(new.tree.configs, old.tree.configs)
+    np.testing.assert_array_equal(new.path, old.path)

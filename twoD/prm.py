@@ -1,30 +1,36 @@
-"""PRMController: a k-nearest-neighbour probabilistic roadmap over any building blocks.
+"""PRMController: a k-nearest-neighbour probabilistic roadmap over any planning space.
 
-The controller knows the robot only through the building-blocks interface: ``dof``, ``limits``
-(dof, 2), ``config_validity_checker``, ``edge_validity_checker``, ``compute_distance`` and
-``metric_weights`` (the distance is sqrt(sum_i w_i (a_i - b_i)^2), so nearest neighbours are found
-with a KD-tree on q * sqrt(w)). It therefore plans for the planar arm and the UR5e alike.
+The controller knows the robot only through ``twoD.planning.PlanningSpace`` (configuration and
+edge validity, the weighted metric, the joint box it samples), so it plans for the planar arm and
+the UR5e alike; nearest neighbours are found with a KD-tree on q * sqrt(metric_weights).
 
 Two faces, one implementation: the course's methods (``run_PRM``, ``gen_coords``,
 ``add_to_graph``, ``find_nearest_neighbour``, ``shortest_path``, ``create_graph``, with the
 course's keywords and list answers) are thin calls of ``plan`` and ``sweep``, which return arrays
-and a ``PlanResult``.
+and a ``PlanResult``. The k rules are in ``twoD.k_rules``, Dijkstra in ``twoD.graph``; both are
+re-exported here.
 """
 
 from __future__ import annotations
 
-import heapq
 import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
 from scipy.spatial import cKDTree
 
+from twoD.graph import dijkstra
+from twoD.k_rules import SPEC_K_RULES, as_k, resolve_k
+from twoD.k_rules import positive_int as _positive_int
+from twoD.planning import PlanningSpace, PlanResult
 from twoD.sampling import make_rng
+
+# isort: split
+# Re-exported, so that the k rules' table is found beside the PRM too.
+from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule  # noqa: F401
 
 # Edges are validated in batches of this many, to bound the memory of the batch checker.
 EDGE_BATCH = 50_000
@@ -33,157 +39,6 @@ SAMPLE_BATCH = 200_000
 # Node ids of the query end points; milestones get ids 2, 3, ...
 START, GOAL = 0, 1
 
-K_RULES = ("5", "10", "logn", "10logn", "n/10", "kprm")
-# The five k rules of the spec's P1/P2 study (K_RULES adds k-PRM*).
-SPEC_K_RULES = K_RULES[:5]
-K_RULE_DOC = {
-    "5": "k = 5",
-    "10": "k = 10",
-    "logn": "k = ceil(ln n)",
-    "10logn": "k = ceil(10 ln n)",
-    "n/10": "k = ceil(n / 10)",
-    "kprm": "k = ceil(e (1 + 1/d) ln n), the k-PRM* rule, d = dof (an addition to the spec's list)",
-}
-
-
-def _positive_int(value, name: str) -> int:
-    """``value`` as a positive int; ValueError naming ``name`` otherwise."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    if value <= 0:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
-
-
-def as_k(k) -> int:
-    """A number of neighbours as a positive int: a positive integer as it is, a positive real
-    (the course's drivers pass ``10 * np.log(n)`` and ``n / 10``) rounded up (ceil), so k = 46.05
-    means 47 neighbours, the same k as the rule ``"10logn"`` at n = 100.
-
-    Raises
-    ------
-    ValueError
-        For a bool, a non-number, a non-finite number or a k <= 0.
-    """
-    if isinstance(k, (int, np.integer)) and not isinstance(k, (bool, np.bool_)):
-        return _positive_int(k, "k")
-    if isinstance(k, (float, np.floating)) and math.isfinite(k) and k > 0:
-        return math.ceil(k)
-    raise ValueError(f"k must be a positive integer or a positive real (rounded up), got {k!r}")
-
-
-def resolve_k(rule, n: int, dof: int) -> int:
-    """The number of neighbours k for ``n`` milestones under ``rule``.
-
-    Parameters
-    ----------
-    rule : int, float or str
-        A positive integer (or its decimal string), a positive real (rounded up, ``as_k``), or
-        one of the rules of ``K_RULES``:
-        ``"5"``, ``"10"``, ``"logn"`` = ceil(ln n), ``"10logn"`` = ceil(10 ln n),
-        ``"n/10"`` = ceil(n / 10) and ``"kprm"`` = ceil(e (1 + 1/d) ln n), the k-PRM* rule of
-        Karaman and Frazzoli (2011). Logarithms are natural; every rule rounds up (ceil), so k >= 1.
-    n : int
-        Number of milestones (positive).
-    dof : int
-        Dimension d of the configuration space (used by ``"kprm"``).
-
-    Returns
-    -------
-    int
-        k >= 1.
-    """
-    n = _positive_int(n, "n")
-    if isinstance(rule, (int, float, np.integer, np.floating)) and not isinstance(
-        rule, (bool, np.bool_)
-    ):
-        return as_k(rule)
-    text = str(rule).strip().replace(" ", "")
-    if text.isdigit():
-        return _positive_int(int(text), "k")
-    if text == "logn":
-        return max(1, math.ceil(math.log(n)))
-    if text == "10logn":
-        return max(1, math.ceil(10 * math.log(n)))
-    if text == "n/10":
-        return max(1, math.ceil(n / 10))
-    if text == "kprm":
-        return max(1, math.ceil(math.e * (1 + 1 / dof) * math.log(n)))
-    raise ValueError(f"unknown k rule {rule!r}: expected a positive integer or one of {K_RULES}")
-
-
-def dijkstra(graph: nx.Graph, source, target, weight: str = "weight"):
-    """Shortest path from ``source`` to ``target`` by Dijkstra's algorithm with a binary heap.
-
-    Parameters
-    ----------
-    graph : nx.Graph
-        Undirected graph whose edges carry a non-negative ``weight`` attribute.
-    source, target : hashable
-        Nodes of ``graph``.
-
-    Returns
-    -------
-    (float, list or None)
-        The path length and the list of nodes from source to target, or (inf, None) when the target
-        cannot be reached.
-    """
-    for name, node in (("source", source), ("target", target)):
-        if node not in graph:
-            raise ValueError(f"{name} node {node!r} is not in the graph")
-    dist = {source: 0.0}
-    parent = {}
-    done = set()
-    tie = itertools.count()  # breaks ties in the heap so nodes are never compared
-    heap = [(0.0, next(tie), source)]
-    while heap:
-        d, _, u = heapq.heappop(heap)
-        if u in done:
-            continue  # a stale entry: u was already settled at a smaller distance
-        if u == target:
-            path = [u]
-            while path[-1] != source:
-                path.append(parent[path[-1]])
-            return d, path[::-1]
-        done.add(u)
-        for v, attrs in graph.adj[u].items():
-            w = attrs[weight]
-            if w < 0:
-                raise ValueError(f"edge ({u!r}, {v!r}) has negative weight {w}; expected >= 0")
-            nd = d + w
-            if v not in done and nd < dist.get(v, math.inf):
-                dist[v] = nd
-                parent[v] = u
-                heapq.heappush(heap, (nd, next(tie), v))
-    return math.inf, None
-
-
-@dataclass
-class PlanResult:
-    """Outcome of one planning run.
-
-    Attributes
-    ----------
-    path : (m, dof) array or None
-        Configurations from start to goal (radians for the arms), or None when there is none.
-    cost : float or None
-        Path cost, the sum of ``bb.compute_distance`` along the path.
-    nodes, edges : int
-        Size of the roadmap (or tree) built.
-    runtime_s : float
-        Wall-clock seconds of the run.
-    """
-
-    path: np.ndarray | None
-    cost: float | None
-    nodes: int
-    edges: int
-    runtime_s: float
-
-    @property
-    def success(self) -> bool:
-        return self.path is not None
-
 
 class PRMController:
     """Probabilistic roadmap (k-nearest variant) between a start and a goal configuration.
@@ -191,10 +46,9 @@ class PRMController:
     Parameters
     ----------
     start, goal : (dof,) array_like
-        Query configurations in the building blocks' joint space (radians for the arms).
-    bb : building blocks
-        Provides ``dof``, ``limits``, ``config_validity_checker``, ``edge_validity_checker``,
-        ``compute_distance``, ``metric_weights`` (see the module docstring).
+        Query configurations in the space's joint coordinates (radians for the arms).
+    bb : PlanningSpace
+        The robot and its environment (``twoD.planning.PlanningSpace``).
     seed : None, int or np.random.Generator
         Source of the random milestones (``make_rng``): the same seed gives the same roadmap and
         path; None follows numpy's global state, so ``np.random.seed`` repeats a run.
@@ -222,7 +76,7 @@ class PRMController:
         When start or goal has the wrong shape or is not a valid configuration.
     """
 
-    def __init__(self, start, goal, bb, seed=None):
+    def __init__(self, start, goal, bb: PlanningSpace, seed=None):
         self.bb = bb
         self.dof = int(bb.dof)
         self.rng = make_rng(seed)
@@ -334,7 +188,7 @@ class PRMController:
         return np.concatenate(chunks), np.array(sample_s, dtype=float)
 
     def find_nearest_neighbour(self, config, k=5) -> np.ndarray:
-        """Indices of the k roadmap nodes nearest to ``config`` in the building blocks' metric.
+        """Indices of the k roadmap nodes nearest to ``config`` in the space's metric.
 
         A node at exactly ``config`` (the configuration itself, when it is a node) is excluded, so a
         node is never its own neighbour.

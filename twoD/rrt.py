@@ -1,86 +1,59 @@
-"""A goal-biased RRT over any building blocks (the planar arm, the UR5e).
+"""A goal-biased RRT over any planning space (the planar arm, the UR5e).
 
-The planner knows the robot only through the building blocks' interface: ``dof``, ``limits``,
-``config_validity_checker``, ``edge_validity_checker``, ``compute_distance`` and ``metric_weights``.
-Algorithm (LaValle, "Rapidly-exploring random trees", 1998): draw a sample (the goal with
-probability p_bias), find the nearest tree vertex, step from it towards the sample by at most
-``max_step`` in the building blocks' metric, keep the new configuration when the straight segment
-to it is valid, and stop as soon as the goal joins the tree.
+The planner knows the robot only through ``twoD.planning.PlanningSpace``. Algorithm (LaValle,
+"Rapidly-exploring random trees", 1998): draw a sample (the goal with probability p_bias, else
+uniform within the space's limits), find the nearest tree vertex, step from it towards the sample
+by at most ``max_step`` in the space's metric, keep the new configuration when the straight
+segment to it is valid, and stop as soon as the goal joins the tree.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from RRTTree import RRTTree
+from twoD.planning import PlanningSpace, PlanResult
 from twoD.sampling import Sampler, goal_biased_sampler
 
 # Samples between two calls of the progress callback of RRTPlanner.plan.
 PROGRESS_EVERY = 1000
 
-
-@dataclass
-class RRTResult:
-    """Outcome of one RRT run.
-
-    Attributes
-    ----------
-    path : (m, dof) array or None
-        Configurations from start to goal (radians), or None when the goal was not reached.
-    cost : float or None
-        Path cost in the building blocks' metric (sum of ``compute_distance`` along the path).
-    iterations : int
-        Number of samples drawn.
-    nodes : int
-        Number of tree vertices (start and goal included).
-    runtime_s : float
-        Wall-clock time of the run, seconds.
-    tree : RRTTree
-        The grown tree.
-    """
-
-    path: np.ndarray | None
-    cost: float | None
-    iterations: int
-    nodes: int
-    runtime_s: float
-    tree: RRTTree
-
-    @property
-    def success(self) -> bool:
-        return self.path is not None
+# The RRT's result used to have a type of its own; it is the planners' one result type now.
+RRTResult = PlanResult
 
 
 class RRTPlanner:
-    """Goal-biased RRT from ``start`` to ``goal`` over the building blocks ``bb``.
+    """Goal-biased RRT from ``start`` to ``goal`` in the planning space ``bb``.
 
     Parameters
     ----------
-    bb : building blocks
-        The robot and its environment, through the planner interface.
+    bb : PlanningSpace
+        The robot and its environment (``twoD.planning.PlanningSpace``).
     start, goal : (dof,) array
         Configurations, radians; both must be valid.
     max_step : float
-        Largest distance, in the building blocks' metric, that one extension moves.
+        Largest distance, in the space's metric, that one extension moves.
     sampler : callable or None
-        ``sampler(goal_conf) -> (dof,)`` configuration; for the UR5e, ``bb.sample`` (which applies
-        its own p_bias). None: a uniform sampler within ``bb.limits`` with goal bias ``p_bias``,
-        drawing from ``seed``.
+        None (how the package plans): the planner's own sampler,
+        ``twoD.sampling.goal_biased_sampler(bb.limits, p_bias, seed)``. Otherwise a custom
+        ``sampler(goal_conf) -> (dof,)`` configuration, drawn once per iteration; ``p_bias`` and
+        ``seed`` are then not used.
     p_bias : float
-        Goal bias of the default sampler, in [0, 1]; ignored when ``sampler`` is given.
+        Goal bias, the probability in [0, 1] that a sample is the goal.
     max_iterations : int
         Number of samples after which the planner gives up.
-    seed : int, numpy.random.Generator or None
-        Randomness of the default sampler.
+    seed : None, int >= 0 or numpy.random.Generator
+        Source of the samples (``twoD.sampling.make_rng``): None follows numpy's global state.
+        With the same p_bias and seed, the draws are those of ``BuildingBlocks3D(p_bias=p_bias,
+        seed=seed).sample``, which uses the same sampler.
     """
 
     def __init__(
         self,
-        bb,
+        bb: PlanningSpace,
         start,
         goal,
         max_step: float = 0.5,
@@ -129,10 +102,12 @@ class RRTPlanner:
             return tree.add_vertex(self.goal, vid, to_goal)
         return None
 
-    def plan(self, progress: Callable[[int, int], None] | None = None) -> RRTResult:
+    def plan(self, progress: Callable[[int, int], None] | None = None) -> PlanResult:
         """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn.
 
         ``progress(iterations, nodes)``, when given, is called every ``PROGRESS_EVERY`` samples.
+        The result has the tree (``tree``, nodes - 1 edges) and the samples drawn
+        (``iterations``).
         """
         t0 = time.perf_counter()
         goal = self.goal
@@ -156,11 +131,12 @@ class RRTPlanner:
         if goal_id is not None:
             path = tree.path_to(goal_id)
             cost = float(tree.costs[goal_id])
-        return RRTResult(
+        return PlanResult(
             path=path,
             cost=cost,
-            iterations=iterations,
             nodes=len(tree),
+            edges=len(tree) - 1,
             runtime_s=time.perf_counter() - t0,
+            iterations=iterations,
             tree=tree,
         )

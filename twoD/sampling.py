@@ -65,7 +65,11 @@ def make_rng(seed=None):
 
 def goal_biased_sample(rng, limits: np.ndarray, goal_prob: float, goal_conf) -> np.ndarray:
     """One draw: a copy of ``goal_conf`` (dof,) with probability ``goal_prob``, else a
-    configuration uniform within ``limits`` (dof, 2) [low, high], from ``rng`` (``make_rng``)."""
+    configuration uniform within ``limits`` (dof, 2) [low, high], from ``rng`` (``make_rng``).
+
+    The one goal-biased draw of the package: the RRT's sampler (``goal_biased_sampler``) and
+    ``BuildingBlocks3D.sample_random_config`` both make it, so the same seed gives the same
+    samples either way."""
     if rng.random() < goal_prob:
         return np.array(goal_conf, dtype=float)
     return rng.uniform(limits[:, 0], limits[:, 1])

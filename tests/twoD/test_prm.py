@@ -7,57 +7,29 @@ import networkx as nx
 import numpy as np
 import pytest
 
-from twoD.prm import PRMController, dijkstra, resolve_k
-
-
-class BallWorld:
-    """A point robot in the unit cube [0, 1]^dof among ball obstacles; exact validity.
-
-    Implements the planner interface of the building blocks. The metric is weighted so that the
-    KD-tree scaling by sqrt(w) is exercised.
-    """
-
-    def __init__(self, centres, radii, weights):
-        self.centres = np.asarray(centres, dtype=float)
-        self.radii = np.asarray(radii, dtype=float)
-        self.dof = self.centres.shape[1]
-        self.limits = np.tile([0.0, 1.0], (self.dof, 1))
-        self.metric_weights = np.asarray(weights, dtype=float)
-
-    def config_validity_checker(self, q):
-        q = np.asarray(q, dtype=float)
-        d = np.linalg.norm(q[..., None, :] - self.centres, axis=-1)
-        inside = np.all((q >= 0) & (q <= 1), axis=-1)
-        return inside & np.all(d > self.radii, axis=-1)
-
-    def edge_validity_checker(self, q1, q2):
-        q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
-        u = (q2 - q1)[..., None, :]
-        w = self.centres - q1[..., None, :]
-        # Closest point of the segment to each centre: clamp the projection parameter to [0, 1].
-        t = np.clip(np.sum(w * u, -1) / np.maximum(np.sum(u * u, -1), 1e-300), 0, 1)
-        closest = q1[..., None, :] + t[..., None] * u
-        d = np.linalg.norm(closest - self.centres, axis=-1)
-        ends = self.config_validity_checker(q1) & self.config_validity_checker(q2)
-        return ends & np.all(d > self.radii, axis=-1)
-
-    def compute_distance(self, a, b):
-        diff = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-        return np.sqrt(np.sum(self.metric_weights * diff**2, axis=-1))
-
-    def compute_path_cost(self, path):
-        path = np.asarray(path, dtype=float)
-        return float(np.sum(self.compute_distance(path[:-1], path[1:])))
+from tests.conftest import PointSpace
+from twoD.graph import path_to, shortest_paths
+from twoD.prm import (
+    K_RULE_DOC,
+    K_RULE_TABLE,
+    K_RULES,
+    SPEC_K_RULES,
+    PRMController,
+    dijkstra,
+    resolve_k,
+)
 
 
 def plane_world():
     """Two-dimensional world: three discs between the corners (0.05, 0.05) and (0.95, 0.95)."""
-    return BallWorld([[0.5, 0.5], [0.25, 0.7], [0.75, 0.3]], [0.2, 0.12, 0.12], [1.0, 1.0])
+    return PointSpace.unit_cube(
+        [[0.5, 0.5], [0.25, 0.7], [0.75, 0.3]], [0.2, 0.12, 0.12], [1.0, 1.0]
+    )
 
 
 def weighted_world():
     """Three-dimensional world with an anisotropic metric."""
-    return BallWorld([[0.5, 0.5, 0.5], [0.2, 0.8, 0.3]], [0.25, 0.1], [1.0, 4.0, 0.25])
+    return PointSpace.unit_cube([[0.5, 0.5, 0.5], [0.2, 0.8, 0.3]], [0.25, 0.1], [1.0, 4.0, 0.25])
 
 
 START2, GOAL2 = [0.05, 0.05], [0.95, 0.95]
@@ -114,7 +86,78 @@ def test_dijkstra_rejects_missing_nodes_and_negative_weights():
         dijkstra(graph, 0, 1)
 
 
+def test_the_lazy_core_matches_networkx_and_stops_at_the_first_target():
+    # A grid graph given only as a neighbour function; the core must find networkx's distances,
+    # a parent map whose chains are shortest paths, and stop without expanding past the target.
+    rng = np.random.default_rng(3)
+    size = 12
+    graph = nx.grid_2d_graph(size, size)
+    for u, v in graph.edges:
+        graph[u][v]["weight"] = float(rng.uniform(0.5, 2.0))
+    expanded = []
+
+    def edges(node, d):
+        expanded.append((node, d))
+        return ((v, graph[node][v]["weight"]) for v in graph.adj[node])
+
+    dist, parent, end = shortest_paths((0, 0), edges)
+    expected = nx.single_source_dijkstra_path_length(graph, (0, 0))
+    assert end is None and dist.keys() == expected.keys()
+    for node, d in expected.items():
+        assert dist[node] == pytest.approx(d, rel=1e-12)
+        chain = path_to(parent, node)
+        assert chain[0] == (0, 0) and chain[-1] == node
+        length = sum(graph[u][v]["weight"] for u, v in itertools.pairwise(chain))
+        assert length == pytest.approx(d, rel=1e-12)
+    assert parent[(0, 0)] is None
+    # Each node is expanded once, at its settled distance, in order of distance.
+    assert [n for n, _ in expanded] == list(dist)
+    assert all(d == dist[n] for n, d in expanded)
+    assert [d for _, d in expanded] == sorted(d for _, d in expanded)
+
+    expanded.clear()
+    target = (size // 2, size // 2)
+    dist, parent, end = shortest_paths((0, 0), edges, stop=lambda node: node == target)
+    assert end == target
+    assert dist[target] == pytest.approx(expected[target], rel=1e-12)
+    assert target not in (n for n, _ in expanded)  # the target is settled, never expanded
+    assert max(dist.values()) == dist[target]  # nothing farther than the target was settled
+    assert len(dist) < size * size
+
+
+def test_the_lazy_core_honours_bounds_in_its_edges():
+    # A path 0 - 1 - 2 - ... with unit edges, cut at distance 3.5 by the edge function (as the
+    # tether's G_h drops cables longer than L): nodes 0..3 are settled, nothing beyond.
+    def edges(node, d):
+        return [(node + 1, 1.0)] if d + 1.0 <= 3.5 else []
+
+    dist, parent, end = shortest_paths(0, edges)
+    assert dist == {0: 0.0, 1: 1.0, 2: 2.0, 3: 3.0} and end is None
+    assert path_to(parent, 3) == [0, 1, 2, 3]
+
+
 # --- k rules ----------------------------------------------------------------------------------
+
+
+def test_the_table_of_k_rules_gives_names_formulas_and_labels():
+    assert tuple(rule.name for rule in K_RULE_TABLE) == K_RULES
+    assert K_RULES == ("5", "10", "logn", "10logn", "n/10", "kprm")
+    assert K_RULES[:5] == SPEC_K_RULES
+    assert {rule.name: rule.doc for rule in K_RULE_TABLE} == K_RULE_DOC
+    assert K_RULE_DOC["10logn"] == "k = ceil(10 ln n)"
+    by_name = {rule.name: rule for rule in K_RULE_TABLE}
+    assert by_name["logn"].label == "k = ⌈ln n⌉"
+    assert by_name["kprm"].label == "k-PRM*: ⌈e(1+1/d) ln n⌉ (addition)"
+    assert by_name["10logn"].tex == r"$k=\lceil 10\ln n\rceil$"
+    assert by_name["n/10"].tex == r"$k=\lceil n/10\rceil$"
+    assert [rule.key for rule in K_RULE_TABLE] == [
+        "k5", "k10", "logn", "tenlogn", "ntenth", "kprm"
+    ]  # fmt: skip
+    assert [rule.spec for rule in K_RULE_TABLE] == [True] * 5 + [False]
+    for rule in K_RULE_TABLE:
+        assert rule.key.isalnum() and rule.doc.startswith("k = ")
+        for n, dof in ((1, 2), (100, 4), (700, 6)):
+            assert rule.k(n, dof) == resolve_k(rule.name, n, dof) >= 1
 
 
 def test_resolve_k_rules_by_hand():
@@ -158,7 +201,7 @@ def test_gen_coords_valid_within_limits_and_seeded():
 
 
 def test_gen_coords_gives_up_on_an_empty_free_space():
-    bb = BallWorld([[0.5, 0.5]], [2.0], [1.0, 1.0])
+    bb = PointSpace.unit_cube([[0.5, 0.5]], [2.0], [1.0, 1.0])
     prm = PRMController.__new__(PRMController)  # start/goal cannot be valid in a full world
     prm.bb, prm.dof, prm.rng = bb, 2, np.random.default_rng(0)
     with pytest.raises(ValueError, match="free space"):
@@ -313,7 +356,9 @@ def test_without_a_seed_numpy_global_state_decides():
 def test_run_prm_reports_no_path_through_a_wall():
     # Touching discs of radius 0.1 along x = 0.5 close the square off from one side to the other.
     ys = np.linspace(-0.05, 1.05, 12)
-    bb = BallWorld(np.column_stack([np.full_like(ys, 0.5), ys]), np.full(12, 0.1), [1.0, 1.0])
+    bb = PointSpace.unit_cube(
+        np.column_stack([np.full_like(ys, 0.5), ys]), np.full(12, 0.1), [1.0, 1.0]
+    )
     prm = PRMController([0.1, 0.5], [0.9, 0.5], bb, seed=0)
     assert prm.run_PRM(300, 20) == []
     assert prm.cost is None and prm.edges > 0
