@@ -1,5 +1,6 @@
-"""Output files written whole or not at all (a temporary sibling, then a rename); the command
-lines' one-line errors."""
+"""Output files written whole or not at all (a temporary sibling, then a rename): text, JSON,
+figures (PNG, through ``save_figure``) and GIFs (``save_gif``); the command lines' one-line
+errors."""
 
 from __future__ import annotations
 
@@ -67,7 +68,8 @@ def write_json(path: str | os.PathLike, data) -> Path:
 def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:
     """Save a matplotlib figure to ``path`` atomically and close it, even on failure.
 
-    ``savefig_kwargs`` go to ``Figure.savefig`` (for example ``dpi``). Returns the path.
+    The one way the package writes a figure. ``savefig_kwargs`` go to ``Figure.savefig`` (for
+    example ``dpi``). Returns the path.
     """
     import matplotlib.pyplot as plt  # only callers that draw pay for matplotlib
 
@@ -76,6 +78,37 @@ def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:
             fig.savefig(tmp, **savefig_kwargs)
     finally:
         plt.close(fig)
+    return Path(path)
+
+
+@contextmanager
+def figure_saved(fig, path: str | os.PathLike, **savefig_kwargs) -> Iterator:
+    """Draw on ``fig`` inside the block; at its end the figure goes to ``save_figure``.
+
+    When the drawing raises, the figure is closed and nothing is written, so that a failed
+    picture neither leaves a file nor keeps the figure open. Yields ``fig``.
+    """
+    import matplotlib.pyplot as plt
+
+    try:
+        yield fig
+    except BaseException:
+        plt.close(fig)
+        raise
+    save_figure(fig, path, **savefig_kwargs)
+
+
+def save_gif(path: str | os.PathLike, frames, duration_ms: float, loop: int = 0) -> Path:
+    """Write ``frames`` (a sequence of (H, W, 3) uint8 images) to ``path`` as a GIF, atomically.
+
+    ``duration_ms`` is the display time of each frame in milliseconds; ``loop`` 0 repeats
+    forever. Returns the path.
+    """
+    import imageio.v3 as iio
+    import numpy as np
+
+    with atomic_path(path) as tmp:
+        iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=duration_ms, loop=loop)
     return Path(path)
 
 

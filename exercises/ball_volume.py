@@ -29,6 +29,7 @@ thickness of the shell holding half of the volume at about 400 samples in d = 2 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import matplotlib
 
@@ -38,7 +39,7 @@ import numpy as np  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 from scipy.special import gamma as gamma_function  # noqa: E402
 
-from outputs import save_figure, write_json  # noqa: E402
+from outputs import figure_saved, write_json  # noqa: E402
 
 DIMENSIONS = tuple(range(2, 11))
 EPSILONS = (0.2, 0.1, 0.01)
@@ -250,48 +251,62 @@ def compute(
     )
 
 
-def draw(study: BallVolumeStudy, path) -> None:
+def _draw_eta(study: BallVolumeStudy, path) -> Path:
     """Plot eta_d(eps) against d, one curve per eps, with the Monte-Carlo estimates (95 % bars)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for i, e in enumerate(study.eps):
-        (line,) = ax.plot(study.d, study.eta[i], "-", label=f"formula, eps = {e:g}")
-        ax.errorbar(
-            study.d,
-            study.mc_eta[i],
-            yerr=1.96 * study.mc_stderr[i],
-            fmt="o",
-            mfc="none",
-            color=line.get_color(),
-            capsize=3,
-            label=f"Monte Carlo, eps = {e:g}",
+    with figure_saved(fig, path, dpi=150):
+        for i, e in enumerate(study.eps):
+            (line,) = ax.plot(study.d, study.eta[i], "-", label=f"formula, eps = {e:g}")
+            ax.errorbar(
+                study.d,
+                study.mc_eta[i],
+                yerr=1.96 * study.mc_stderr[i],
+                fmt="o",
+                mfc="none",
+                color=line.get_color(),
+                capsize=3,
+                label=f"Monte Carlo, eps = {e:g}",
+            )
+        ax.set_xlabel("dimension d")
+        ax.set_ylabel(r"$\eta_d(\varepsilon)$")
+        ax.set_title(
+            f"Volume within eps of the unit ball's surface (MC: {study.n_samples} samples/d)"
         )
-    ax.set_xlabel("dimension d")
-    ax.set_ylabel(r"$\eta_d(\varepsilon)$")
-    ax.set_title(f"Volume within eps of the unit ball's surface (MC: {study.n_samples} samples/d)")
-    ax.set_ylim(0, 1)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=150)
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=2)
+        fig.tight_layout()
+    return Path(path)
 
 
-def draw_connection(study: BallVolumeStudy, path) -> None:
+def _draw_connection(study: BallVolumeStudy, path) -> Path:
     """Plot the PRM* radius against d for several n, with the half-volume shell thickness."""
     c = study.connection
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for n in c["n"]:
-        ax.plot(study.d, c["prm_star_radius"][str(n)], "o-", label=f"PRM* radius, n = {n:.0e}")
-    ax.plot(study.d, c["shell_thickness_50"], "k--", label="shell holding 50 % of the volume")
-    ax.plot(study.d, c["shell_thickness_90"], "k:", label="shell holding 90 % of the volume")
-    ax.axhline(1.0, color="gray", lw=0.8)
-    ax.set_yscale("log")
-    ax.set_xlabel("dimension d")
-    ax.set_ylabel("length (unit-ball radii)")
-    ax.set_title("PRM* connection radius, free space = unit ball")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=150)
+    with figure_saved(fig, path, dpi=150):
+        for n in c["n"]:
+            ax.plot(study.d, c["prm_star_radius"][str(n)], "o-", label=f"PRM* radius, n = {n:.0e}")
+        ax.plot(study.d, c["shell_thickness_50"], "k--", label="shell holding 50 % of the volume")
+        ax.plot(study.d, c["shell_thickness_90"], "k:", label="shell holding 90 % of the volume")
+        ax.axhline(1.0, color="gray", lw=0.8)
+        ax.set_yscale("log")
+        ax.set_xlabel("dimension d")
+        ax.set_ylabel("length (unit-ball radii)")
+        ax.set_title("PRM* connection radius, free space = unit ball")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+    return Path(path)
+
+
+def draw(study: BallVolumeStudy, out_dir) -> list[Path]:
+    """ball_volume.png (eta_d(eps) against d, formula and Monte Carlo) and
+    ball_volume_connection.png (PRM* radii against the shells) in ``out_dir``."""
+    out_dir = Path(out_dir)
+    return [
+        _draw_eta(study, out_dir / "ball_volume.png"),
+        _draw_connection(study, out_dir / "ball_volume_connection.png"),
+    ]
 
 
 def to_json(study: BallVolumeStudy) -> dict:
@@ -316,6 +331,6 @@ def to_json(study: BallVolumeStudy) -> dict:
     }
 
 
-def write(study: BallVolumeStudy, path) -> None:
-    """Write :func:`to_json` of the study to ``path`` atomically."""
-    write_json(path, to_json(study))
+def save(study: BallVolumeStudy, out_dir) -> list[Path]:
+    """The figures of :func:`draw`, then ball_volume.json (:func:`to_json`), in ``out_dir``."""
+    return [*draw(study, out_dir), write_json(Path(out_dir) / "ball_volume.json", to_json(study))]

@@ -40,7 +40,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from outputs import atomic_path, save_figure, write_json  # noqa: E402
+from outputs import atomic_path, figure_saved, write_json  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CACHE = ROOT / ".cache" / "random_samples_100k.npy"
@@ -294,32 +294,37 @@ def compute(
     )
 
 
-def draw(study: InflationStudy, path) -> None:
-    """Per environment: checking time (left axis), false negatives and false positives (right)."""
+def draw(study: InflationStudy, out_dir) -> list[Path]:
+    """inflation_study.png in ``out_dir``: per environment, the checking time (left axis), false
+    negatives and false positives (right)."""
+    path = Path(out_dir) / "inflation_study.png"
     fig, axes = plt.subplots(1, len(study.envs), figsize=(6.2 * len(study.envs), 4.4))
-    for ax, env in zip(np.atleast_1d(axes), study.envs, strict=True):
-        ax.plot(env.factor, env.time_s, "o-", color="tab:blue", label="time")
-        ax.set_xlabel("inflation factor (sphere radius / minimum radius)")
-        ax.set_ylabel(f"time to check {study.n_samples} samples (s)", color="tab:blue")
-        ax.set_ylim(0, 1.15 * env.time_s.max())
-        fn_ax = ax.twinx()
-        fn_ax.plot(env.factor, env.false_negatives, "s-", color="tab:red", label="false negatives")
-        fn_ax.set_ylabel("false negatives", color="tab:red")
-        fn_ax.set_ylim(0, max(1, env.false_negatives.max()) * 1.15)
-        fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-        fp_ax = ax.twinx()
-        fp_ax.spines["right"].set_position(("outward", 55))
-        fp_ax.plot(
-            env.factor, env.false_positives, "^--", color="tab:green", label="false positives"
-        )
-        fp_ax.set_ylabel("false positives", color="tab:green")
-        fp_ax.set_ylim(0, max(1, env.false_positives.max()) * 1.15)
-        handles = [a.get_lines()[0] for a in (ax, fn_ax, fp_ax)]
-        ax.legend(handles, [h.get_label() for h in handles], loc="upper left", fontsize=8)
-        ax.set_title(f"environment {env.env_idx}: factor 1.0 is the ground truth")
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=150)
+    with figure_saved(fig, path, dpi=150):
+        for ax, env in zip(np.atleast_1d(axes), study.envs, strict=True):
+            ax.plot(env.factor, env.time_s, "o-", color="tab:blue", label="time")
+            ax.set_xlabel("inflation factor (sphere radius / minimum radius)")
+            ax.set_ylabel(f"time to check {study.n_samples} samples (s)", color="tab:blue")
+            ax.set_ylim(0, 1.15 * env.time_s.max())
+            fn_ax = ax.twinx()
+            fn_ax.plot(
+                env.factor, env.false_negatives, "s-", color="tab:red", label="false negatives"
+            )
+            fn_ax.set_ylabel("false negatives", color="tab:red")
+            fn_ax.set_ylim(0, max(1, env.false_negatives.max()) * 1.15)
+            fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+            fp_ax = ax.twinx()
+            fp_ax.spines["right"].set_position(("outward", 55))
+            fp_ax.plot(
+                env.factor, env.false_positives, "^--", color="tab:green", label="false positives"
+            )
+            fp_ax.set_ylabel("false positives", color="tab:green")
+            fp_ax.set_ylim(0, max(1, env.false_positives.max()) * 1.15)
+            handles = [a.get_lines()[0] for a in (ax, fn_ax, fp_ax)]
+            ax.legend(handles, [h.get_label() for h in handles], loc="upper left", fontsize=8)
+            ax.set_title(f"environment {env.env_idx}: factor 1.0 is the ground truth")
+            ax.grid(alpha=0.3)
+        fig.tight_layout()
+    return [path]
 
 
 def to_json(study: InflationStudy) -> dict:
@@ -340,14 +345,7 @@ def to_json(study: InflationStudy) -> dict:
     return out
 
 
-def write(study: InflationStudy, path) -> None:
-    """Write :func:`to_json` of the study to ``path`` atomically."""
-    write_json(path, to_json(study))
-
-
-def save(study: InflationStudy, out_dir) -> tuple[Path, Path]:
-    """Write inflation_study.png (:func:`draw`) and inflation_study.json into ``out_dir``."""
-    figure, data = Path(out_dir) / "inflation_study.png", Path(out_dir) / "inflation_study.json"
-    draw(study, figure)
-    write(study, data)
-    return figure, data
+def save(study: InflationStudy, out_dir) -> list[Path]:
+    """The figure of :func:`draw`, then inflation_study.json (:func:`to_json`), in ``out_dir``."""
+    figures = draw(study, out_dir)
+    return [*figures, write_json(Path(out_dir) / "inflation_study.json", to_json(study))]

@@ -1,12 +1,14 @@
 """P1/P2 of spec 4.3: PRM path cost against the number of milestones n and against runtime.
 
-Every point (n, k rule, seed), n = 100, 200, ..., 700, is a fresh PRM run between the spec's start
-and goal, the roadmap ``PRMController.run_PRM(n, k(n))`` builds: the symmetric k-nearest-neighbour
-graph of n milestones, made by one ``add_to_graph`` call after ``reset``, then a query. Following
-the spec's TIP, the samples are drawn in advance: per seed, the milestones are sampled once, in
-timed chunks of 100, and the run at n uses the first n of them, so the runs of one seed are nested
-in their milestones (not in their edges: k changes with n for most rules, and every run connects
-from scratch).
+Every point (n, k rule, seed), n = 100, 200, ..., 700, is a fresh PRM run between the map's START
+and GOAL (twoD/map_mp.json: the spec's start and goal), the roadmap
+``PRMController.run_PRM(n, k(n))`` builds: the symmetric k-nearest-neighbour graph of n
+milestones, made by one ``add_to_graph`` call after ``reset``, then a query. Following the spec's
+TIP, the samples are drawn in advance: per seed, the milestones are sampled once, in timed chunks
+of 100, and the run at n uses the first n of them (``PRMController.sweep``, whose runs are
+``PRMController.plan`` on those milestones), so the runs of one seed are nested in their
+milestones (not in their edges: k changes with n for most rules, and every run connects from
+scratch).
 
 Timing (``runtime_s``) is the full cost of that one run: the time to sample its n milestones (the
 sum of the timed chunks it uses, so every rule pays for the sampling, although the samples are
@@ -17,6 +19,7 @@ query.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -25,13 +28,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from outputs import save_figure  # noqa: E402
+from outputs import figure_saved, write_json  # noqa: E402
 from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k  # noqa: E402
 
 NS = tuple(range(100, 701, 100))
 RULES = K_RULES
-START = (0.78, -0.78, 0.0, 0.0)
-GOAL = (0.8, 0.8, 0.3, 0.5)
 RULE_LABELS = {
     "5": "k = 5",
     "10": "k = 10",
@@ -48,15 +49,41 @@ TIMING_DOC = (
 )
 
 
-def run_study(
+@dataclass
+class PRMStudy:
+    """The runs of the study and the query they share.
+
+    Attributes
+    ----------
+    start, goal : ndarray (dof,)
+        The query configurations, radians.
+    dof : int
+        Dimension of the configuration space (for the k rules).
+    runs : list of dict
+        One per (seed, k rule, n): n, k_rule, k, seed, cost (None when no path), runtime_s,
+        success, edges.
+    """
+
+    start: np.ndarray
+    goal: np.ndarray
+    dof: int
+    runs: list[dict]
+
+    @property
+    def summary(self) -> list[dict]:
+        """``summarise`` of the runs: one row per (k rule, n)."""
+        return summarise(self.runs)
+
+
+def compute(
     bb,
-    start=START,
-    goal=GOAL,
+    start=None,
+    goal=None,
     ns: Sequence[int] = NS,
     rules: Sequence[str] = RULES,
     seeds: Sequence[int] = range(5),
     progress: Callable[[str], None] | None = None,
-) -> list[dict]:
+) -> PRMStudy:
     """Run the PRM for every seed, k rule and n; see the module docstring for the timing.
 
     Each seed is one ``PRMController.sweep`` (the runs behind the course's ``create_graph``) on
@@ -65,21 +92,29 @@ def run_study(
     Parameters
     ----------
     bb : building blocks (the planner interface of ``twoD.prm``)
-    start, goal : (dof,) array_like, query configurations (radians)
+    start, goal : (dof,) array_like, query configurations (radians); default the START and GOAL
+        of ``bb.env``, the map
     ns : increasing positive ints, the milestone counts; each is a fresh run on the first n
         milestones of its seed
     rules : k rules understood by ``twoD.prm.resolve_k``
     seeds : seeds of the milestone samples, one independent repetition each
-    progress : called with one line of text per (seed, rule)
-
-    Returns
-    -------
-    list of dict
-        One per run: n, k_rule, k, seed, cost (None when no path), runtime_s, success, edges.
+    progress : called with one line of text before the work and one per (seed, rule)
     """
+    if start is None or goal is None:
+        env = bb.env
+        if env.start is None or env.goal is None:
+            raise ValueError(f"{env.path}: the map needs START and GOAL for the PRM study")
+        start = env.start if start is None else start
+        goal = env.goal if goal is None else goal
     ns = check_ns(ns)
     for rule in rules:
         resolve_k(rule, ns[0], bb.dof)  # reject an unknown rule before any work
+    seeds = list(seeds)
+    if progress and seeds:
+        progress(
+            f"n = {ns[0]}..{ns[-1]}, k rules {', '.join(map(str, rules))}, "
+            f"seeds {seeds[0]}..{seeds[-1]} ..."
+        )
     runs = []
     for seed in seeds:
 
@@ -95,7 +130,7 @@ def run_study(
         for run in prm.sweep(ns, rules, report):
             runs.append({"n": run["n"], "k_rule": run["k_rule"], "k": run["k"], "seed": int(seed)})
             runs[-1].update(run)
-    return runs
+    return PRMStudy(np.asarray(start, dtype=float), np.asarray(goal, dtype=float), bb.dof, runs)
 
 
 def summarise(runs: list[dict]) -> list[dict]:
@@ -127,19 +162,20 @@ def summarise(runs: list[dict]) -> list[dict]:
     return out
 
 
-def study_json(runs: list[dict], start=START, goal=GOAL, dof: int = 4) -> dict:
+def to_json(study: PRMStudy) -> dict:
     """Content of ``prm_study.json``: settings, k rules with their rounding, runs, summary."""
+    runs = study.runs
     rules = list(dict.fromkeys(r["k_rule"] for r in runs))
     return {
-        "start": list(map(float, start)),
-        "goal": list(map(float, goal)),
-        "dof": dof,
+        "start": list(map(float, study.start)),
+        "goal": list(map(float, study.goal)),
+        "dof": study.dof,
         "ns": sorted({r["n"] for r in runs}),
         "seeds": sorted({r["seed"] for r in runs}),
         "k_rules": {rule: K_RULE_DOC[rule] for rule in rules if rule in K_RULE_DOC},
         "timing": TIMING_DOC,
         "runs": runs,
-        "summary": summarise(runs),
+        "summary": study.summary,
     }
 
 
@@ -147,58 +183,59 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
     fig, (top, bottom) = plt.subplots(
         2, 1, figsize=(8, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
-    rules = list(dict.fromkeys(row["k_rule"] for row in summary))
-    for i, rule in enumerate(rules):
-        rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
-        colour = f"C{i}"
-        # On the n axis, rules that coincide (k = 5 and ceil(ln n) at n = 100, say) would hide
-        # each other: shift each rule sideways by a few units of n.
-        dodge = (i - (len(rules) - 1) / 2) * 4.0 if x_key == "n" else 0.0
-        x = np.array([r[x_key] for r in rows], dtype=float) + dodge
-        ok = [r for r in rows if r["successes"]]
-        xo = np.array([r[x_key] for r in ok], dtype=float) + dodge
-        mean = np.array([r["cost_mean"] for r in ok], dtype=float)
-        # The spread is the range over the seeds that found a path, shown as asymmetric bars.
-        yerr = np.array(
-            [[r["cost_mean"] - r["cost_min"], r["cost_max"] - r["cost_mean"]] for r in ok]
+    with figure_saved(fig, out_png, dpi=130):
+        rules = list(dict.fromkeys(row["k_rule"] for row in summary))
+        for i, rule in enumerate(rules):
+            rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
+            colour = f"C{i}"
+            # On the n axis, rules that coincide (k = 5 and ceil(ln n) at n = 100, say) would hide
+            # each other: shift each rule sideways by a few units of n.
+            dodge = (i - (len(rules) - 1) / 2) * 4.0 if x_key == "n" else 0.0
+            x = np.array([r[x_key] for r in rows], dtype=float) + dodge
+            ok = [r for r in rows if r["successes"]]
+            xo = np.array([r[x_key] for r in ok], dtype=float) + dodge
+            mean = np.array([r["cost_mean"] for r in ok], dtype=float)
+            # The spread is the range over the seeds that found a path, shown as asymmetric bars.
+            yerr = np.array(
+                [[r["cost_mean"] - r["cost_min"], r["cost_max"] - r["cost_mean"]] for r in ok]
+            )
+            kwargs = {
+                "color": colour,
+                "marker": "o",
+                "capsize": 3,
+                "label": RULE_LABELS.get(rule, rule),
+            }
+            if x_key == "runtime_mean":
+                kwargs["xerr"] = np.array([r["runtime_std"] for r in ok])
+            top.errorbar(xo, mean, yerr=yerr.T if len(ok) else None, **kwargs)
+            bottom.plot(x, [100 * r["success_rate"] for r in rows], "o-", color=colour, ms=4)
+        runs = max((r["runs"] for r in summary), default=0)
+        top.set_ylabel("path cost (joint-space length, rad)")
+        top.set_title(title)
+        top.grid(alpha=0.3)
+        top.legend(fontsize=8)
+        top.text(
+            0.01,
+            0.01,
+            f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds"
+            + ("; rules shifted sideways by a few n to stay visible" if x_key == "n" else ""),
+            transform=top.transAxes,
+            fontsize=7,
         )
-        kwargs = {
-            "color": colour,
-            "marker": "o",
-            "capsize": 3,
-            "label": RULE_LABELS.get(rule, rule),
-        }
+        bottom.set_ylabel("success (%)")
+        bottom.set_ylim(-5, 105)
+        bottom.set_xlabel(xlabel)
+        bottom.grid(alpha=0.3)
         if x_key == "runtime_mean":
-            kwargs["xerr"] = np.array([r["runtime_std"] for r in ok])
-        top.errorbar(xo, mean, yerr=yerr.T if len(ok) else None, **kwargs)
-        bottom.plot(x, [100 * r["success_rate"] for r in rows], "o-", color=colour, ms=4)
-    runs = max((r["runs"] for r in summary), default=0)
-    top.set_ylabel("path cost (joint-space length, rad)")
-    top.set_title(title)
-    top.grid(alpha=0.3)
-    top.legend(fontsize=8)
-    top.text(
-        0.01,
-        0.01,
-        f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds"
-        + ("; rules shifted sideways by a few n to stay visible" if x_key == "n" else ""),
-        transform=top.transAxes,
-        fontsize=7,
-    )
-    bottom.set_ylabel("success (%)")
-    bottom.set_ylim(-5, 105)
-    bottom.set_xlabel(xlabel)
-    bottom.grid(alpha=0.3)
-    if x_key == "runtime_mean":
-        bottom.set_xscale("log")
-    fig.tight_layout()
-    save_figure(fig, out_png, dpi=130)
+            bottom.set_xscale("log")
+        fig.tight_layout()
     return Path(out_png)
 
 
-def plot_study(summary: list[dict], out_dir: str | Path) -> list[Path]:
-    """Draw P1 (cost vs n) and P2 (cost vs runtime) from ``summarise`` rows; return the PNGs."""
+def draw(study: PRMStudy, out_dir: str | Path) -> list[Path]:
+    """prm_p1.png (cost vs n) and prm_p2.png (cost vs runtime) in ``out_dir``."""
     out_dir = Path(out_dir)
+    summary = study.summary
     p1 = _draw(
         summary, "n", "number of milestones n", "P1: PRM path cost vs n", out_dir / "prm_p1.png"
     )
@@ -212,9 +249,21 @@ def plot_study(summary: list[dict], out_dir: str | Path) -> list[Path]:
     return [p1, p2]
 
 
+def save(study: PRMStudy, out_dir: str | Path) -> list[Path]:
+    """The figures of :func:`draw`, then prm_study.json (:func:`to_json`), in ``out_dir``."""
+    return [*draw(study, out_dir), write_json(Path(out_dir) / "prm_study.json", to_json(study))]
+
+
 def median_cost(summary: list[dict], rule: str = "10logn", n: int = 700) -> float | None:
     """The median path cost over seeds at (rule, n), as quoted in the writeup."""
     for row in summary:
         if row["k_rule"] == rule and row["n"] == n:
             return row["cost_median"]
     return None
+
+
+def headline(study: PRMStudy, rule: str = "10logn", n: int = 700) -> str:
+    """The median cost at (rule, n), the number the writeup leads with, as a line of text."""
+    median = median_cost(study.summary, rule, n)
+    shown = "no path" if median is None else f"{median:.3f} rad"
+    return f"median cost at n = {n}, {K_RULE_DOC.get(rule, f'k rule {rule}')}: {shown}"

@@ -44,6 +44,7 @@ a solid of revolution: k pieces pi (R^2 s - s^3 / 12) plus two end caps.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import matplotlib
 
@@ -53,7 +54,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import quad  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
-from outputs import save_figure, write_json  # noqa: E402
+from outputs import figure_saved, write_json  # noqa: E402
 
 LENGTH = 10.0  # cylinder length in units of its radius r
 SPHERE_COUNTS = (1, 2, 5, 10)
@@ -205,9 +206,17 @@ class CoverResult:
     max_lateral_area_ratio: float
 
 
+@dataclass
+class SphereCoverStudy:
+    """The covers, one per k in the order asked, and the seed of their checks."""
+
+    covers: list[CoverResult]
+    seed: int
+
+
 def compute(
     counts=SPHERE_COUNTS, n_points: int = 100_000, n_volume: int = 400_000, seed: int = 0
-) -> list[CoverResult]:
+) -> SphereCoverStudy:
     """Build the cover for each k and verify it.
 
     Parameters
@@ -247,12 +256,20 @@ def compute(
                 max_lateral_area_ratio=max_lateral_area_ratio(k),
             )
         )
-    return results
+    return SphereCoverStudy(results, int(seed))
 
 
-def draw(results: list[CoverResult], path) -> None:
-    """Side view (plane y = 0) of each cover: the cylinder's section, the spheres' great circles."""
+def draw(study: SphereCoverStudy, out_dir) -> list[Path]:
+    """sphere_cover.png in ``out_dir``: a side view (plane y = 0) of each cover, the cylinder's
+    section and the spheres' great circles."""
+    path = Path(out_dir) / "sphere_cover.png"
     fig, axes = plt.subplots(2, 2, figsize=(9, 6.5))
+    with figure_saved(fig, path, dpi=150):
+        _draw_covers(fig, axes, study.covers)
+    return [path]
+
+
+def _draw_covers(fig, axes, results: list[CoverResult]) -> None:
     for ax, res in zip(axes.ravel(), results, strict=False):
         ax.add_patch(plt.Rectangle((0, -1), LENGTH, 2, color="tab:gray", alpha=0.5, lw=0))
         for c in res.centres:
@@ -271,10 +288,9 @@ def draw(results: list[CoverResult], path) -> None:
         ax.set_visible(False)
     fig.suptitle("Covering a cylinder (radius r, length 10 r) with k equal spheres")
     fig.tight_layout()
-    save_figure(fig, path, dpi=150)
 
 
-def to_json(results: list[CoverResult], seed: int = 0) -> dict:
+def to_json(study: SphereCoverStudy) -> dict:
     """The covers as the JSON object the writeup quotes, keyed by k; lengths in units of r."""
     return {
         str(res.k): {
@@ -289,12 +305,12 @@ def to_json(results: list[CoverResult], seed: int = 0) -> dict:
             "shrunk_1pct_uncovered_random_points": res.shrunk_uncovered_random,
             "shrunk_1pct_rim_point_uncovered": res.shrunk_uncovered_rim,
             "max_lateral_area_ratio": res.max_lateral_area_ratio,
-            "seed": seed,
+            "seed": study.seed,
         }
-        for res in results
+        for res in study.covers
     }
 
 
-def write(results: list[CoverResult], path, seed: int = 0) -> None:
-    """Write :func:`to_json` of the covers to ``path`` atomically."""
-    write_json(path, to_json(results, seed))
+def save(study: SphereCoverStudy, out_dir) -> list[Path]:
+    """The figure of :func:`draw`, then sphere_cover.json (:func:`to_json`), in ``out_dir``."""
+    return [*draw(study, out_dir), write_json(Path(out_dir) / "sphere_cover.json", to_json(study))]

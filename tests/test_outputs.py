@@ -54,3 +54,40 @@ def test_save_figure_writes_whole_and_closes_the_figure(tmp_path):
         save_figure(broken, tmp_path / "g.png", dpi=20, format="no-such-format")
     assert not plt.fignum_exists(broken.number)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+def test_figure_saved_writes_after_the_block_and_nothing_when_drawing_fails(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from outputs import figure_saved
+
+    fig, ax = plt.subplots()
+    with figure_saved(fig, tmp_path / "f.png", dpi=20):
+        ax.plot([0, 1], [0, 1])
+        assert not (tmp_path / "f.png").exists()  # written only once the drawing is done
+    assert (tmp_path / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not plt.fignum_exists(fig.number)
+    broken = plt.figure()
+    with pytest.raises(RuntimeError), figure_saved(broken, tmp_path / "g.png"):
+        raise RuntimeError("drawing failed")
+    assert not plt.fignum_exists(broken.number)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+def test_save_gif_writes_every_frame_whole(tmp_path):
+    import imageio.v3 as iio
+    import numpy as np
+
+    from outputs import save_gif
+
+    frames = [np.full((8, 10, 3), v, dtype=np.uint8) for v in (0, 120, 250)]
+    path = save_gif(tmp_path / "a.gif", frames, duration_ms=50)
+    read = iio.imread(path, index=None)
+    assert read.shape[:3] == (3, 8, 10)
+    assert [int(f[..., :3].mean()) for f in read] == [0, 120, 250]
+    with pytest.raises(ValueError):
+        save_gif(tmp_path / "b.gif", [], duration_ms=50)  # nothing to stack
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.gif"]

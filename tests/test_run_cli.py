@@ -1,26 +1,62 @@
-"""The command line: the `arm` subcommand, and bad input as one stderr line with exit status 2."""
+"""The command line, run.py: every subcommand end to end in a temporary folder, and bad input as
+one stderr line with exit status 2.
+
+Two ways of running it, shared by every test: ``cli`` / ``run_main`` call ``run.main(argv)`` in
+this process, ``run_process`` runs ``python run.py`` in a real one.
+"""
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
 
+import imageio.v3 as iio
+import numpy as np
 import pytest
 
 import run
+from exercises import ur5e_planning
+from tests.threeD.ur5e_paths import CONF1, CONF2, assert_valid_path, blocks
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.environment import QUERIES_DEG, Environment
+from threeD.kinematics import Transform, UR5e_PARAMS
 
 ROOT = Path(run.__file__).resolve().parent
 RING = [[130, 80], [80, 80], [80, 220], [220, 220], [220, 80], [170, 80], [170, 100]]
 
 
-def run_main(argv, capsys):
-    """run.main(argv) -> (status, stdout, stderr); parser errors exit via SystemExit."""
+def cli(argv) -> int:
+    """run.main(argv) in this process; a parser error's SystemExit gives its status."""
     try:
-        status = run.main(argv)
+        return run.main(argv)
     except SystemExit as exc:
-        status = exc.code
+        return exc.code
+
+
+def run_main(argv, capsys):
+    """cli(argv) -> (status, stdout, stderr)."""
+    status = cli(argv)
     out, err = capsys.readouterr()
     return status, out, err
+
+
+def run_process(argv, cwd=None) -> subprocess.CompletedProcess:
+    """``python run.py *argv`` in a real process, text output captured."""
+    return subprocess.run(
+        [sys.executable, str(ROOT / "run.py"), *argv],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+
+
+def read_json(path):
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+# --- arm, bad arguments and maps, --out --------------------------------------------------------
 
 
 def write(tmp_path, name, text):
@@ -121,13 +157,7 @@ def test_bad_maps(tmp_path, capsys, name, text, message):
 
 def test_bad_map_in_a_real_process(tmp_path):
     bad = write(tmp_path, "bad.json", "{not json")
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "run.py"), "arm", "0", "0", "0", "0", "--map", bad],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    proc = run_process(["arm", "0", "0", "0", "0", "--map", bad], cwd=tmp_path)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "invalid JSON at line 1, column 2" in proc.stderr
     assert "Traceback" not in proc.stderr and proc.stdout == ""
@@ -135,14 +165,264 @@ def test_bad_map_in_a_real_process(tmp_path):
 
 def test_out_that_is_a_file_is_one_line_and_exit_2(tmp_path, capsys):
     blocker = write(tmp_path, "out.txt", "not a folder")
-    assert run.main(["ball-volume", "--samples", "10", "--out", blocker]) == 2
+    assert cli(["ball-volume", "--samples", "10", "--out", blocker]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "is a file, not a folder" in err
     assert Path(blocker).read_text() == "not a folder"
 
 
 def test_help_lists_arm():
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "run.py"), "--help"], capture_output=True, text=True, timeout=60
-    )
+    proc = run_process(["--help"])
     assert proc.returncode == 0 and "arm" in proc.stdout
+
+
+# --- ball-volume, sphere-cover ----------------------------------------------------------------
+
+
+def test_command_line_writes_files_and_rejects_bad_input(tmp_path, capsys):
+    assert cli(["ball-volume", "--samples", "500", "--out", str(tmp_path)]) == 0
+    names = {"ball_volume.png", "ball_volume_connection.png", "ball_volume.json"}
+    assert {p.name for p in tmp_path.iterdir()} == names
+    out = capsys.readouterr().out
+    assert all(f"wrote {tmp_path / n}" in out for n in names)
+    assert cli(["ball-volume", "--samples", "0", "--out", str(tmp_path)]) == 2
+    assert "number of samples" in capsys.readouterr().err
+
+
+def test_command_line_writes_files(tmp_path, capsys):
+    assert cli(["sphere-cover", "--samples", "500", "--out", str(tmp_path)]) == 0
+    assert {p.name for p in tmp_path.iterdir()} == {"sphere_cover.png", "sphere_cover.json"}
+    assert f"wrote {tmp_path / 'sphere_cover.json'}" in capsys.readouterr().out
+    assert cli(["sphere-cover", "--samples", "0", "--out", str(tmp_path)]) == 2
+
+
+# --- tether -----------------------------------------------------------------------------------
+
+
+def test_tether_subcommand_writes_figure_gif_and_numbers(tmp_path, capsys):
+    assert cli(["tether", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for name in ("tether.png", "tether_many.png", "tether.gif", "tether.json"):
+        assert f"wrote {tmp_path / name}" in out and (tmp_path / name).stat().st_size > 0
+    data = json.loads((tmp_path / "tether.json").read_text())
+    example, many = data["example"], data["many"]
+    assert many["obstacles"] >= 10 and many["gh_nodes"] > example["gh_nodes"]
+    growth = [row["gh_nodes"] for row in many["gh_nodes_by_L"]]
+    assert growth == sorted(growth) and growth[-1] == many["gh_nodes"]
+    assert example["reachable"] and example["retract_vertices"] > 0
+    assert example["answer_length"] > math.dist(example["query"]["p_s"], example["query"]["p_t"])
+    assert cli(["tether", "--L", "-1", "--out", str(tmp_path)]) == 2
+    assert "L must be positive" in capsys.readouterr().err
+
+
+# --- prm, prm-study ---------------------------------------------------------------------------
+
+
+def test_cli_prm_writes_json_png_and_gif(tmp_path, capsys):
+    assert cli(["prm", "--n", "200", "--k", "10", "--seed", "1", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    names = ["prm.json", "prm_path.png", "prm_path.gif"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
+    for name in names:
+        assert f"wrote {tmp_path / name}" in out
+    data = json.loads((tmp_path / "prm.json").read_text())
+    assert (data["n"], data["k"], data["seed"], data["nodes"], data["success"]) == (
+        200,
+        10,
+        1,
+        202,
+        True,
+    )
+    assert data["path"][0] == [0.78, -0.78, 0.0, 0.0] and data["path"][-1] == [0.8, 0.8, 0.3, 0.5]
+    assert (tmp_path / "prm_path.gif").read_bytes()[:6] == b"GIF89a"
+
+
+def test_cli_prm_without_a_path_says_so_and_fails(tmp_path, capsys):
+    # One milestone and one neighbour each: seed 0 leaves the start and goal apart.
+    assert cli(["prm", "--n", "1", "--k", "1", "--out", str(tmp_path)]) == 1
+    assert "no path found" in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir()] == ["prm.json"]
+    data = json.loads((tmp_path / "prm.json").read_text())
+    assert data["success"] is False and data["cost"] is None and data["path"] is None
+
+
+@pytest.mark.parametrize(
+    "argv,message",
+    [
+        (["prm-study", "--seeds", "0"], "--seeds must be a positive integer"),
+        (["prm", "--k", "sqrt"], "unknown k rule"),
+        (["prm", "--n", "0"], "n must be a positive integer"),
+        (["prm", "--map", "nowhere.json"], "map file not found"),
+    ],
+)
+def test_cli_bad_input_is_one_line_and_status_2(argv, message, tmp_path, capsys):
+    assert cli([*argv, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+# --- ur5e, collision-demo, local-planner ------------------------------------------------------
+
+
+# What the spec asks each snapshot to show: colliding or not, and with what.
+EXPECTED = {
+    "inflation_1": (False, None),
+    "inflation_3": (True, "self"),
+    "self_free": (False, None),
+    "self_collision": (True, "self"),
+    "env1_free": (False, None),
+    "env1_wall": (True, "obstacles"),
+}
+
+
+def test_collision_demo_snapshots_and_verdicts(tmp_path, capsys):
+    assert cli(["collision-demo", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "collision_demo.json").read_text())
+    rows = {row["name"]: row for row in data["snapshots"]}
+    assert set(rows) == set(EXPECTED)
+    for name, (colliding, kind) in EXPECTED.items():
+        row = rows[name]
+        params = UR5e_PARAMS(inflation_factor=row["inflation"])
+        bb = BuildingBlocks3D(Transform(params), params, Environment(row["env"]))
+        assert bb.is_in_collision(row["configuration_rad"]) is colliding is row["in_collision"]
+        report = bb.collision_report(row["configuration_rad"])
+        kinds = {k for k, hits in report.items() if hits}
+        assert kinds == ({kind} if kind else set())
+        image = iio.imread(tmp_path / row["file"])
+        assert image.ndim == 3 and image.shape[1] > 400
+        assert row["file"].endswith(".png")
+    assert rows["inflation_1"]["configuration_rad"] == [
+        -0.694,
+        -1.376,
+        -2.212,
+        -1.122,
+        1.570,
+        -2.26,
+    ]
+    assert rows["env1_wall"]["env"] == rows["env1_free"]["env"] == 1
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_local_planner_rows(tmp_path):
+    assert cli(["local-planner", "--out", str(tmp_path), "--resolutions", "0.1", "1.3"]) == 0
+    data = json.loads((tmp_path / "local_planner.json").read_text())
+    rows = {(r["min_configs"], r["resolution"]): r for r in data["rows"]}
+    # ||conf2 - conf1|| = 1.2273 rad: 14 configurations at 0.1; 2 (min 2) or 3 (min 3) at 1.3.
+    assert data["joint_distance_rad"] == pytest.approx(math.radians(math.sqrt(4945)))
+    assert (rows[2, 0.1]["configs_checked"], rows[2, 0.1]["valid"]) == (14, False)
+    assert (rows[2, 1.3]["configs_checked"], rows[2, 1.3]["valid"]) == (2, True)
+    assert (rows[3, 1.3]["configs_checked"], rows[3, 1.3]["valid"]) == (3, False)
+    assert rows[3, 1.3]["colliding_indices"] == [1]
+
+
+def test_ur5e_command_in_degrees(tmp_path, capsys):
+    args = ["ur5e", "50", "-81", "95.5", "-105", "-90", "-10", "--deg", "--env", "1"]
+    assert cli([*args, "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "in collision" in out and "obstacles: wrist_3_link" in out
+    data = json.loads((tmp_path / "ur5e.json").read_text())
+    assert np.allclose(data["configuration_rad"], np.deg2rad([50, -81, 95.5, -105, -90, -10]))
+    assert data["in_collision"] is True and (tmp_path / "ur5e.png").is_file()
+
+
+@pytest.mark.parametrize("args", [["--env", "7"], ["--inflation", "0"], ["--inflation", "nan"]])
+def test_ur5e_bad_input_is_one_line_and_status_2(tmp_path, capsys, args):
+    status = cli(["ur5e", "0", "0", "0", "0", "0", "0", *args, "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "error" in err
+    assert not any(tmp_path.iterdir())
+
+
+# --- inflation-study --------------------------------------------------------------------------
+
+
+def test_command_line_rejects_bad_sample_count(tmp_path, capsys):
+    assert cli(["inflation-study", "--samples", "0", "--out", str(tmp_path)]) == 2
+    assert "number of samples" in capsys.readouterr().err
+    assert not tmp_path.exists() or not any(tmp_path.iterdir())
+
+
+def test_command_line_samples_file_is_recorded(tmp_path, capsys):
+    samples = np.random.default_rng(3).uniform(-3, 3, size=(120, 6))
+    np.save(tmp_path / "mine.npy", samples)
+    argv = ["inflation-study", "--samples-file", str(tmp_path / "mine.npy"), "--envs", "1"]
+    assert cli([*argv, "--out", str(tmp_path / "out")]) == 0
+    entry = json.loads((tmp_path / "out" / "inflation_study.json").read_text())["1"]
+    assert entry["samples_source"] == f"file {tmp_path / 'mine.npy'}" and entry["n_samples"] == 120
+    assert f"120 samples, file {tmp_path / 'mine.npy'}" in capsys.readouterr().out
+    np.save(tmp_path / "five.npy", np.zeros((10, 5)))
+    bad = ["inflation-study", "--samples-file", str(tmp_path / "five.npy")]
+    assert cli([*bad, "--out", str(tmp_path / "none")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "five.npy" in err and not (tmp_path / "none").exists()
+
+
+# --- ur5e-prm, ur5e-rrt -----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("command", "extra"),
+    [("ur5e-prm", ["--n", "150", "--k", "10"]), ("ur5e-rrt", ["--seed", "2"])],
+)
+def test_subcommand_plans_conf1_to_conf2_and_writes_its_json(tmp_path, capsys, command, extra):
+    assert cli([command, "--no-gif", "--out", str(tmp_path), *extra]) == 0
+    name = command.replace("-", "_")
+    data = read_json(tmp_path / f"{name}.json")
+    assert {"path", "cost", "runtime_s", "nodes", "edges"} <= set(data)
+    assert data["success"] is True and data["env"] == 1
+    assert data["edge_check"] == "certified"
+    path = np.array(data["path"])
+    assert_valid_path(path, 1, CONF1, CONF2)
+    assert data["cost"] == pytest.approx(blocks(1).compute_path_cost(path))
+    assert data["nodes"] >= len(path) and data["edges"] >= len(path) - 1
+    assert data["runtime_s"] > 0
+    assert f"wrote {tmp_path / f'{name}.json'}" in capsys.readouterr().out
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{name}.json"]
+
+
+def test_rrt_subcommand_writes_key_frames_and_gif(tmp_path):
+    assert cli(["ur5e-rrt", "--seed", "2", "--out", str(tmp_path)]) == 0
+    png = iio.imread(tmp_path / "ur5e_rrt.png")
+    assert png.ndim == 3 and png.shape[0] > 200 and png.shape[1] > 200
+    frames = iio.imread(tmp_path / "ur5e_rrt.gif", index=None)
+    assert 2 <= len(frames) <= ur5e_planning.GIF_FRAMES + 10
+    # The arm moves: the first and last frames differ.
+    assert np.any(frames[0] != frames[-1])
+
+
+def test_subcommand_with_own_start_and_goal_in_env_2(tmp_path):
+    start, goal = QUERIES_DEG[2]
+    argv = ["ur5e-rrt", "--env", "2", "--start", *map(str, goal), "--goal", *map(str, start)]
+    argv += ["--edge-check", "local-planner", "--resolution", "0.05"]
+    assert cli([*argv, "--no-gif", "--out", str(tmp_path)]) == 0
+    data = read_json(tmp_path / "ur5e_rrt.json")
+    assert data["edge_check"] == "local-planner" and data["resolution"] == 0.05
+    path = data["path"]
+    assert_valid_path(path, 2, np.deg2rad(goal), np.deg2rad(start))
+
+
+def test_subcommand_without_a_path_exits_1_and_says_so(tmp_path, capsys):
+    assert cli(["ur5e-rrt", "--max-iterations", "1", "--no-gif", "--out", str(tmp_path)]) == 1
+    data = read_json(tmp_path / "ur5e_rrt.json")
+    assert data["success"] is False and data["path"] is None and data["cost"] is None
+    assert "no path" in capsys.readouterr().err
+    assert not (tmp_path / "ur5e_rrt.gif").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["ur5e-rrt", "--env", "7"], "--env"),
+        (["ur5e-prm", "--n", "0"], "n must be a positive integer"),
+        (["ur5e-prm", "--k", "many"], "unknown k rule"),
+        (["ur5e-rrt", "--p-bias", "1.5"], "p_bias"),
+        (["ur5e-rrt", "--max-step", "0"], "max_step"),
+        (["ur5e-rrt", "--resolution", "-1"], "resolution"),
+        (["ur5e-prm", "--env", "2", "--start", "80", "-72", "101", "-120", "-90", "-10"], "start"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, message):
+    assert cli([*argv, "--no-gif", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())

@@ -19,13 +19,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import imageio.v2 as imageio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import to_rgb  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
-from outputs import atomic_path, timestamped_path  # noqa: E402
+from outputs import figure_saved, save_gif, timestamped_path  # noqa: E402
 from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch  # noqa: E402
 
@@ -173,7 +172,7 @@ def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) ->
 def save_views(path, scene: Scene, title: str | None = None, dpi: int = 80):
     """Write a PNG of ``scene``: perspective and top views, side by side. Returns the path."""
     fig = plt.figure(figsize=(10, 5))
-    try:
+    with figure_saved(fig, path, dpi=dpi):
         for i, (view, name) in enumerate(((VIEW, "perspective"), (TOP_VIEW, "from above"))):
             ax = fig.add_subplot(1, 2, i + 1, projection="3d")
             render(ax, scene, name, view)
@@ -183,10 +182,6 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = 80):
         if title:
             fig.suptitle(title, fontsize=10)
         fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.9, wspace=0.05)
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi)
-    finally:
-        plt.close(fig)
     return path
 
 
@@ -209,7 +204,7 @@ def save_key_frames(
     cols = 3
     rows = -(-len(picks) // cols)
     fig = plt.figure(figsize=(4 * cols, 3.8 * rows))
-    try:
+    with figure_saved(fig, path, dpi=dpi):
         for i, j in enumerate(picks):
             ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
             share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
@@ -217,10 +212,6 @@ def save_key_frames(
         if title:
             fig.suptitle(title, fontsize=10)
         fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.92, wspace=0.05)
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi)
-    finally:
-        plt.close(fig)
     return path
 
 
@@ -260,8 +251,7 @@ def save_path_gif(
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     finally:
         plt.close(fig)
-    with atomic_path(path) as tmp:
-        imageio.mimsave(tmp, images, duration=1000 / fps, loop=0)
+    save_gif(path, images, duration_ms=1000 / fps)
     return path
 
 

@@ -7,11 +7,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import imageio.v2 as imageio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from outputs import atomic_path  # noqa: E402
+from outputs import figure_saved, save_gif  # noqa: E402
 from twoD.tether import TetherPlanner, TetherQuery  # noqa: E402
 
 START_COLOUR, TARGET_COLOUR, PATH_COLOUR, CABLE_COLOUR = "tab:blue", "tab:green", "k", "tab:orange"
@@ -51,7 +50,7 @@ def draw_tether_query(
     """
     xlim, ylim = _limits(planner, bounds, [result.start_cable])
     fig, ax = plt.subplots(figsize=(6.4, 6.4))
-    try:
+    with figure_saved(fig, path, dpi=120, bbox_inches="tight"):
         _scene(ax, planner, xlim, ylim)
         s = result.start
         ax.plot(*s.cable.T, color=START_COLOUR, lw=2, zorder=3,
@@ -71,10 +70,6 @@ def draw_tether_query(
         verdict = "" if result.reachable else " (unreachable)"
         ax.set_title(f"Tethered robot, L = {planner.L:g}{verdict}")
         ax.legend(loc="best", fontsize=7, framealpha=0.9)
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    finally:
-        plt.close(fig)
     return Path(path)
 
 
@@ -103,8 +98,6 @@ def animate_tether_query(
             ax.set_title(f"step {k + 1}/{len(samples)}: {label}", fontsize=8)
             fig.canvas.draw()
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
-        with atomic_path(path) as tmp:
-            imageio.mimsave(tmp, images, duration=100, loop=0)  # ms per frame
     finally:
         plt.close(fig)
-    return Path(path)
+    return save_gif(path, images, duration_ms=100)

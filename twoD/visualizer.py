@@ -16,12 +16,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import imageio.v3 as iio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle, Wedge  # noqa: E402
 
-from outputs import atomic_path, timestamped_path  # noqa: E402
+from outputs import figure_saved, save_figure, save_gif, timestamped_path  # noqa: E402
 
 LINK_COLOR = "tab:blue"
 OBSTACLE_COLOR = "0.55"
@@ -106,19 +105,17 @@ def draw_view(ax, bb, q, alpha: float = 0.2):
     return wedge
 
 
-def plot_arm(env, bb, q, out_png: str | os.PathLike, title: str | None = None) -> None:
+def plot_arm(env, bb, q, out_png: str | os.PathLike, title: str | None = None) -> Path:
     """Save a PNG of the map with the arm at configuration q (4,) and, when the map has
-    inspection points, the end effector's field of view."""
+    inspection points, the end effector's field of view; return its path."""
     fig, ax = plt.subplots(figsize=(6, 6))
-    try:
+    with figure_saved(fig, out_png, dpi=100, bbox_inches="tight"):
         draw_map(ax, env)
         if len(env.inspection_points):
             draw_view(ax, bb, q)
         draw_arm(ax, bb, q)
         ax.set_title(title or "q = [" + ", ".join(f"{v:.3f}" for v in np.ravel(q)) + "]")
-        fig.savefig(out_png, dpi=100, bbox_inches="tight")
-    finally:
-        plt.close(fig)
+    return Path(out_png)
 
 
 def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
@@ -138,18 +135,16 @@ def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
         draw_arm(ax, bb, dense[idx], color=cmap(frac), alpha=1.0 if ends else 0.45, lw=2.5)
 
 
-def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> None:
+def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> Path:
     """Save a PNG of a (m, 4) path: the map, arm snapshots along the path (light to dark, the
-    start and goal drawn fully) and the end effector's trace."""
+    start and goal drawn fully) and the end effector's trace; return its path."""
     path = np.atleast_2d(np.asarray(path, dtype=float))
     fig, ax = plt.subplots(figsize=(6, 6))
-    try:
+    with figure_saved(fig, out_png, dpi=100, bbox_inches="tight"):
         draw_map(ax, env)
         draw_path(ax, bb, path, snapshots)
         ax.set_title(f"path of {len(path)} configurations, cost {bb.compute_path_cost(path):.3f}")
-        fig.savefig(out_png, dpi=100, bbox_inches="tight")
-    finally:
-        plt.close(fig)
+    return Path(out_png)
 
 
 def animate_path(
@@ -157,6 +152,7 @@ def animate_path(
 ) -> int:
     """Save a GIF of the arm moving along a (m, 4) path, interpolated to about ``frames``
     frames at a steady joint-space pace (``interpolate_path``); the end effector leaves a trace.
+    The file is written whole or not at all (``outputs.save_gif``).
 
     Returns the number of frames written.
     """
@@ -187,7 +183,7 @@ def animate_path(
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     finally:
         plt.close(fig)
-    iio.imwrite(out_gif, np.stack(images), extension=".gif", duration=1000 / fps, loop=0)
+    save_gif(out_gif, images, duration_ms=1000 / fps)
     return len(images)
 
 
@@ -235,13 +231,8 @@ class Visualizer:
             self.visualize_plan(plt, plan, "navy")
         self.visualize_robot(plt, config)
         if show_map:
-            fig = plt.gcf()
             path = timestamped_path(self._folder(), "map", ".png")
-            try:
-                with atomic_path(path) as tmp:
-                    fig.savefig(tmp, dpi=100, bbox_inches="tight")
-            finally:
-                plt.close(fig)
+            save_figure(plt.gcf(), path, dpi=100, bbox_inches="tight")
             print(f"saved {path}")
         return plt
 
@@ -289,7 +280,6 @@ class Visualizer:
             raise ValueError("plan is empty: there is no motion to animate")
         plan = np.atleast_2d(np.asarray(plan, dtype=float))
         path = timestamped_path(self._folder(), "plan", ".gif")
-        with atomic_path(path) as tmp:
-            animate_path(self.bb.env, self.bb, plan, tmp, frames=_plan_frames(self.bb, plan))
+        animate_path(self.bb.env, self.bb, plan, path, frames=_plan_frames(self.bb, plan))
         print(f"saved {path}")
         return path

@@ -78,24 +78,16 @@ def test_bad_input_raises_value_error():
 
 def test_json_keys_and_figure(tmp_path):
     study = bv.compute(n_samples=2_000, seed=0)
-    bv.write(study, tmp_path / "ball_volume.json")
+    written = bv.save(study, tmp_path)
+    names = ["ball_volume.png", "ball_volume_connection.png", "ball_volume.json"]
+    assert [p.name for p in written] == names
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
     data = json.loads((tmp_path / "ball_volume.json").read_text())
+    assert data == bv.to_json(study)
     assert data["d"] == list(range(2, 11))
     assert data["eps"] == [0.2, 0.1, 0.01]
     assert set(data["eta"]) == {"0.2", "0.1", "0.01"}
     assert data["eta"]["0.1"][0] == pytest.approx(0.19)
     assert set(data["monte_carlo"]["eta"]) == {"0.2", "0.1", "0.01"}
-    bv.draw(study, tmp_path / "ball_volume.png")
-    assert (tmp_path / "ball_volume.png").read_bytes()[:4] == b"\x89PNG"
-
-
-def test_command_line_writes_files_and_rejects_bad_input(tmp_path, capsys):
-    import run
-
-    assert run.main(["ball-volume", "--samples", "500", "--out", str(tmp_path)]) == 0
-    names = {"ball_volume.png", "ball_volume_connection.png", "ball_volume.json"}
-    assert {p.name for p in tmp_path.iterdir()} == names
-    out = capsys.readouterr().out
-    assert all(f"wrote {tmp_path / n}" in out for n in names)
-    assert run.main(["ball-volume", "--samples", "0", "--out", str(tmp_path)]) == 2
-    assert "number of samples" in capsys.readouterr().err
+    for png in written[:2]:
+        assert png.read_bytes()[:4] == b"\x89PNG"

@@ -88,23 +88,16 @@ def test_factors_must_start_with_ground_truth():
 
 
 def test_json_keys_and_figure(small_study, tmp_path):
-    inf.write(small_study, tmp_path / "inflation_study.json")
+    written = inf.save(small_study, tmp_path)
+    assert [p.name for p in written] == ["inflation_study.png", "inflation_study.json"]
     data = json.loads((tmp_path / "inflation_study.json").read_text())
+    assert data == inf.to_json(small_study)
     assert list(data) == ["0", "1"]
     for entry in data.values():
         for key in ("factor", "time_s", "in_collision", "false_negatives", "false_positives"):
             assert len(entry[key]) == 9
         assert entry["n_samples"] == 1500
-    inf.draw(small_study, tmp_path / "inflation_study.png")
     assert (tmp_path / "inflation_study.png").read_bytes()[:4] == b"\x89PNG"
-
-
-def test_command_line_rejects_bad_sample_count(tmp_path, capsys):
-    import run
-
-    assert run.main(["inflation-study", "--samples", "0", "--out", str(tmp_path)]) == 2
-    assert "number of samples" in capsys.readouterr().err
-    assert not tmp_path.exists() or not any(tmp_path.iterdir())
 
 
 # --- samples files: the course's random_samples_100k.npy or any (N, 6) array -------------------
@@ -162,20 +155,3 @@ def test_study_samples_prefers_the_course_file(tmp_path):
     samples, source = inf.study_samples(7, course_files=[tmp_path / "none.npy"])
     assert source == inf.STAND_IN and np.array_equal(samples, inf.random_samples(7))
     assert "stand-in" in inf.describe_samples(samples, source)
-
-
-def test_command_line_samples_file_is_recorded(tmp_path, capsys):
-    import run
-
-    samples = np.random.default_rng(3).uniform(-3, 3, size=(120, 6))
-    np.save(tmp_path / "mine.npy", samples)
-    argv = ["inflation-study", "--samples-file", str(tmp_path / "mine.npy"), "--envs", "1"]
-    assert run.main([*argv, "--out", str(tmp_path / "out")]) == 0
-    entry = json.loads((tmp_path / "out" / "inflation_study.json").read_text())["1"]
-    assert entry["samples_source"] == f"file {tmp_path / 'mine.npy'}" and entry["n_samples"] == 120
-    assert f"120 samples, file {tmp_path / 'mine.npy'}" in capsys.readouterr().out
-    np.save(tmp_path / "five.npy", np.zeros((10, 5)))
-    bad = ["inflation-study", "--samples-file", str(tmp_path / "five.npy")]
-    assert run.main([*bad, "--out", str(tmp_path / "none")]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "five.npy" in err and not (tmp_path / "none").exists()

@@ -6,7 +6,6 @@ import time
 import numpy as np
 import pytest
 
-import run
 from exercises import prm_study
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
@@ -43,10 +42,10 @@ class SlowSquare:
 
 
 def test_milestones_are_the_seeds_samples_in_chunks(arm):
-    prm = PRMController(prm_study.START, prm_study.GOAL, arm, seed=3)
+    prm = PRMController(arm.env.start, arm.env.goal, arm, seed=3)
     milestones, sample_s = prm.sample_milestones((100, 300))
     # The same generator drawn by hand: 100, then 200 more.
-    sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=3)
+    sampler = PRMController(arm.env.start, arm.env.goal, arm, seed=3)
     by_hand = np.vstack([sampler.gen_coords(100), sampler.gen_coords(200)])
     np.testing.assert_array_equal(milestones, by_hand)
     assert sample_s.shape == (2, 2) and sample_s[:, 0].tolist() == [100, 300]
@@ -56,7 +55,11 @@ def test_milestones_are_the_seeds_samples_in_chunks(arm):
 
 def test_points_are_fresh_run_prm_builds(arm):
     ns, rules, seeds = (100, 200, 300), ("5", "10logn"), (0, 1)
-    runs = prm_study.run_study(arm, ns=ns, rules=rules, seeds=seeds)
+    study = prm_study.compute(arm, ns=ns, rules=rules, seeds=seeds)
+    # The query is the map's START and GOAL.
+    np.testing.assert_array_equal(study.start, arm.env.start)
+    np.testing.assert_array_equal(study.goal, arm.env.goal)
+    runs = study.runs
     assert len(runs) == len(ns) * len(rules) * len(seeds)
     assert {tuple(sorted(r)) for r in runs} == {
         ("cost", "edges", "k", "k_rule", "n", "runtime_s", "seed", "success")
@@ -64,14 +67,14 @@ def test_points_are_fresh_run_prm_builds(arm):
     differs = 0
     for seed in seeds:
         # The seed's milestones drawn by hand, 100 at a time.
-        sampler = PRMController(prm_study.START, prm_study.GOAL, arm, seed=seed)
+        sampler = PRMController(arm.env.start, arm.env.goal, arm, seed=seed)
         milestones = np.vstack([sampler.gen_coords(100) for _ in ns])
         for rule in rules:
-            incremental = PRMController(prm_study.START, prm_study.GOAL, arm)
+            incremental = PRMController(arm.env.start, arm.env.goal, arm)
             for i, n in enumerate(ns):
                 k = resolve_k(rule, n, 4)
                 # run_PRM itself, fed the first n of those milestones instead of fresh samples.
-                prm = PRMController(prm_study.START, prm_study.GOAL, arm)
+                prm = PRMController(arm.env.start, arm.env.goal, arm)
                 prm.gen_coords = lambda m, q=milestones: q[:m]
                 path = prm.run_PRM(n, k)
                 (got,) = [r for r in runs if (r["seed"], r["k_rule"], r["n"]) == (seed, rule, n)]
@@ -87,7 +90,7 @@ def test_points_are_fresh_run_prm_builds(arm):
 
 
 def test_a_run_needs_enough_milestones(arm):
-    prm = PRMController(prm_study.START, prm_study.GOAL, arm, seed=0)
+    prm = PRMController(arm.env.start, arm.env.goal, arm, seed=0)
     milestones, _ = prm.sample_milestones((100,))
     with pytest.raises(ValueError, match="100 milestones given, 150 asked for"):
         prm.plan(150, 5, milestones)
@@ -98,9 +101,9 @@ def test_a_run_needs_enough_milestones(arm):
 def test_runtime_counts_sampling_connecting_and_query():
     bb = SlowSquare()
     ns = (100, 200, 300)
-    runs = prm_study.run_study(
+    runs = prm_study.compute(
         bb, start=[0.05, 0.05], goal=[0.95, 0.95], ns=ns, rules=("5", "10"), seeds=[0]
-    )
+    ).runs
     for rule in ("5", "10"):
         times = [r["runtime_s"] for r in runs if r["k_rule"] == rule]
         # Run i samples i + 1 chunks (each at least one sleeping validity call) and connects its
@@ -125,42 +128,53 @@ def test_summarise_by_hand():
 
 
 def test_json_documents_rounding_and_figures_are_written(arm, tmp_path):
-    runs = prm_study.run_study(arm, ns=(100, 200), rules=("logn", "kprm"), seeds=(0,))
-    data = prm_study.study_json(runs)
+    study = prm_study.compute(arm, ns=(100, 200), rules=("logn", "kprm"), seeds=(0,))
+    data = prm_study.to_json(study)
+    assert data["start"] == [0.78, -0.78, 0.0, 0.0] and data["goal"] == [0.8, 0.8, 0.3, 0.5]
+    assert data["runs"] == study.runs and data["summary"] == prm_study.summarise(study.runs)
     assert data["k_rules"]["logn"] == "k = ceil(ln n)"
     assert "ceil(e (1 + 1/d) ln n)" in data["k_rules"]["kprm"]
     assert "sample" in data["timing"]
     json.dumps(data)  # plain JSON types only
-    pngs = prm_study.plot_study(data["summary"], tmp_path)
+    pngs = prm_study.draw(study, tmp_path)
     assert [p.name for p in pngs] == ["prm_p1.png", "prm_p2.png"]
     for p in pngs:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(x.name for x in tmp_path.iterdir()) == ["prm_p1.png", "prm_p2.png"]
+    written = prm_study.save(study, tmp_path / "saved")
+    assert [p.name for p in written] == ["prm_p1.png", "prm_p2.png", "prm_study.json"]
+    assert json.loads(written[-1].read_text()) == data
 
 
 def test_bad_study_arguments(arm):
     with pytest.raises(ValueError, match="increasing"):
-        prm_study.run_study(arm, ns=(200, 100), rules=("5",), seeds=(0,))
+        prm_study.compute(arm, ns=(200, 100), rules=("5",), seeds=(0,))
     with pytest.raises(ValueError, match="unknown k rule"):
-        prm_study.run_study(arm, ns=(100,), rules=("sqrt",), seeds=(0,))
+        prm_study.compute(arm, ns=(100,), rules=("sqrt",), seeds=(0,))
 
 
-@pytest.mark.parametrize(
-    "argv,message",
-    [
-        (["prm-study", "--seeds", "0"], "--seeds must be a positive integer"),
-        (["prm", "--k", "sqrt"], "unknown k rule"),
-        (["prm", "--n", "0"], "n must be a positive integer"),
-        (["prm", "--map", "nowhere.json"], "map file not found"),
-    ],
-)
-def test_cli_bad_input_is_one_line_and_status_2(argv, message, tmp_path, capsys):
-    assert run.main([*argv, "--out", str(tmp_path)]) == 2
-    err = capsys.readouterr().err
-    assert message in err and err.count("\n") == 1
+def test_the_query_is_the_maps_unless_given(tmp_path):
+    bare = tmp_path / "bare.json"
+    bare.write_text('{"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": []}')
+    arm = BuildingBlocks2D(MapEnvironment(bare))
+    with pytest.raises(ValueError, match="bare.json: the map needs START and GOAL"):
+        prm_study.compute(arm, ns=(100,), rules=("5",), seeds=(0,))
+    study = prm_study.compute(
+        arm, [0.5, 0, 0, 0], [1.0, 0, 0, 0], ns=(100,), rules=("5",), seeds=(0,)
+    )
+    assert study.start.tolist() == [0.5, 0, 0, 0] and study.runs[0]["success"]
 
 
-def hand_study() -> dict:
+def test_headline_is_the_median_over_the_seeds_with_a_path():
+    study = hand_study()
+    # k = ceil(10 ln n) at n = 300: seed 0 costs 7, seed 1 found no path.
+    assert (
+        prm_study.headline(study, n=300) == "median cost at n = 300, k = ceil(10 ln n): 7.000 rad"
+    )
+    assert prm_study.headline(study) == "median cost at n = 700, k = ceil(10 ln n): no path"
+
+
+def hand_study() -> prm_study.PRMStudy:
     """Two rules, two seeds, n = 100, 200, 300; costs chosen so every count is known.
 
     k = 5: seed 0 costs 10, 9.5, 9; seed 1 none, 12, 13 (one rise).
@@ -186,13 +200,14 @@ def hand_study() -> dict:
         for (rule, seed), row in costs.items()
         for n, c in zip((100, 200, 300), row, strict=True)
     ]
-    return prm_study.study_json(runs)
+    env = MapEnvironment()
+    return prm_study.PRMStudy(env.start, env.goal, 4, runs)
 
 
 def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
     from report.extract import generate
 
-    (tmp_path / "prm_study.json").write_text(json.dumps(hand_study()))
+    (tmp_path / "prm_study.json").write_text(json.dumps(prm_study.to_json(hand_study())))
     v = generate(tmp_path, ["prm_study.json"]).text
     # Steps where both runs found a path: k = 5 seed 0: 2, seed 1: 1; 10 ln n seed 0: 2, seed 1: 1.
     assert (v["prm.seedrises"], v["prm.seedsteps"]) == ("1", "6")
@@ -218,10 +233,10 @@ def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
 
 def test_create_graph_is_the_study_on_the_spec_rules(arm):
     # The course's P1/P2 helper and the study run the same fresh runs on the same milestones.
-    graph = PRMController(prm_study.START, prm_study.GOAL, arm, seed=2).create_graph(
+    graph = PRMController(arm.env.start, arm.env.goal, arm, seed=2).create_graph(
         base_number=100, how_many_to_add=100, num_searches=2
     )
-    runs = prm_study.run_study(arm, ns=(100, 200), rules=SPEC_K_RULES, seeds=[2])
+    runs = prm_study.compute(arm, ns=(100, 200), rules=SPEC_K_RULES, seeds=[2]).runs
     assert list(graph) == list(SPEC_K_RULES) == ["5", "10", "logn", "10logn", "n/10"]
     for rule, rows in graph.items():
         mine = [r for r in runs if r["k_rule"] == rule]

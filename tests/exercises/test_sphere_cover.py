@@ -93,22 +93,15 @@ def test_bad_count_raises():
 
 
 def test_json_keys_and_figure(tmp_path):
-    results = sc.compute(n_points=2000, n_volume=20_000, seed=0)
-    sc.write(results, tmp_path / "sphere_cover.json")
+    study = sc.compute(n_points=2000, n_volume=20_000, seed=0)
+    written = sc.save(study, tmp_path)
+    assert [p.name for p in written] == ["sphere_cover.png", "sphere_cover.json"]
     data = json.loads((tmp_path / "sphere_cover.json").read_text())
+    assert data == sc.to_json(study)
     assert list(data) == ["1", "2", "5", "10"]
     for k, entry in data.items():
         assert {"centres", "radius", "excess_volume_ratio"} <= set(entry)
         assert len(entry["centres"]) == int(k)
         assert entry["all_covered"] and entry["shrunk_1pct_rim_point_uncovered"]
-    sc.draw(results, tmp_path / "sphere_cover.png")
+        assert entry["seed"] == 0
     assert (tmp_path / "sphere_cover.png").read_bytes()[:4] == b"\x89PNG"
-
-
-def test_command_line_writes_files(tmp_path, capsys):
-    import run
-
-    assert run.main(["sphere-cover", "--samples", "500", "--out", str(tmp_path)]) == 0
-    assert {p.name for p in tmp_path.iterdir()} == {"sphere_cover.png", "sphere_cover.json"}
-    assert f"wrote {tmp_path / 'sphere_cover.json'}" in capsys.readouterr().out
-    assert run.main(["sphere-cover", "--samples", "0", "--out", str(tmp_path)]) == 2

@@ -436,39 +436,3 @@ def test_arm_invalid_goal_is_named(arm):
     env, bb = arm
     with pytest.raises(ValueError, match="goal configuration"):
         PRMController(env.start, [np.pi, 0, 0, 0], bb)  # the arm points out of the map
-
-
-def test_cli_prm_writes_json_png_and_gif(tmp_path, capsys):
-    import json
-
-    import run
-
-    assert run.main(["prm", "--n", "200", "--k", "10", "--seed", "1", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    names = ["prm.json", "prm_path.png", "prm_path.gif"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
-    for name in names:
-        assert f"wrote {tmp_path / name}" in out
-    data = json.loads((tmp_path / "prm.json").read_text())
-    assert (data["n"], data["k"], data["seed"], data["nodes"], data["success"]) == (
-        200,
-        10,
-        1,
-        202,
-        True,
-    )
-    assert data["path"][0] == [0.78, -0.78, 0.0, 0.0] and data["path"][-1] == [0.8, 0.8, 0.3, 0.5]
-    assert (tmp_path / "prm_path.gif").read_bytes()[:6] == b"GIF89a"
-
-
-def test_cli_prm_without_a_path_says_so_and_fails(tmp_path, capsys):
-    import json
-
-    import run
-
-    # One milestone and one neighbour each: seed 0 leaves the start and goal apart.
-    assert run.main(["prm", "--n", "1", "--k", "1", "--out", str(tmp_path)]) == 1
-    assert "no path found" in capsys.readouterr().err
-    assert [p.name for p in tmp_path.iterdir()] == ["prm.json"]
-    data = json.loads((tmp_path / "prm.json").read_text())
-    assert data["success"] is False and data["cost"] is None and data["path"] is None

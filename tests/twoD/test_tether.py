@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 import shapely
 
-from run import main
 from twoD.homotopy import reduce_word, segment_free, segment_word
 from twoD.tether import HERE, TetherPlanner, load_tether_map, planner_for
 
@@ -271,22 +270,3 @@ def write_map(tmp_path, **changes):
 def test_map_errors(tmp_path, changes, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         load_tether_map(write_map(tmp_path, **changes))
-
-
-# --- command line -------------------------------------------------------------------------------
-
-
-def test_tether_subcommand_writes_figure_gif_and_numbers(tmp_path, capsys):
-    assert main(["tether", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    for name in ("tether.png", "tether_many.png", "tether.gif", "tether.json"):
-        assert f"wrote {tmp_path / name}" in out and (tmp_path / name).stat().st_size > 0
-    data = json.loads((tmp_path / "tether.json").read_text())
-    example, many = data["example"], data["many"]
-    assert many["obstacles"] >= 10 and many["gh_nodes"] > example["gh_nodes"]
-    growth = [row["gh_nodes"] for row in many["gh_nodes_by_L"]]
-    assert growth == sorted(growth) and growth[-1] == many["gh_nodes"]
-    assert example["reachable"] and example["retract_vertices"] > 0
-    assert example["answer_length"] > math.dist(example["query"]["p_s"], example["query"]["p_t"])
-    assert main(["tether", "--L", "-1", "--out", str(tmp_path)]) == 2
-    assert "L must be positive" in capsys.readouterr().err

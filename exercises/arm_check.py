@@ -1,0 +1,98 @@
+"""Is one configuration of the planar arm valid, and if not why (spec 4.2): verdict, JSON, PNG.
+
+The configuration is four joint angles in radians, the map's START when none is given
+(twoD/map_mp.json by default). The reasons are those of
+``BuildingBlocks2D.invalidity_reasons``: joint limits, out of bounds, obstacle, self-collision.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from outputs import write_json
+from twoD.building_blocks import BuildingBlocks2D
+from twoD.environment import HERE, MapEnvironment
+
+MAP = HERE / "map_mp.json"
+
+
+@dataclass
+class ArmCheck:
+    """The verdict on one configuration.
+
+    Attributes
+    ----------
+    map_path : Path
+        The map, as given.
+    q : list of 4 floats
+        Joint angles, radians.
+    reasons : list of str
+        Why the configuration is invalid; empty when it is valid.
+    joints : ndarray (4, 2)
+        Positions of the joints after the base and of the end effector, map units.
+    bb : BuildingBlocks2D
+        The arm on its map (for the picture).
+    """
+
+    map_path: Path
+    q: list
+    reasons: list[str]
+    joints: np.ndarray
+    bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def valid(self) -> bool:
+        return not self.reasons
+
+    @property
+    def verdict(self) -> str:
+        """ "valid", or "invalid: " and the reasons."""
+        return "valid" if self.valid else "invalid: " + ", ".join(self.reasons)
+
+
+def compute(q=None, map_path=MAP) -> ArmCheck:
+    """The verdict on ``q`` (4,) [rad], by default the START of the map ``map_path``."""
+    if q is not None:
+        q = [float(v) for v in q]
+        if not all(math.isfinite(v) for v in q):
+            raise ValueError(f"joint angles must be finite numbers in radians, got {q}")
+    env = MapEnvironment(map_path)
+    if q is None:
+        if env.start is None:
+            raise ValueError(f"{map_path}: the map has no START; give the joint angles Q1..Q4")
+        q = env.start.tolist()
+    bb = BuildingBlocks2D(env)
+    return ArmCheck(
+        Path(map_path), q, bb.invalidity_reasons(q), bb.compute_forward_kinematics(q), bb
+    )
+
+
+def to_json(check: ArmCheck) -> dict:
+    """Content of ``arm.json``: the map, the configuration, the verdict, the joints, the PNG."""
+    return {
+        "map": str(check.map_path),
+        "q_rad": check.q,
+        "valid": check.valid,
+        "reasons": check.reasons,
+        "joints": check.joints.tolist(),
+        "file": "arm.png",
+    }
+
+
+def draw(check: ArmCheck, out_dir) -> list[Path]:
+    """arm.png in ``out_dir``: the map and the arm, titled with the angles and the verdict."""
+    from twoD import visualizer
+
+    shown = ", ".join(f"{v:.3f}" for v in check.q)
+    png = Path(out_dir) / "arm.png"
+    bb = check.bb
+    return [visualizer.plot_arm(bb.env, bb, check.q, png, title=f"q = [{shown}]: {check.verdict}")]
+
+
+def save(check: ArmCheck, out_dir) -> list[Path]:
+    """The figure of :func:`draw`, then arm.json (:func:`to_json`), in ``out_dir``."""
+    return [*draw(check, out_dir), write_json(Path(out_dir) / "arm.json", to_json(check))]

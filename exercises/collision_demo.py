@@ -1,0 +1,180 @@
+"""The UR5e collision examples of spec 5.2.2c and 5.2.3: verdicts, what collides, snapshots.
+
+``check`` gives the verdict of one configuration (colliding or not, within the joint limits or
+not, and the contacts of ``BuildingBlocks3D.collision_report``); ``draw_verdict`` its PNG
+snapshot (perspective and top views). The demo runs them on the spec's examples (``CASES``); the
+``ur5e`` subcommand of run.py runs them on one configuration of the user's (``save_verdict``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from outputs import write_json
+from threeD.building_blocks import BuildingBlocks3D
+
+# Snapshots of sections 5.2.2c, 5.2.3a and 5.2.3b: name, configuration [rad], env, inflation.
+CASES = [
+    ("inflation_1", [-0.694, -1.376, -2.212, -1.122, 1.570, -2.26], 0, 1.0),
+    ("inflation_3", [-0.694, -1.376, -2.212, -1.122, 1.570, -2.26], 0, 3.0),
+    ("self_free", [0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0], 0, 1.0),
+    ("self_collision", [0.0, -1.5708, 2.9, 0.6, 0.0, 0.0], 0, 1.0),
+    # Reaching in front of the wall (+x side); the midpoint of 5.2.4's conf1 -> conf2, in it.
+    ("env1_free", [1.9, -1.2, 1.4, -1.8, -1.5708, 0.0], 1, 1.0),
+    ("env1_wall", [0.872665, -1.413717, 1.666789, -1.832596, -1.570796, -0.174533], 1, 1.0),
+]
+
+
+@dataclass
+class Verdict:
+    """The collision verdict of one configuration.
+
+    Attributes
+    ----------
+    conf : ndarray (6,)
+        Joint angles, radians.
+    env : int
+        Environment index, 0..3.
+    inflation : float
+        Sphere inflation factor of the arm's model.
+    in_collision, within_limits : bool
+        ``BuildingBlocks3D.is_in_collision`` and ``within_limits`` of ``conf``.
+    collisions : dict
+        ``BuildingBlocks3D.collision_report``: self, floor and obstacle contacts.
+    name : str or None
+        The example's name (its snapshot is ``collision_<name>.png``), None for the ``ur5e``
+        subcommand's configuration (``ur5e.png``).
+    bb : BuildingBlocks3D
+        The building blocks that gave the verdict (for the snapshot).
+    """
+
+    conf: np.ndarray
+    env: int
+    inflation: float
+    in_collision: bool
+    within_limits: bool
+    collisions: dict
+    name: str | None = None
+    bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def text(self) -> str:
+        """ "in collision" or "collision free", and whether the joint limits are left."""
+        text = "in collision" if self.in_collision else "collision free"
+        if not self.within_limits:
+            text += ", outside the joint limits [-pi, pi]"
+        return text
+
+    @property
+    def title(self) -> str:
+        """The snapshot's title."""
+        if self.name is None:
+            return f"env {self.env}, inflation {self.inflation:g}: {self.text}"
+        return f"{self.name}: env {self.env}, inflation {self.inflation:g}, {self.text}"
+
+    @property
+    def file(self) -> str:
+        """File name of the snapshot."""
+        return "ur5e.png" if self.name is None else f"collision_{self.name}.png"
+
+    def contacts(self) -> list[str]:
+        """One line per kind of contact: self pairs, floor links, obstacles by link."""
+        lines = [f"self: {a} - {b}" for a, b in self.collisions["self"]]
+        lines += [f"floor: {link}" for link in self.collisions["floor"]]
+        by_link: dict[str, list[int]] = {}
+        for hit in self.collisions["obstacles"]:
+            by_link.setdefault(hit["link"], []).append(hit["obstacle"])
+        lines += [f"obstacles: {link} - spheres {ids}" for link, ids in by_link.items()]
+        return lines
+
+
+def check(conf, env: int = 0, inflation: float = 1.0, name: str | None = None) -> Verdict:
+    """The verdict of ``conf`` (6,) [rad] in environment ``env`` at sphere ``inflation``."""
+    bb = BuildingBlocks3D.for_env(env, inflation)
+    conf = np.asarray(conf, dtype=float)
+    return Verdict(
+        conf=conf,
+        env=env,
+        inflation=inflation,
+        in_collision=bb.is_in_collision(conf),
+        within_limits=bb.within_limits(conf),
+        collisions=bb.collision_report(conf),
+        name=name,
+        bb=bb,
+    )
+
+
+def verdict_json(verdict: Verdict) -> dict:
+    """Content of ``ur5e.json``: the configuration, its verdict, its contacts, its snapshot."""
+    return {
+        "configuration_rad": verdict.conf.tolist(),
+        "env": verdict.env,
+        "inflation": verdict.inflation,
+        "in_collision": verdict.in_collision,
+        "within_limits": verdict.within_limits,
+        "collisions": verdict.collisions,
+        "file": verdict.file,
+    }
+
+
+def draw_verdict(verdict: Verdict, out_dir) -> Path:
+    """The snapshot of the verdict's configuration, ``out_dir / verdict.file``."""
+    from threeD import visualizer
+
+    bb = verdict.bb
+    path = Path(out_dir) / verdict.file
+    return visualizer.save_snapshot(path, bb.transform, bb.env, verdict.conf, verdict.title)
+
+
+def save_verdict(verdict: Verdict, out_dir) -> list[Path]:
+    """The snapshot (``draw_verdict``), then ur5e.json (``verdict_json``), in ``out_dir``."""
+    png = draw_verdict(verdict, out_dir)
+    return [png, write_json(Path(out_dir) / "ur5e.json", verdict_json(verdict))]
+
+
+@dataclass
+class CollisionDemo:
+    """The verdicts of the spec's examples, in the order of ``CASES``."""
+
+    snapshots: list[Verdict]
+
+
+def compute(cases=CASES, progress: Callable[[str], None] | None = None) -> CollisionDemo:
+    """``check`` every (name, configuration [rad], env, inflation) of ``cases``.
+
+    ``progress`` is called with the verdict of each and a line per kind of contact.
+    """
+    snapshots = []
+    for name, conf, env, inflation in cases:
+        verdict = check(conf, env, inflation, name)
+        if progress:
+            progress(f"{name}: env {env}, inflation {inflation:g}: {verdict.text}")
+            for line in verdict.contacts():
+                progress(f"  {line}")
+        snapshots.append(verdict)
+    return CollisionDemo(snapshots)
+
+
+def to_json(demo: CollisionDemo) -> dict:
+    """Content of ``collision_demo.json``: per example its name and ``verdict_json``, whose
+    ``within_limits`` it leaves out (the spec's examples all lie within the limits)."""
+    rows = []
+    for verdict in demo.snapshots:
+        row = {"name": verdict.name, **verdict_json(verdict)}
+        del row["within_limits"]
+        rows.append(row)
+    return {"snapshots": rows}
+
+
+def draw(demo: CollisionDemo, out_dir) -> list[Path]:
+    """The snapshot of every example, ``collision_<name>.png`` in ``out_dir``."""
+    return [draw_verdict(verdict, out_dir) for verdict in demo.snapshots]
+
+
+def save(demo: CollisionDemo, out_dir) -> list[Path]:
+    """The snapshots of :func:`draw`, then collision_demo.json (:func:`to_json`)."""
+    return [*draw(demo, out_dir), write_json(Path(out_dir) / "collision_demo.json", to_json(demo))]

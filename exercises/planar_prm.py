@@ -1,0 +1,95 @@
+"""PRM of the planar arm between the map's START and GOAL (spec 4.3): JSON, PNG and GIF.
+
+One ``PRMController.plan`` of n milestones with k neighbours (a number or a rule of
+``twoD.prm.resolve_k``) on twoD/map_mp.json by default; the cost is the joint-space length of
+the path in radians, the run time in seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from outputs import write_json
+from twoD.building_blocks import BuildingBlocks2D
+from twoD.environment import HERE, MapEnvironment
+from twoD.prm import PlanResult, PRMController, resolve_k
+
+MAP = HERE / "map_mp.json"
+
+
+@dataclass
+class PlanarPlan:
+    """One PRM run: its settings (n, the k rule and the k it gives, seed) and its result."""
+
+    map_path: Path
+    n: int
+    k_rule: str
+    k: int
+    seed: int
+    result: PlanResult
+    bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
+
+
+def compute(
+    map_path=MAP,
+    n: int = 700,
+    k_rule="10logn",
+    seed: int = 0,
+    progress: Callable[[str], None] | None = None,
+) -> PlanarPlan:
+    """A fresh PRM of ``n`` milestones from the map's START to its GOAL; ``progress`` is called
+    with a line before the work and one after."""
+    env = MapEnvironment(map_path)
+    if env.start is None or env.goal is None:
+        raise ValueError(f"{map_path}: the map needs START and GOAL for the PRM")
+    bb = BuildingBlocks2D(env)
+    k = resolve_k(k_rule, n, bb.dof)
+    if progress:
+        progress(f"n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
+    result = PRMController(env.start, env.goal, bb, seed=seed).plan(n, k)
+    if progress:
+        progress(f"{result.nodes} nodes, {result.edges} edges, {result.runtime_s:.2f} s")
+    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb)
+
+
+def to_json(plan: PlanarPlan) -> dict:
+    """Content of ``prm.json``: the settings, the outcome and the path (radians)."""
+    result = plan.result
+    return {
+        "map": str(plan.map_path),
+        "n": plan.n,
+        "k_rule": plan.k_rule,
+        "k": plan.k,
+        "seed": plan.seed,
+        "success": result.success,
+        "cost": result.cost,
+        "nodes": result.nodes,
+        "edges": result.edges,
+        "runtime_s": result.runtime_s,
+        "path": None if result.path is None else result.path.tolist(),
+    }
+
+
+def draw(plan: PlanarPlan, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """prm_path.png (the path's arm snapshots and trace) and prm_path.gif (the arm moving along
+    it) in ``out_dir``; nothing without a path."""
+    path = plan.result.path
+    if path is None:
+        return []
+    from twoD import visualizer
+
+    bb = plan.bb
+    png, gif = Path(out_dir) / "prm_path.png", Path(out_dir) / "prm_path.gif"
+    visualizer.plot_path(bb.env, bb, path, png)
+    if progress:
+        progress("animating the path ...")
+    visualizer.animate_path(bb.env, bb, path, gif)
+    return [png, gif]
+
+
+def save(plan: PlanarPlan, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """The figures of :func:`draw`, then prm.json (:func:`to_json`), in ``out_dir``."""
+    figures = draw(plan, out_dir, progress)
+    return [*figures, write_json(Path(out_dir) / "prm.json", to_json(plan))]

@@ -1,0 +1,122 @@
+"""The tethered robot's evidence (section 3): G_h and a query on two maps, G_h's growth with L.
+
+The example map (twoD/map_tether.json) is solved at its own cable length L or a given one; the
+second map (twoD/map_tether_many.json, 12 obstacles) gives the graph sizes and times of a
+larger scene, and its G_h is rebuilt for L = 0.75, 0.875 and 1 times its L (``SWEEP``) to show
+how the graph grows with the cable. ``twoD.tether.solve_map`` does the solving and holds what the
+JSON quotes of each map; lengths are in map units, times in seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from outputs import write_json
+from twoD import tether
+
+EXAMPLE_MAP = tether.HERE / "map_tether.json"
+MANY_MAP = tether.HERE / "map_tether_many.json"
+SWEEP = (0.75, 0.875, 1.0)  # cable lengths of the growth sweep, in units of the map's L
+
+
+@dataclass
+class SolvedMap:
+    """One map, its planner, the answer to its query and ``tether.solve_map``'s summary."""
+
+    tmap: tether.TetherMap
+    planner: tether.TetherPlanner
+    result: tether.TetherQuery
+    summary: dict
+
+    @property
+    def bounds(self) -> tuple:
+        """((xmin, xmax), (ymin, ymax)) of the map, map units."""
+        return (self.tmap.env.xlimit, self.tmap.env.ylimit)
+
+
+@dataclass
+class TetherStudy:
+    """The example map, the second map and G_h's growth on it (``tether.gh_growth`` rows)."""
+
+    example: SolvedMap
+    many: SolvedMap
+    gh_nodes_by_L: list[dict]
+
+
+def solve(map_path, L: float | None = None, progress=None) -> SolvedMap:
+    """Load ``map_path``, build G_h at ``L`` (default the map's) and answer the map's query."""
+    tmap = tether.load_tether_map(map_path)
+    name = Path(map_path).name
+    say = progress or (lambda line: None)
+    say(f"{name}: building G_h, L = {L or tmap.L:g} ...")
+    planner, result, summary = tether.solve_map(tmap, L)
+    say(
+        f"{name}: visibility graph {planner.n_visibility_vertices} vertices, "
+        f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
+        f"{planner.build_seconds:.3f} s; query {result.seconds * 1e3:.1f} ms"
+    )
+    say(f"{name}: {summary['classes_at_target']} classes at the target")
+    if result.reachable:
+        say(
+            f"{name}: answer {result.length:.3f} through {len(result.path)} points, target word "
+            f"{list(result.target_word)}, cable {result.target.length:.3f}, retracting "
+            f"{result.retract} cable segments"
+        )
+    else:
+        say(f"{name}: {result.reason}")
+    return SolvedMap(tmap, planner, result, summary)
+
+
+def compute(
+    map_path=EXAMPLE_MAP,
+    L: float | None = None,
+    many_path=MANY_MAP,
+    progress: Callable[[str], None] | None = None,
+) -> TetherStudy:
+    """Solve the example map at ``L`` and the second map at its own L, then sweep the second
+    map's G_h over ``SWEEP``; ``progress`` is called with a line per step."""
+    example = solve(map_path, L, progress)
+    many = solve(many_path, None, progress)
+    lengths = [f * many.tmap.L for f in SWEEP]
+    if progress:
+        progress(f"{many.tmap.path.name}: G_h for L = {lengths} ...")
+    return TetherStudy(example, many, tether.gh_growth(many.tmap, lengths))
+
+
+def to_json(study: TetherStudy) -> dict:
+    """Content of ``tether.json``: the summary of each map, the second with the growth rows."""
+    return {
+        "example": study.example.summary,
+        "many": {**study.many.summary, "gh_nodes_by_L": study.gh_nodes_by_L},
+    }
+
+
+def draw(study: TetherStudy, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """tether.png and tether_many.png (each map's query: cables and motion) and, when the
+    example's target is reachable, tether.gif (its motion) in ``out_dir``."""
+    from twoD import tether_visualizer
+
+    out_dir = Path(out_dir)
+    written = [
+        tether_visualizer.draw_tether_query(s.planner, s.result, out_dir / f"{stem}.png", s.bounds)
+        for s, stem in ((study.example, "tether"), (study.many, "tether_many"))
+    ]
+    example = study.example
+    if example.result.reachable:
+        if progress:
+            progress("animating the motion ...")
+        gif = out_dir / "tether.gif"
+        written.append(
+            tether_visualizer.animate_tether_query(
+                example.planner, example.result, gif, bounds=example.bounds
+            )
+        )
+    return written
+
+
+def save(study: TetherStudy, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """The figures of :func:`draw`, then tether.json (:func:`to_json`), in ``out_dir``."""
+    figures = draw(study, out_dir, progress)
+    return [*figures, write_json(Path(out_dir) / "tether.json", to_json(study))]

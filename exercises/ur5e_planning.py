@@ -1,0 +1,236 @@
+"""Planning for the UR5e with the generic PRM and goal-biased RRT: JSON, key frames, GIF.
+
+The query is the example of the environment (``threeD.environment.query``: conf1 -> conf2 of
+section 5.2.4 in environments 0 and 1) unless a start or goal is given in degrees. Edges are
+checked as ``BuildingBlocks3D`` is told: "certified" (whole edges proven collision free) or
+"local-planner" (configurations ``resolution`` radians apart, section 5.2.4). Costs are in the
+weighted joint-space metric of ``BuildingBlocks3D.compute_distance``, times in seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from outputs import write_json
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.environment import query
+from twoD.prm import PRMController, resolve_k
+from twoD.rrt import RRTPlanner
+
+# About how many frames a path GIF has (rendering sets its run time), and the key frames its PNG
+# shows.
+GIF_FRAMES = 40
+KEY_FRAMES = 6
+EDGE_CHECKS = ("certified", "local-planner")
+
+
+@dataclass
+class UR5ePlan:
+    """One planning run and the path it found.
+
+    Attributes
+    ----------
+    command : str
+        "ur5e-prm" or "ur5e-rrt", also the stem of the files (with "_").
+    env : int
+        Environment index.
+    start, goal : ndarray (6,)
+        The query, radians.
+    settings : dict
+        The planner's settings as the JSON lists them (PRM: n, k_rule, k, seed; RRT: p_bias,
+        max_step, max_iterations, seed).
+    edge_check : str
+        One of ``EDGE_CHECKS``.
+    resolution : float
+        Local-planner step, radians.
+    path : ndarray (m, 6) or None
+        Configurations from start to goal, radians; None when no path was found.
+    cost, runtime_s, nodes, edges : float or None, float, int, int
+        Path cost (None without a path), wall-clock seconds, size of the roadmap or tree.
+    iterations : int or None
+        Samples the RRT drew (None for the PRM).
+    bb : BuildingBlocks3D
+        The building blocks planned with (for the pictures).
+    """
+
+    command: str
+    env: int
+    start: np.ndarray
+    goal: np.ndarray
+    settings: dict
+    edge_check: str
+    resolution: float
+    path: np.ndarray | None
+    cost: float | None
+    runtime_s: float
+    nodes: int
+    edges: int
+    iterations: int | None = None
+    bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def success(self) -> bool:
+        return self.path is not None
+
+    @property
+    def stem(self) -> str:
+        return self.command.replace("-", "_")
+
+
+def _query(env: int, start_deg, goal_deg) -> tuple[np.ndarray, np.ndarray]:
+    """The example query of ``env``, with the start and goal replaced where given (degrees)."""
+    start, goal = query(env)
+    if start_deg is not None:
+        start = np.deg2rad(start_deg)
+    if goal_deg is not None:
+        goal = np.deg2rad(goal_deg)
+    return start, goal
+
+
+def _blocks(env: int, edge_check: str, resolution: float, **kwargs) -> BuildingBlocks3D:
+    if edge_check not in EDGE_CHECKS:
+        raise ValueError(f"edge_check must be one of {list(EDGE_CHECKS)}, got {edge_check!r}")
+    certify = edge_check == "certified"
+    return BuildingBlocks3D.for_env(env, resolution=resolution, certify_edges=certify, **kwargs)
+
+
+def compute_prm(
+    env: int = 1,
+    n: int = 200,
+    k_rule="kprm",
+    seed: int = 0,
+    edge_check: str = "certified",
+    resolution: float = 0.1,
+    start_deg=None,
+    goal_deg=None,
+    progress: Callable[[str], None] | None = None,
+) -> UR5ePlan:
+    """A fresh PRM of ``n`` milestones, k from ``k_rule`` (``twoD.prm.resolve_k``), from start
+    to goal; ``progress`` is called with a line before the work."""
+    start, goal = _query(env, start_deg, goal_deg)
+    bb = _blocks(env, edge_check, resolution)
+    k = resolve_k(k_rule, n, bb.dof)
+    if progress:
+        progress(f"env {env}, n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
+    plan = PRMController(start, goal, bb, seed=seed).plan(n, k)
+    return UR5ePlan(
+        command="ur5e-prm",
+        env=env,
+        start=start,
+        goal=goal,
+        settings={"n": n, "k_rule": str(k_rule), "k": k, "seed": seed},
+        edge_check=edge_check,
+        resolution=resolution,
+        path=plan.path,
+        cost=plan.cost,
+        runtime_s=plan.runtime_s,
+        nodes=plan.nodes,
+        edges=plan.edges,
+        bb=bb,
+    )
+
+
+def compute_rrt(
+    env: int = 1,
+    p_bias: float = 0.05,
+    max_step: float = 0.5,
+    max_iterations: int = 20000,
+    seed: int = 0,
+    edge_check: str = "certified",
+    resolution: float = 0.1,
+    start_deg=None,
+    goal_deg=None,
+    progress: Callable[[str], None] | None = None,
+) -> UR5ePlan:
+    """A goal-biased RRT (goal bias ``p_bias``, extensions up to ``max_step`` in the UR5e's
+    weighted metric, at most ``max_iterations`` samples) from start to goal; ``progress`` is
+    called with a line before the work and with the tree's growth."""
+    start, goal = _query(env, start_deg, goal_deg)
+    bb = _blocks(env, edge_check, resolution, p_bias=p_bias, seed=seed)
+    if progress:
+        progress(f"env {env}, p_bias {p_bias:g}, max step {max_step:g}, seed {seed} ...")
+    planner = RRTPlanner(
+        bb, start, goal, max_step, sampler=bb.sample, max_iterations=max_iterations
+    )
+    grown = (lambda it, nodes: progress(f"{it} samples, {nodes} nodes")) if progress else None
+    res = planner.plan(grown)
+    settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
+    return UR5ePlan(
+        command="ur5e-rrt",
+        env=env,
+        start=start,
+        goal=goal,
+        settings={**settings, "seed": seed},
+        edge_check=edge_check,
+        resolution=resolution,
+        path=res.path,
+        cost=res.cost,
+        runtime_s=res.runtime_s,
+        nodes=res.nodes,
+        edges=res.nodes - 1,  # a tree
+        iterations=res.iterations,
+        bb=bb,
+    )
+
+
+def to_json(plan: UR5ePlan) -> dict:
+    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes."""
+    data = {
+        "command": plan.command,
+        "env": plan.env,
+        "start": plan.start.tolist(),
+        "goal": plan.goal.tolist(),
+        **plan.settings,
+        "edge_check": plan.edge_check,
+        "resolution": plan.resolution,
+        "success": plan.success,
+        "path": None if plan.path is None else plan.path.tolist(),
+        "cost": plan.cost,
+        "runtime_s": plan.runtime_s,
+    }
+    if plan.iterations is not None:
+        data["iterations"] = plan.iterations
+    data["nodes"], data["edges"] = plan.nodes, plan.edges
+    return data
+
+
+def summary_line(plan: UR5ePlan) -> str:
+    """One line on the path found: cost, length, roadmap or tree size, time."""
+    return (
+        f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, "
+        f"{plan.nodes} nodes, {plan.edges} edges, {plan.runtime_s:.2f} s"
+    )
+
+
+def draw(plan: UR5ePlan, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """``<stem>.png`` (``KEY_FRAMES`` key frames along the path) and ``<stem>.gif`` (about
+    ``GIF_FRAMES`` frames) in ``out_dir``; nothing without a path."""
+    if plan.path is None:
+        return []
+    from threeD import visualizer
+
+    bb, path = plan.bb, plan.path
+    title = f"{plan.command}, env {plan.env}: cost {plan.cost:.3f}"
+    png, gif = Path(out_dir) / f"{plan.stem}.png", Path(out_dir) / f"{plan.stem}.gif"
+    if progress:
+        progress("drawing key frames and the GIF ...")
+    visualizer.save_key_frames(png, bb.transform, bb.env, path, title, KEY_FRAMES)
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    step = max(0.1, length / GIF_FRAMES)
+    visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=step)
+    return [png, gif]
+
+
+def save(
+    plan: UR5ePlan,
+    out_dir,
+    figures: bool = True,
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
+    """With ``figures``, the pictures of :func:`draw`; then ``<stem>.json`` (:func:`to_json`)."""
+    written = draw(plan, out_dir, progress) if figures else []
+    return [*written, write_json(Path(out_dir) / f"{plan.stem}.json", to_json(plan))]
