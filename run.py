@@ -166,18 +166,15 @@ def cmd_inflation_study(args) -> int:
     return 0
 
 
-def _ur5e_query(args) -> dict:
+def _ur5e_query(args):
     """The query and edge-check options shared by ur5e-prm and ur5e-rrt."""
+    from exercises.ur5e_planning import Query
     from threeD.environment import QUERIES_DEG
 
     if args.env not in QUERIES_DEG:
         raise ValueError(f"--env must be one of {sorted(QUERIES_DEG)}, got {args.env}")
     options = ("env", "seed", "edge_check", "resolution")
-    return {
-        **{o: getattr(args, o) for o in options},
-        "start_deg": args.start,
-        "goal_deg": args.goal,
-    }
+    return Query(start_deg=args.start, goal_deg=args.goal, **{o: getattr(args, o) for o in options})
 
 
 def _ur5e_plan_done(args, plan) -> int:
@@ -198,10 +195,8 @@ def cmd_ur5e_prm(args) -> int:
     """PRM for the UR5e from start to goal (default: conf1 -> conf2 of 5.2.4 in env 1)."""
     from exercises import ur5e_planning
 
-    query = _ur5e_query(args)
-    plan = ur5e_planning.compute_prm(
-        n=args.n, k_rule=args.k, progress=_progress("ur5e-prm"), **query
-    )
+    say = _progress("ur5e-prm")
+    plan = ur5e_planning.compute_prm(_ur5e_query(args), args.n, args.k, progress=say)
     return _ur5e_plan_done(args, plan)
 
 
@@ -209,12 +204,9 @@ def cmd_ur5e_rrt(args) -> int:
     """Goal-biased RRT for the UR5e from start to goal (default: conf1 -> conf2 in env 1)."""
     from exercises import ur5e_planning
 
+    query, say = _ur5e_query(args), _progress("ur5e-rrt")
     plan = ur5e_planning.compute_rrt(
-        p_bias=args.p_bias,
-        max_step=args.max_step,
-        max_iterations=args.max_iterations,
-        progress=_progress("ur5e-rrt"),
-        **_ur5e_query(args),
+        query, args.p_bias, args.max_step, args.max_iterations, progress=say
     )
     return _ur5e_plan_done(args, plan)
 

@@ -50,7 +50,7 @@ def main() -> None:
 
     times, costs = [], []
     for seed in SEEDS:
-        prm = PRMController(prm_study.START, prm_study.GOAL, bb, seed=seed)
+        prm = PRMController(env.start, env.goal, bb, seed=seed)
         milestones, sample_s = prm.sample_milestones(prm_study.NS)
         plan = prm.plan(N, k, milestones)
         runtime = sample_s[:, 1].sum() + plan.runtime_s
@@ -66,9 +66,9 @@ def main() -> None:
     _print_summary(f"study points n = {N}, k = ceil(10 ln n)", times, costs)
 
     t0 = time.perf_counter()
-    runs = prm_study.run_study(bb, seeds=SEEDS)
+    study = prm_study.compute(bb, seeds=SEEDS)
     total = time.perf_counter() - t0
-    summary = prm_study.summarise(runs)
+    runs, summary = study.runs, study.summary
     median = prm_study.median_cost(summary, RULE, N)
     shown = "no path" if median is None else f"{median:.3f} rad"
     ok = sum(r["success"] for r in runs)

@@ -9,7 +9,7 @@ weighted joint-space metric of ``BuildingBlocks3D.compute_distance``, times in s
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,6 +28,54 @@ KEY_FRAMES = 6
 EDGE_CHECKS = ("certified", "local-planner")
 
 
+@dataclass(frozen=True)
+class Query:
+    """Where and how to plan, for either planner.
+
+    Attributes
+    ----------
+    env : int
+        Environment index, 0..3.
+    start_deg, goal_deg : sequence of 6 floats or None
+        Start and goal in degrees; None: the environment's example (``threeD.environment.query``).
+    seed : int
+        Seed of the planner's random choices.
+    edge_check : str
+        One of ``EDGE_CHECKS``.
+    resolution : float
+        Local-planner step, radians.
+    """
+
+    env: int = 1
+    start_deg: Sequence[float] | None = None
+    goal_deg: Sequence[float] | None = None
+    seed: int = 0
+    edge_check: str = "certified"
+    resolution: float = 0.1
+
+    def configurations(self) -> tuple[np.ndarray, np.ndarray]:
+        """Start and goal (6,), radians."""
+        start, goal = query(self.env)
+        if self.start_deg is not None:
+            start = np.deg2rad(self.start_deg)
+        if self.goal_deg is not None:
+            goal = np.deg2rad(self.goal_deg)
+        return start, goal
+
+    def blocks(self, **kwargs) -> BuildingBlocks3D:
+        """The UR5e's building blocks in ``env`` with this edge check; ``kwargs`` go to them."""
+        if self.edge_check not in EDGE_CHECKS:
+            raise ValueError(
+                f"edge_check must be one of {list(EDGE_CHECKS)}, got {self.edge_check!r}"
+            )
+        return BuildingBlocks3D.for_env(
+            self.env,
+            resolution=self.resolution,
+            certify_edges=self.edge_check == "certified",
+            **kwargs,
+        )
+
+
 @dataclass
 class UR5ePlan:
     """One planning run and the path it found.
@@ -36,17 +84,13 @@ class UR5ePlan:
     ----------
     command : str
         "ur5e-prm" or "ur5e-rrt", also the stem of the files (with "_").
-    env : int
-        Environment index.
+    query : Query
+        Where and how it planned.
     start, goal : ndarray (6,)
-        The query, radians.
+        The query's configurations, radians.
     settings : dict
-        The planner's settings as the JSON lists them (PRM: n, k_rule, k, seed; RRT: p_bias,
-        max_step, max_iterations, seed).
-    edge_check : str
-        One of ``EDGE_CHECKS``.
-    resolution : float
-        Local-planner step, radians.
+        The planner's own settings as the JSON lists them (PRM: n, k_rule, k; RRT: p_bias,
+        max_step, max_iterations).
     path : ndarray (m, 6) or None
         Configurations from start to goal, radians; None when no path was found.
     cost, runtime_s, nodes, edges : float or None, float, int, int
@@ -58,12 +102,10 @@ class UR5ePlan:
     """
 
     command: str
-    env: int
+    query: Query
     start: np.ndarray
     goal: np.ndarray
     settings: dict
-    edge_check: str
-    resolution: float
     path: np.ndarray | None
     cost: float | None
     runtime_s: float
@@ -81,112 +123,80 @@ class UR5ePlan:
         return self.command.replace("-", "_")
 
 
-def _query(env: int, start_deg, goal_deg) -> tuple[np.ndarray, np.ndarray]:
-    """The example query of ``env``, with the start and goal replaced where given (degrees)."""
-    start, goal = query(env)
-    if start_deg is not None:
-        start = np.deg2rad(start_deg)
-    if goal_deg is not None:
-        goal = np.deg2rad(goal_deg)
-    return start, goal
-
-
-def _blocks(env: int, edge_check: str, resolution: float, **kwargs) -> BuildingBlocks3D:
-    if edge_check not in EDGE_CHECKS:
-        raise ValueError(f"edge_check must be one of {list(EDGE_CHECKS)}, got {edge_check!r}")
-    certify = edge_check == "certified"
-    return BuildingBlocks3D.for_env(env, resolution=resolution, certify_edges=certify, **kwargs)
-
-
-def compute_prm(
-    env: int = 1,
-    n: int = 200,
-    k_rule="kprm",
-    seed: int = 0,
-    edge_check: str = "certified",
-    resolution: float = 0.1,
-    start_deg=None,
-    goal_deg=None,
-    progress: Callable[[str], None] | None = None,
-) -> UR5ePlan:
-    """A fresh PRM of ``n`` milestones, k from ``k_rule`` (``twoD.prm.resolve_k``), from start
-    to goal; ``progress`` is called with a line before the work."""
-    start, goal = _query(env, start_deg, goal_deg)
-    bb = _blocks(env, edge_check, resolution)
-    k = resolve_k(k_rule, n, bb.dof)
-    if progress:
-        progress(f"env {env}, n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
-    plan = PRMController(start, goal, bb, seed=seed).plan(n, k)
+def _plan(command: str, query: Query, bb, settings: dict, result, edges, iterations=None):
+    """The UR5ePlan of a planner's ``result`` (path, cost, runtime_s, nodes)."""
+    start, goal = query.configurations()
     return UR5ePlan(
-        command="ur5e-prm",
-        env=env,
+        command=command,
+        query=query,
         start=start,
         goal=goal,
-        settings={"n": n, "k_rule": str(k_rule), "k": k, "seed": seed},
-        edge_check=edge_check,
-        resolution=resolution,
-        path=plan.path,
-        cost=plan.cost,
-        runtime_s=plan.runtime_s,
-        nodes=plan.nodes,
-        edges=plan.edges,
+        settings=settings,
+        path=result.path,
+        cost=result.cost,
+        runtime_s=result.runtime_s,
+        nodes=result.nodes,
+        edges=edges,
+        iterations=iterations,
         bb=bb,
     )
 
 
+def compute_prm(
+    query: Query = Query(),
+    n: int = 200,
+    k_rule="kprm",
+    progress: Callable[[str], None] | None = None,
+) -> UR5ePlan:
+    """A fresh PRM of ``n`` milestones, k from ``k_rule`` (``twoD.prm.resolve_k``), for
+    ``query``; ``progress`` is called with a line before the work."""
+    start, goal = query.configurations()
+    bb = query.blocks()
+    k = resolve_k(k_rule, n, bb.dof)
+    if progress:
+        progress(f"env {query.env}, n = {n}, k = {k} (rule {k_rule}), seed {query.seed} ...")
+    plan = PRMController(start, goal, bb, seed=query.seed).plan(n, k)
+    settings = {"n": n, "k_rule": str(k_rule), "k": k}
+    return _plan("ur5e-prm", query, bb, settings, plan, edges=plan.edges)
+
+
 def compute_rrt(
-    env: int = 1,
+    query: Query = Query(),
     p_bias: float = 0.05,
     max_step: float = 0.5,
     max_iterations: int = 20000,
-    seed: int = 0,
-    edge_check: str = "certified",
-    resolution: float = 0.1,
-    start_deg=None,
-    goal_deg=None,
     progress: Callable[[str], None] | None = None,
 ) -> UR5ePlan:
     """A goal-biased RRT (goal bias ``p_bias``, extensions up to ``max_step`` in the UR5e's
-    weighted metric, at most ``max_iterations`` samples) from start to goal; ``progress`` is
-    called with a line before the work and with the tree's growth."""
-    start, goal = _query(env, start_deg, goal_deg)
-    bb = _blocks(env, edge_check, resolution, p_bias=p_bias, seed=seed)
+    weighted metric, at most ``max_iterations`` samples) for ``query``; ``progress`` is called
+    with a line before the work and with the tree's growth."""
+    start, goal = query.configurations()
+    bb = query.blocks(p_bias=p_bias, seed=query.seed)
     if progress:
-        progress(f"env {env}, p_bias {p_bias:g}, max step {max_step:g}, seed {seed} ...")
+        progress(
+            f"env {query.env}, p_bias {p_bias:g}, max step {max_step:g}, seed {query.seed} ..."
+        )
     planner = RRTPlanner(
         bb, start, goal, max_step, sampler=bb.sample, max_iterations=max_iterations
     )
     grown = (lambda it, nodes: progress(f"{it} samples, {nodes} nodes")) if progress else None
     res = planner.plan(grown)
     settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
-    return UR5ePlan(
-        command="ur5e-rrt",
-        env=env,
-        start=start,
-        goal=goal,
-        settings={**settings, "seed": seed},
-        edge_check=edge_check,
-        resolution=resolution,
-        path=res.path,
-        cost=res.cost,
-        runtime_s=res.runtime_s,
-        nodes=res.nodes,
-        edges=res.nodes - 1,  # a tree
-        iterations=res.iterations,
-        bb=bb,
-    )
+    # A tree has one edge fewer than nodes.
+    return _plan("ur5e-rrt", query, bb, settings, res, res.nodes - 1, res.iterations)
 
 
 def to_json(plan: UR5ePlan) -> dict:
     """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes."""
     data = {
         "command": plan.command,
-        "env": plan.env,
+        "env": plan.query.env,
         "start": plan.start.tolist(),
         "goal": plan.goal.tolist(),
         **plan.settings,
-        "edge_check": plan.edge_check,
-        "resolution": plan.resolution,
+        "seed": plan.query.seed,
+        "edge_check": plan.query.edge_check,
+        "resolution": plan.query.resolution,
         "success": plan.success,
         "path": None if plan.path is None else plan.path.tolist(),
         "cost": plan.cost,
@@ -214,7 +224,7 @@ def draw(plan: UR5ePlan, out_dir, progress: Callable[[str], None] | None = None)
     from threeD import visualizer
 
     bb, path = plan.bb, plan.path
-    title = f"{plan.command}, env {plan.env}: cost {plan.cost:.3f}"
+    title = f"{plan.command}, env {plan.query.env}: cost {plan.cost:.3f}"
     png, gif = Path(out_dir) / f"{plan.stem}.png", Path(out_dir) / f"{plan.stem}.gif"
     if progress:
         progress("drawing key frames and the GIF ...")

@@ -1,0 +1,41 @@
+"""The planar arm's demos: a configuration's verdict (default the map's START), a PRM's files."""
+
+import json
+
+import pytest
+
+from exercises import arm_check, planar_prm
+from twoD.environment import MapEnvironment
+
+
+def test_arm_check_defaults_to_the_maps_start(tmp_path):
+    check = arm_check.compute()
+    assert check.q == MapEnvironment().start.tolist() == [0.78, -0.78, 0.0, 0.0]
+    assert check.valid and check.verdict == "valid"
+    written = arm_check.save(check, tmp_path)
+    assert [p.name for p in written] == ["arm.png", "arm.json"]
+    data = json.loads(written[1].read_text())
+    assert list(data) == ["map", "q_rad", "valid", "reasons", "joints", "file"]
+    assert data == arm_check.to_json(check) and data["map"] == str(arm_check.MAP)
+
+
+def test_arm_check_reasons_and_a_map_without_start(tmp_path):
+    check = arm_check.compute([0.78, 0, 0, 0])
+    assert check.verdict == "invalid: obstacle" and not check.valid
+    bare = tmp_path / "bare.json"
+    bare.write_text('{"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": []}')
+    with pytest.raises(ValueError, match="the map has no START"):
+        arm_check.compute(map_path=bare)
+    assert arm_check.compute([0.5, 0, 0, 0], bare).valid
+
+
+def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
+    lines = []
+    plan = planar_prm.compute(n=1, k_rule="1", progress=lines.append)
+    assert lines[0] == "n = 1, k = 1 (rule 1), seed 0 ..." and len(lines) == 2
+    assert not plan.result.success
+    written = planar_prm.save(plan, tmp_path)
+    assert [p.name for p in written] == ["prm.json"]
+    data = json.loads(written[0].read_text())
+    keys = ["map", "n", "k_rule", "k", "seed", "success", "cost", "nodes", "edges", "runtime_s"]
+    assert list(data) == [*keys, "path"] and data["path"] is None

@@ -1,0 +1,60 @@
+"""UR5e planning results: the JSON of each planner, files only for a path, the query's source."""
+
+import json
+
+import numpy as np
+import pytest
+
+from exercises import ur5e_planning as up
+from threeD.environment import QUERIES_DEG, query
+
+PRM_KEYS = [
+    "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
+    "success", "path", "cost", "runtime_s", "nodes", "edges",
+]  # fmt: skip
+RRT_KEYS = [
+    "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
+    "edge_check", "resolution", "success", "path", "cost", "runtime_s", "iterations", "nodes",
+    "edges",
+]  # fmt: skip
+
+
+def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
+    prm = up.compute_prm(up.Query(env=1), n=1, k_rule="1")  # one milestone: no way around the wall
+    assert prm.path is None and not prm.success
+    data = up.to_json(prm)
+    assert list(data) == PRM_KEYS
+    assert (data["n"], data["k_rule"], data["k"], data["cost"]) == (1, "1", 1, None)
+    rrt = up.compute_rrt(up.Query(env=1), max_iterations=1)
+    assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == rrt.nodes - 1
+    assert up.draw(rrt, tmp_path) == []
+    written = up.save(rrt, tmp_path)
+    assert [p.name for p in written] == ["ur5e_rrt.json"]
+    assert json.loads(written[0].read_text()) == up.to_json(rrt)
+
+
+def test_the_query_is_the_environments_unless_given():
+    start, goal = query(2)
+    plan = up.compute_rrt(up.Query(env=2), max_iterations=1)
+    np.testing.assert_array_equal(plan.start, start)
+    np.testing.assert_array_equal(plan.goal, goal)
+    swapped = up.compute_rrt(
+        up.Query(env=2, start_deg=QUERIES_DEG[2][1], goal_deg=QUERIES_DEG[2][0]), max_iterations=1
+    )
+    np.testing.assert_array_equal(swapped.start, goal)
+    np.testing.assert_array_equal(swapped.goal, start)
+
+
+def test_progress_and_summary_line():
+    lines = []
+    plan = up.compute_prm(up.Query(env=0, seed=1), 60, "10", progress=lines.append)
+    assert lines == ["env 0, n = 60, k = 10 (rule 10), seed 1 ..."]
+    assert plan.success  # env 0 has no obstacles
+    assert up.summary_line(plan).startswith(
+        f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, {plan.nodes} nodes"
+    )
+
+
+def test_bad_edge_check_is_refused():
+    with pytest.raises(ValueError, match="edge_check"):
+        up.compute_prm(up.Query(edge_check="sometimes"))
