@@ -1,0 +1,246 @@
+"""Planning for the UR5e with the generic PRM and goal-biased RRT: JSON, key frames, GIF.
+
+The query is the example of the environment (``threeD.environment.query``: conf1 -> conf2 of
+section 5.2.4 in environments 0 and 1) unless a start or goal is given in degrees. Edges are
+checked as ``BuildingBlocks3D`` is told: "certified" (whole edges proven collision free) or
+"local-planner" (configurations ``resolution`` radians apart, section 5.2.4). Costs are in the
+weighted joint-space metric of ``BuildingBlocks3D.compute_distance``, times in seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from outputs import write_json
+from threeD.building_blocks import BuildingBlocks3D
+from threeD.environment import query
+from twoD.prm import PRMController, resolve_k
+from twoD.rrt import RRTPlanner
+
+# About how many frames a path GIF has (rendering sets its run time), and the key frames its PNG
+# shows.
+GIF_FRAMES = 40
+KEY_FRAMES = 6
+EDGE_CHECKS = ("certified", "local-planner")
+
+
+@dataclass(frozen=True)
+class Query:
+    """Where and how to plan, for either planner.
+
+    Attributes
+    ----------
+    env : int
+        Environment index, 0..3.
+    start_deg, goal_deg : sequence of 6 floats or None
+        Start and goal in degrees; None: the environment's example (``threeD.environment.query``).
+    seed : int
+        Seed of the planner's random choices.
+    edge_check : str
+        One of ``EDGE_CHECKS``.
+    resolution : float
+        Local-planner step, radians.
+    """
+
+    env: int = 1
+    start_deg: Sequence[float] | None = None
+    goal_deg: Sequence[float] | None = None
+    seed: int = 0
+    edge_check: str = "certified"
+    resolution: float = 0.1
+
+    def configurations(self) -> tuple[np.ndarray, np.ndarray]:
+        """Start and goal (6,), radians."""
+        start, goal = query(self.env)
+        if self.start_deg is not None:
+            start = np.deg2rad(self.start_deg)
+        if self.goal_deg is not None:
+            goal = np.deg2rad(self.goal_deg)
+        return start, goal
+
+    def blocks(self, **kwargs) -> BuildingBlocks3D:
+        """The UR5e's building blocks in ``env`` with this edge check; ``kwargs`` go to them."""
+        if self.edge_check not in EDGE_CHECKS:
+            raise ValueError(
+                f"edge_check must be one of {list(EDGE_CHECKS)}, got {self.edge_check!r}"
+            )
+        return BuildingBlocks3D.for_env(
+            self.env,
+            resolution=self.resolution,
+            certify_edges=self.edge_check == "certified",
+            **kwargs,
+        )
+
+
+@dataclass
+class UR5ePlan:
+    """One planning run and the path it found.
+
+    Attributes
+    ----------
+    command : str
+        "ur5e-prm" or "ur5e-rrt", also the stem of the files (with "_").
+    query : Query
+        Where and how it planned.
+    start, goal : ndarray (6,)
+        The query's configurations, radians.
+    settings : dict
+        The planner's own settings as the JSON lists them (PRM: n, k_rule, k; RRT: p_bias,
+        max_step, max_iterations).
+    path : ndarray (m, 6) or None
+        Configurations from start to goal, radians; None when no path was found.
+    cost, runtime_s, nodes, edges : float or None, float, int, int
+        Path cost (None without a path), wall-clock seconds, size of the roadmap or tree.
+    iterations : int or None
+        Samples the RRT drew (None for the PRM).
+    bb : BuildingBlocks3D
+        The building blocks planned with (for the pictures).
+    """
+
+    command: str
+    query: Query
+    start: np.ndarray
+    goal: np.ndarray
+    settings: dict
+    path: np.ndarray | None
+    cost: float | None
+    runtime_s: float
+    nodes: int
+    edges: int
+    iterations: int | None = None
+    bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def success(self) -> bool:
+        return self.path is not None
+
+    @property
+    def stem(self) -> str:
+        return self.command.replace("-", "_")
+
+
+def _plan(command: str, query: Query, bb, settings: dict, result, edges, iterations=None):
+    """The UR5ePlan of a planner's ``result`` (path, cost, runtime_s, nodes)."""
+    start, goal = query.configurations()
+    return UR5ePlan(
+        command=command,
+        query=query,
+        start=start,
+        goal=goal,
+        settings=settings,
+        path=result.path,
+        cost=result.cost,
+        runtime_s=result.runtime_s,
+        nodes=result.nodes,
+        edges=edges,
+        iterations=iterations,
+        bb=bb,
+    )
+
+
+def compute_prm(
+    query: Query = Query(),
+    n: int = 200,
+    k_rule="kprm",
+    progress: Callable[[str], None] | None = None,
+) -> UR5ePlan:
+    """A fresh PRM of ``n`` milestones, k from ``k_rule`` (``twoD.prm.resolve_k``), for
+    ``query``; ``progress`` is called with a line before the work."""
+    start, goal = query.configurations()
+    bb = query.blocks()
+    k = resolve_k(k_rule, n, bb.dof)
+    if progress:
+        progress(f"env {query.env}, n = {n}, k = {k} (rule {k_rule}), seed {query.seed} ...")
+    plan = PRMController(start, goal, bb, seed=query.seed).plan(n, k)
+    settings = {"n": n, "k_rule": str(k_rule), "k": k}
+    return _plan("ur5e-prm", query, bb, settings, plan, edges=plan.edges)
+
+
+def compute_rrt(
+    query: Query = Query(),
+    p_bias: float = 0.05,
+    max_step: float = 0.5,
+    max_iterations: int = 20000,
+    progress: Callable[[str], None] | None = None,
+) -> UR5ePlan:
+    """A goal-biased RRT (goal bias ``p_bias``, extensions up to ``max_step`` in the UR5e's
+    weighted metric, at most ``max_iterations`` samples) for ``query``; ``progress`` is called
+    with a line before the work and with the tree's growth."""
+    start, goal = query.configurations()
+    bb = query.blocks(p_bias=p_bias, seed=query.seed)
+    if progress:
+        progress(
+            f"env {query.env}, p_bias {p_bias:g}, max step {max_step:g}, seed {query.seed} ..."
+        )
+    planner = RRTPlanner(
+        bb, start, goal, max_step, sampler=bb.sample, max_iterations=max_iterations
+    )
+    grown = (lambda it, nodes: progress(f"{it} samples, {nodes} nodes")) if progress else None
+    res = planner.plan(grown)
+    settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
+    # A tree has one edge fewer than nodes.
+    return _plan("ur5e-rrt", query, bb, settings, res, res.nodes - 1, res.iterations)
+
+
+def to_json(plan: UR5ePlan) -> dict:
+    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes."""
+    data = {
+        "command": plan.command,
+        "env": plan.query.env,
+        "start": plan.start.tolist(),
+        "goal": plan.goal.tolist(),
+        **plan.settings,
+        "seed": plan.query.seed,
+        "edge_check": plan.query.edge_check,
+        "resolution": plan.query.resolution,
+        "success": plan.success,
+        "path": None if plan.path is None else plan.path.tolist(),
+        "cost": plan.cost,
+        "runtime_s": plan.runtime_s,
+    }
+    if plan.iterations is not None:
+        data["iterations"] = plan.iterations
+    data["nodes"], data["edges"] = plan.nodes, plan.edges
+    return data
+
+
+def summary_line(plan: UR5ePlan) -> str:
+    """One line on the path found: cost, length, roadmap or tree size, time."""
+    return (
+        f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, "
+        f"{plan.nodes} nodes, {plan.edges} edges, {plan.runtime_s:.2f} s"
+    )
+
+
+def draw(plan: UR5ePlan, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """``<stem>.png`` (``KEY_FRAMES`` key frames along the path) and ``<stem>.gif`` (about
+    ``GIF_FRAMES`` frames) in ``out_dir``; nothing without a path."""
+    if plan.path is None:
+        return []
+    from threeD import visualizer
+
+    bb, path = plan.bb, plan.path
+    title = f"{plan.command}, env {plan.query.env}: cost {plan.cost:.3f}"
+    png, gif = Path(out_dir) / f"{plan.stem}.png", Path(out_dir) / f"{plan.stem}.gif"
+    if progress:
+        progress("drawing key frames and the GIF ...")
+    visualizer.save_key_frames(png, bb.transform, bb.env, path, title, KEY_FRAMES)
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    step = max(0.1, length / GIF_FRAMES)
+    visualizer.save_path_gif(gif, bb.transform, bb.env, path, step=step)
+    return [png, gif]
+
+
+def save(
+    plan: UR5ePlan,
+    out_dir,
+    figures: bool = True,
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
+    """With ``figures``, the pictures of :func:`draw`; then ``<stem>.json`` (:func:`to_json`)."""
+    written = draw(plan, out_dir, progress) if figures else []
+    return [*written, write_json(Path(out_dir) / f"{plan.stem}.json", to_json(plan))]
