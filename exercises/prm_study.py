@@ -29,18 +29,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from outputs import figure_saved, write_json  # noqa: E402
+from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
 from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k  # noqa: E402
 
 NS = tuple(range(100, 701, 100))
 RULES = K_RULES
-RULE_LABELS = {
-    "5": "k = 5",
-    "10": "k = 10",
-    "logn": "k = ⌈ln n⌉",
-    "10logn": "k = ⌈10 ln n⌉",
-    "n/10": "k = n/10",
-    "kprm": "k-PRM*: ⌈e(1+1/d) ln n⌉ (addition)",
-}
 TIMING_DOC = (
     "runtime_s of (n, k_rule, seed) = time to sample its n milestones (sum of the timed chunks of "
     "100 it uses) + time to reset the roadmap and connect those n milestones in one add_to_graph "
@@ -203,7 +196,7 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
                 "color": colour,
                 "marker": "o",
                 "capsize": 3,
-                "label": RULE_LABELS.get(rule, rule),
+                "label": K_RULE_BY_NAME[rule].label if rule in K_RULE_BY_NAME else rule,
             }
             if x_key == "runtime_mean":
                 kwargs["xerr"] = np.array([r["runtime_std"] for r in ok])

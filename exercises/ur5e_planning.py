@@ -171,13 +171,14 @@ def compute_rrt(
     weighted metric, at most ``max_iterations`` samples) for ``query``; ``progress`` is called
     with a line before the work and with the tree's growth."""
     start, goal = query.configurations()
-    bb = query.blocks(p_bias=p_bias, seed=query.seed)
+    bb = query.blocks()
     if progress:
         progress(
             f"env {query.env}, p_bias {p_bias:g}, max step {max_step:g}, seed {query.seed} ..."
         )
+    # The RRT owns its goal bias and generator (the same draws as BuildingBlocks3D.sample).
     planner = RRTPlanner(
-        bb, start, goal, max_step, sampler=bb.sample, max_iterations=max_iterations
+        bb, start, goal, max_step, p_bias=p_bias, seed=query.seed, max_iterations=max_iterations
     )
     grown = (lambda it, nodes: progress(f"{it} samples, {nodes} nodes")) if progress else None
     res = planner.plan(grown)

@@ -57,8 +57,8 @@ def test_prm_paths_are_collision_free_at_a_finer_step(env_idx, seed):
 )
 def test_rrt_paths_are_collision_free_at_a_finer_step(env_idx, seed):
     start, goal = query(env_idx)
-    bb = blocks(env_idx, resolution=RESOLUTION, p_bias=0.05, seed=seed)
-    result = RRTPlanner(bb, start, goal, max_step=0.5, sampler=bb.sample).plan()
+    bb = blocks(env_idx, resolution=RESOLUTION)
+    result = RRTPlanner(bb, start, goal, max_step=0.5, p_bias=0.05, seed=seed).plan()
     assert_valid_path(result.path, env_idx, start, goal)
     steps = bb.compute_distance(result.path[:-1], result.path[1:])
     assert np.all(steps <= 0.5 + 1e-9)
@@ -68,19 +68,18 @@ def test_rrt_paths_are_collision_free_at_a_finer_step(env_idx, seed):
 
 @pytest.mark.parametrize("planner", ["prm", "rrt"])
 def test_planning_with_certified_edges(planner):
-    bb = blocks(1, certify_edges=True, seed=1)
+    bb = blocks(1, certify_edges=True)
     if planner == "prm":
         path = PRMController(CONF1, CONF2, bb, seed=1).run_PRM(100, 10)
     else:
-        path = RRTPlanner(bb, CONF1, CONF2, sampler=bb.sample).plan().path
+        path = RRTPlanner(bb, CONF1, CONF2, seed=1).plan().path
     assert_valid_path(path, 1, CONF1, CONF2)
     assert np.all(bb.certified_edge_validity_checker(path[:-1], path[1:]))
 
 
 def test_ur5e_planning_is_reproducible():
     def rrt(seed):
-        bb = blocks(1, seed=seed)
-        return RRTPlanner(bb, CONF1, CONF2, sampler=bb.sample).plan().path
+        return RRTPlanner(blocks(1), CONF1, CONF2, seed=seed).plan().path
 
     def prm(seed):
         return PRMController(CONF1, CONF2, blocks(1), seed=seed).run_PRM(100, 10)
