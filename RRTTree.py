@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from twoD import checks
+
 if TYPE_CHECKING:
     from twoD.planning import PlanningSpace
 
@@ -285,8 +287,7 @@ class RRTTree:
     def get_k_nearest_neighbors(self, config, k) -> tuple[list[int], list[np.ndarray]]:
         """The ``k`` vertices nearest to ``config`` (all of them when the tree has fewer), nearest
         first (ties: the lower id): (ids, configurations)."""
-        if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)) or k < 1:
-            raise ValueError(f"k must be a positive integer, got {k!r}")
+        k = checks.positive_int(k, "k")
         dist = self._distances(config)
         ids = np.argsort(dist, kind="stable")[: int(k)].tolist()
         return ids, [self._configs[i].copy() for i in ids]

@@ -14,7 +14,6 @@ if not __package__:  # imported as a plain module from inside threeD/, as the co
 
     _flat.adopt(__name__)
 
-import math
 
 import numpy as np
 
@@ -28,16 +27,8 @@ from threeD.kinematics import (
     UR5e_PARAMS,
     as_conf_batch,
 )
+from twoD import checks
 from twoD.sampling import goal_biased_sample, make_rng
-
-
-def _number(value, name: str, expected: str, ok) -> float:
-    """``value`` as a float when it is a finite real number with ``ok(value)``; else a ValueError
-    saying that ``name`` must be ``expected``."""
-    real = not isinstance(value, bool) and isinstance(value, (int, float, np.floating))
-    if not (real and math.isfinite(value) and ok(value)):
-        raise ValueError(f"{name} must be {expected}, got {value!r}")
-    return float(value)
 
 
 def _check_same_arm(params: UR5e_PARAMS, transform: Transform) -> None:
@@ -144,8 +135,8 @@ class BuildingBlocks3D:
         self.limits = self.ur_params.joint_limits
         self.single_mechanical_limit = float(self.limits[-1, 1])
         self.cost_weights = list(COST_WEIGHTS)
-        self.certify_margin = _number(
-            certify_margin, "certify_margin", "a positive number of metres", lambda v: v > 0
+        self.certify_margin = checks.positive(
+            certify_margin, "certify_margin", "a positive number of metres"
         )
         # Finer margins retry the edges a coarser one cannot certify, so that near-contact edges
         # are not rejected for the margin alone.
@@ -180,8 +171,8 @@ class BuildingBlocks3D:
 
     @resolution.setter
     def resolution(self, value: float) -> None:
-        self.local_check.resolution = _number(
-            value, "resolution", "a positive number of radians", lambda v: v > 0
+        self.local_check.resolution = checks.positive(
+            value, "resolution", "a positive number of radians"
         )
 
     @property
@@ -191,7 +182,7 @@ class BuildingBlocks3D:
 
     @p_bias.setter
     def p_bias(self, value: float) -> None:
-        self._p_bias = _number(value, "p_bias", "a probability in [0, 1]", lambda v: 0 <= v <= 1)
+        self._p_bias = checks.probability(value, "p_bias")
 
     @property
     def min_configs(self) -> int:
@@ -200,9 +191,7 @@ class BuildingBlocks3D:
 
     @min_configs.setter
     def min_configs(self, value: int) -> None:
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 2:
-            raise ValueError(f"min_configs must be an integer >= 2, got {value!r}")
-        self.local_check.min_configs = int(value)
+        self.local_check.min_configs = checks.integer(value, "min_configs", 2)
 
     @property
     def certify_edges(self) -> bool:
@@ -247,9 +236,7 @@ class BuildingBlocks3D:
         ndarray, shape (6,)
             A copy of the goal, or uniform within ``limits``, radians (drawn from ``rng``).
         """
-        goal_prob = _number(
-            goal_prob, "goal_prob", "a probability in [0, 1]", lambda v: 0 <= v <= 1
-        )
+        goal_prob = checks.probability(goal_prob, "goal_prob")
         goal, single = as_conf_batch(goal_conf, name="goal_conf")
         if not single:
             raise ValueError(f"goal_conf must have shape (6,), got {np.shape(goal_conf)}")

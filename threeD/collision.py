@@ -16,6 +16,7 @@ from scipy.spatial import cKDTree
 
 from threeD.environment import Environment
 from threeD.kinematics import Transform
+from twoD import checks
 
 
 def spheres_overlap(a, radius_a, b, radius_b) -> np.ndarray:
@@ -107,8 +108,7 @@ class SphereCollisionChecker:
     """
 
     def __init__(self, transform: Transform, env: Environment, pairs, chunk_size: int = 16384):
-        if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-            raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
+        chunk_size = checks.positive_int(chunk_size, "chunk_size")
         self.transform = transform
         self.env = env
         self.chunk_size = chunk_size

@@ -17,6 +17,8 @@ import warnings
 
 import numpy as np
 
+from twoD import checks
+
 ENV_IDS = (0, 1, 2, 3)
 
 # Section 5.2.4's transition, joint angles in degrees (the spec's "numpy.rad2deg" means deg2rad).
@@ -77,11 +79,11 @@ class Environment:
     """
 
     def __init__(self, env_idx: int = 1):
-        if isinstance(env_idx, (bool, np.bool_)) or not isinstance(env_idx, (int, np.integer)):
-            raise ValueError(
-                f"env_idx must be an integer, one of {list(ENV_IDS)} (any other integer has no "
-                f"obstacles), got {env_idx!r}"
-            )
+        env_idx = checks.integer(
+            env_idx,
+            "env_idx",
+            expected=f"an integer, one of {list(ENV_IDS)} (any other integer has no obstacles)",
+        )
         if env_idx not in ENV_IDS:
             warnings.warn(
                 f"env_idx {env_idx} is none of the homework's environments {list(ENV_IDS)}; "

@@ -30,6 +30,7 @@ import numpy as np
 
 from threeD.kinematics import UR5e_PARAMS, as_conf_batch
 from threeD.ur5e_params import DEFAULT_TOOL_LENGTH
+from twoD import checks
 
 _MODIFIED_DH = UR5e_PARAMS().ur_dh
 
@@ -57,12 +58,7 @@ DH_matrix_UR5e = _matrix(
 
 
 def _tool(tool_length) -> float:
-    ok = not isinstance(tool_length, bool) and isinstance(tool_length, (int, float, np.floating))
-    if not (ok and math.isfinite(tool_length) and tool_length >= 0):
-        raise ValueError(
-            f"tool_length must be a non-negative number of metres, got {tool_length!r}"
-        )
-    return float(tool_length)
+    return checks.non_negative(tool_length, "tool_length", "a non-negative number of metres")
 
 
 def standard_dh_table(tool_length: float = DEFAULT_TOOL_LENGTH) -> np.ndarray:
@@ -282,7 +278,8 @@ def mat_transtorm_DH(DH_matrix, n: int, edges=None) -> np.matrix:
     -------
     np.matrix, shape (4, 4)
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= 6:
+    n = checks.integer(n, "n", 1, "a joint number 1..6")
+    if n > 6:
         raise ValueError(f"n must be a joint number 1..6, got {n!r}")
     q, _ = as_conf_batch(np.zeros(6) if edges is None else edges, name="edges")
     return _matrix(_joint_transforms(_table(DH_matrix), q[:1])[0, n - 1])

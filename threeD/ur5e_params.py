@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from twoD import checks
+
 LINKS = (
     "shoulder_link",
     "upper_arm_link",
@@ -66,11 +68,7 @@ def segment_spheres(offset, axis: str, radius: float) -> np.ndarray:
 
 
 def _positive(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
+    return checks.positive(value, name, "a positive finite number")
 
 
 class UR5e_PARAMS:

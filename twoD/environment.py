@@ -15,12 +15,13 @@ can be checked with the validators below, so every map goes through the same che
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString
+
+from twoD import checks
 
 HERE = Path(__file__).resolve().parent
 
@@ -47,25 +48,14 @@ def read_json(path: str | Path) -> dict:
 
 def as_number(value, name: str, positive: bool = False) -> float:
     """``value`` as a finite float (strictly positive if asked); ValueError naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if positive and value <= 0:
+    out = checks.number(value, name)
+    if positive and out <= 0:
         raise ValueError(f"{name} must be positive, got {value!r}")
-    return float(value)
+    return out
 
 
-def as_vector(value, name: str, length: int | None = None) -> np.ndarray:
-    """``value`` as a finite float vector of the given length; ValueError naming ``name``."""
-    try:
-        vec = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a list of numbers, got {value!r}") from None
-    if vec.ndim != 1 or (length is not None and vec.shape[0] != length):
-        want = f"{length} numbers" if length is not None else "a flat list of numbers"
-        raise ValueError(f"{name} must be {want}, got {value!r}")
-    if not np.all(np.isfinite(vec)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return vec
+# A map's points and configurations: finite float vectors (``twoD.checks.vector``).
+as_vector = checks.vector
 
 
 def as_points(value, name: str) -> np.ndarray:

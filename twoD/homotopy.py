@@ -28,6 +28,8 @@ import functools
 import numpy as np
 import shapely
 
+from twoD import checks
+
 Word = tuple[int, ...]
 
 
@@ -63,8 +65,8 @@ def as_word(value, name: str, n_obstacles: int) -> Word:
     if not isinstance(value, (list, tuple)):
         raise ValueError(f"{name} must be a list of signed obstacle numbers, got {value!r}")
     for x in value:
-        if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or x == 0:
-            raise ValueError(f"{name} must hold nonzero integers, got {value!r}")
+        if checks.integer(x, f"each letter of {name}", expected="a nonzero integer") == 0:
+            raise ValueError(f"each letter of {name} must be a nonzero integer, got {value!r}")
         if abs(x) > n_obstacles:
             raise ValueError(
                 f"{name} has letter {x}; expected +-1..+-{n_obstacles} (one per obstacle)"

@@ -14,6 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from twoD import checks
+from twoD.checks import positive_int
+
 
 @dataclass(frozen=True)
 class KRule:
@@ -95,15 +98,6 @@ SPEC_K_RULES = tuple(rule.name for rule in K_RULE_TABLE if rule.spec)
 K_RULE_DOC = {rule.name: rule.doc for rule in K_RULE_TABLE}
 
 
-def positive_int(value, name: str) -> int:
-    """``value`` as a positive int; ValueError naming ``name`` otherwise."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    if value <= 0:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
-
-
 def as_k(k) -> int:
     """A number of neighbours as a positive int: a positive integer as it is, a positive real
     (the course's drivers pass ``10 * np.log(n)`` and ``n / 10``) rounded up (ceil), so k = 46.05
@@ -116,9 +110,7 @@ def as_k(k) -> int:
     """
     if isinstance(k, (int, np.integer)) and not isinstance(k, (bool, np.bool_)):
         return positive_int(k, "k")
-    if isinstance(k, (float, np.floating)) and math.isfinite(k) and k > 0:
-        return math.ceil(k)
-    raise ValueError(f"k must be a positive integer or a positive real (rounded up), got {k!r}")
+    return math.ceil(checks.positive(k, "k", "a positive integer or a positive real (rounded up)"))
 
 
 def resolve_k(rule, n: int, dof: int) -> int:

@@ -15,6 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from RRTTree import RRTTree
+from twoD import checks
 from twoD.planning import PlanningSpace, PlanResult
 from twoD.sampling import Sampler, goal_biased_sampler
 
@@ -65,16 +66,8 @@ class RRTPlanner:
         self.bb = bb
         self.start = self._check_conf(start, "start")
         self.goal = self._check_conf(goal, "goal")
-        if isinstance(max_step, bool) or not isinstance(max_step, (int, float)) or max_step <= 0:
-            raise ValueError(f"max_step must be a positive number, got {max_step!r}")
-        self.max_step = float(max_step)
-        if (
-            isinstance(max_iterations, bool)
-            or not isinstance(max_iterations, (int, np.integer))
-            or max_iterations < 1
-        ):
-            raise ValueError(f"max_iterations must be a positive integer, got {max_iterations!r}")
-        self.max_iterations = int(max_iterations)
+        self.max_step = checks.positive(max_step, "max_step")
+        self.max_iterations = checks.positive_int(max_iterations, "max_iterations")
         self.sampler = goal_biased_sampler(bb.limits, p_bias, seed) if sampler is None else sampler
 
     def _check_conf(self, conf, name: str) -> np.ndarray:

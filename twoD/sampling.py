@@ -11,6 +11,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from twoD import checks
+
 # A sampler: goal configuration (dof,) -> a configuration (dof,) (the goal or a random one).
 Sampler = Callable[[np.ndarray], np.ndarray]
 
@@ -90,8 +92,7 @@ def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
     limits = np.asarray(limits, dtype=float)
     if limits.ndim != 2 or limits.shape[1] != 2 or not np.all(limits[:, 0] <= limits[:, 1]):
         raise ValueError(f"limits must be a (dof, 2) array of [low, high] rows, got {limits!r}")
-    if isinstance(p_bias, bool) or not isinstance(p_bias, (int, float)) or not 0 <= p_bias <= 1:
-        raise ValueError(f"p_bias must be a number in [0, 1], got {p_bias!r}")
+    p_bias = checks.probability(p_bias, "p_bias")
     rng = make_rng(seed)
 
     def sample(goal_conf) -> np.ndarray:

@@ -236,7 +236,8 @@ def test_planner_errors(args, message):
         (((-1, 2), (3, 1), ()), "p_t = (3, 1) lies inside obstacle 0"),
         (((-1, 2), (5, 1), (1, 1)), "w_s = [1, 1] is not admissible"),
         (((-1, 2), (5, 1), (2,)), "letter 2"),
-        (((-1, 2), (5, 1), (0,)), "nonzero integers"),
+        (((-1, 2), (5, 1), (0,)), "each letter of w_s must be a nonzero integer"),
+        (((-1, 2), (5, 1), (True,)), "each letter of w_s must be a nonzero integer"),
     ],
 )
 def test_query_errors(query, message):

@@ -1,0 +1,82 @@
+"""Argument checks shared by the package: one way to say what a value must be.
+
+Every function returns the value in its canonical type, or raises ValueError naming the argument,
+the value given and what was expected. A number is a Python or numpy int or float (a bool is not,
+nor a string, a complex number or a one-element array); a number must be finite.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+_REAL = (int, float, np.integer, np.floating)
+_BOOL = (bool, np.bool_)
+
+
+def is_real(value) -> bool:
+    """Whether ``value`` is a finite real number (not a bool)."""
+    return isinstance(value, _REAL) and not isinstance(value, _BOOL) and math.isfinite(float(value))
+
+
+def number(
+    value, name: str, expected: str = "a finite number", ok: Callable[[float], bool] | None = None
+) -> float:
+    """``value`` as a float when it is a finite real number and ``ok(value)`` holds; else
+    ValueError '{name} must be {expected}, got {value!r}'."""
+    if not is_real(value) or (ok is not None and not ok(float(value))):
+        raise ValueError(f"{name} must be {expected}, got {value!r}")
+    return float(value)
+
+
+def positive(value, name: str, expected: str = "a positive number") -> float:
+    """``value`` as a float > 0 (``number``)."""
+    return number(value, name, expected, lambda v: v > 0)
+
+
+def non_negative(value, name: str, expected: str = "a non-negative number") -> float:
+    """``value`` as a float >= 0 (``number``)."""
+    return number(value, name, expected, lambda v: v >= 0)
+
+
+def probability(value, name: str) -> float:
+    """``value`` as a float in [0, 1] (``number``)."""
+    return number(value, name, "a probability in [0, 1]", lambda v: 0 <= v <= 1)
+
+
+def integer(value, name: str, minimum: int | None = None, expected: str | None = None) -> int:
+    """``value`` as an int when it is a Python or numpy integer (not a bool) >= ``minimum``;
+    else ValueError '{name} must be {expected}, got {value!r}'."""
+    if expected is None:
+        expected = "an integer" if minimum is None else f"an integer >= {minimum}"
+    whole = isinstance(value, (int, np.integer)) and not isinstance(value, _BOOL)
+    if not whole or (minimum is not None and value < minimum):
+        raise ValueError(f"{name} must be {expected}, got {value!r}")
+    return int(value)
+
+
+def positive_int(value, name: str) -> int:
+    """``value`` as an int >= 1 (``integer``)."""
+    return integer(value, name, 1, "a positive integer")
+
+
+def vector(value, name: str, length: int | None = None) -> np.ndarray:
+    """``value`` as a finite float vector (of ``length`` entries when given).
+
+    Its entries must be numbers: strings, bools and complex values are refused, not converted.
+    """
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a list of numbers, got {value!r}") from None
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be a list of numbers, got {value!r}")
+    if arr.ndim != 1 or (length is not None and arr.shape[0] != length):
+        want = f"{length} numbers" if length is not None else "a flat list of numbers"
+        raise ValueError(f"{name} must be {want}, got {value!r}")
+    vec = arr.astype(float)
+    if not np.all(np.isfinite(vec)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return vec
