@@ -1,7 +1,9 @@
 """Command line for the homework: ``python run.py <subcommand> [options]``.
 
-Every subcommand writes its files into ``--out`` (default ``out/``) and prints where they went.
-Bad input is reported as one line on stderr with exit status 2.
+Every subcommand writes its files into ``--out`` (default ``out/``), holding the folder's lock,
+and prints where they went. Bad input, a request over a work bound (``--force`` lifts it) and
+errors of the file system are one line on stderr with exit status 2; an interrupt is one line
+with status 130. No file is left half-written.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from outputs import OneLineParser
+from outputs import OneLineParser, check_out_dir, out_lock
 
 ROOT = Path(__file__).resolve().parent
 DEFAULT_OUT = Path("out")
@@ -54,7 +56,8 @@ def cmd_tether(args) -> int:
     from exercises import tether_study
 
     say = _progress("tether")
-    study = tether_study.compute(args.map, args.L, args.many, progress=say)
+    max_nodes = None if args.force else tether_study.GH_MAX_NODES
+    study = tether_study.compute(args.map, args.L, args.many, say, max_nodes)
     _done(*tether_study.save(study, args.out, progress=say))
     return 0
 
@@ -218,9 +221,8 @@ def cmd_report(args) -> int:
     print(f"report: numbers and figures from {args.out}, compiling with latexmk ...", flush=True)
     try:
         numbers, pdf = build.build(args.out)
-    except RuntimeError as exc:
-        print(f"run.py report: error: {exc}", file=sys.stderr)
-        return 1
+    except RuntimeError as exc:  # LaTeX failed on the results in --out
+        raise ValueError(str(exc)) from None
     _done(numbers)
     if pdf is None:
         print(f"report: latexmk not found; for the PDF: apt-get install {build.TEX_PACKAGES}")
@@ -277,6 +279,8 @@ def cmd_all(args) -> int:
 
 
 def build_parser() -> OneLineParser:
+    from exercises import bounds
+
     parser = OneLineParser(prog="run.py", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, metavar="subcommand")
 
@@ -374,25 +378,50 @@ def build_parser() -> OneLineParser:
     command("submission", cmd_submission, "zip of the tracked code and report.pdf")
     command("all", cmd_all, "run every study and build the report")
 
-    for p in sub.choices.values():  # last in every subcommand's help
+    for name, p in sub.choices.items():  # last in every subcommand's help
         opt(p, "--out", Path, DEFAULT_OUT, "output folder (default out/)")
+        if bounds.has_bounds(name):
+            text = "run a request over the work bounds anyway"
+            p.add_argument("--force", action="store_true", help=text)
+            p.epilog = bounds.describe(name)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    out = getattr(args, "out", None)
-    if out is not None and out.exists() and not out.is_dir():
-        print(f"run.py {args.command}: error: --out {out} is a file, not a folder", file=sys.stderr)
-        return 2
+    """Parse, check the output folder and the work bounds, run the subcommand under the
+    folder's lock; the exit status (0, 1 for a run that found no path, 2 for an error, 130 for
+    an interrupt)."""
+    name = "run.py"
     try:
-        return args.func(args) or 0
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"run.py {args.command}: error: {exc}", file=sys.stderr)
+        args = build_parser().parse_args(argv)
+        name = f"run.py {args.command}"
+        from exercises import bounds
+
+        out = check_out_dir(args.out)
+        bounds.check(args.command, args, getattr(args, "force", False))
+        with out_lock(out):
+            return args.func(args) or 0
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted; no file was left half-written", file=sys.stderr)
+        return 130
+    except MemoryError:
+        print(f"{name}: error: out of memory; ask for less work (see --help)", file=sys.stderr)
         return 2
-    except OSError as exc:  # the output folder cannot be written, the disk is full, ...
-        print(f"run.py {args.command}: error: {exc}", file=sys.stderr)
-        return 1
+    except RecursionError:
+        print(f"{name}: error: the input is nested too deeply", file=sys.stderr)
+        return 2
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"{name}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a folder that cannot be written, a full disk, ...
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"{name}: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
+
+
+def _one_line(exc: Exception) -> str:
+    """An error's message on one line."""
+    return " ".join(str(exc).split())
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from outputs import write_json
 from twoD import tether
+from twoD.tether_planner import GH_MAX_NODES
 
 EXAMPLE_MAP = tether.HERE / "map_tether.json"
 MANY_MAP = tether.HERE / "map_tether_many.json"
@@ -45,13 +46,14 @@ class TetherStudy:
     gh_nodes_by_L: list[dict]
 
 
-def solve(map_path, L: float | None = None, progress=None) -> SolvedMap:
-    """Load ``map_path``, build G_h at ``L`` (default the map's) and answer the map's query."""
+def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODES) -> SolvedMap:
+    """Load ``map_path``, build G_h at ``L`` (default the map's; at most ``max_nodes`` nodes, None
+    for no bound) and answer the map's query."""
     tmap = tether.load_tether_map(map_path)
     name = Path(map_path).name
     say = progress or (lambda line: None)
     say(f"{name}: building G_h, L = {L or tmap.L:g} ...")
-    planner, result, summary = tether.solve_map(tmap, L)
+    planner, result, summary = tether.solve_map(tmap, L, max_nodes)
     say(
         f"{name}: visibility graph {planner.n_visibility_vertices} vertices, "
         f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
@@ -74,15 +76,17 @@ def compute(
     L: float | None = None,
     many_path=MANY_MAP,
     progress: Callable[[str], None] | None = None,
+    max_nodes=GH_MAX_NODES,
 ) -> TetherStudy:
     """Solve the example map at ``L`` and the second map at its own L, then sweep the second
-    map's G_h over ``SWEEP``; ``progress`` is called with a line per step."""
-    example = solve(map_path, L, progress)
-    many = solve(many_path, None, progress)
+    map's G_h over ``SWEEP``; ``progress`` is called with a line per step. ``max_nodes`` bounds
+    every G_h (``TetherPlanner``; None: no bound)."""
+    example = solve(map_path, L, progress, max_nodes)
+    many = solve(many_path, None, progress, max_nodes)
     lengths = [f * many.tmap.L for f in SWEEP]
     if progress:
         progress(f"{many.tmap.path.name}: G_h for L = {lengths} ...")
-    return TetherStudy(example, many, tether.gh_growth(many.tmap, lengths))
+    return TetherStudy(example, many, tether.gh_growth(many.tmap, lengths, max_nodes))
 
 
 def to_json(study: TetherStudy) -> dict:

@@ -23,6 +23,7 @@ from threeD.ur5e_params import (  # noqa: F401  (re-exported: the course imports
     SELF_COLLISION_PAIRS,
     UR5e_PARAMS,
 )
+from twoD import checks
 
 
 def as_conf_batch(conf, dof: int = 6, name: str = "conf") -> tuple[np.ndarray, bool]:
@@ -43,25 +44,10 @@ def as_conf_batch(conf, dof: int = 6, name: str = "conf") -> tuple[np.ndarray, b
     Raises
     ------
     ValueError
-        If the shape is not one of those, or a value is not finite.
+        If the shape is not one of those, a value is not a number, or not finite
+        (``twoD.checks.configurations``).
     """
-    try:
-        q = np.asarray(conf, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers of shape ({dof},) or (N, {dof})") from None
-    if dof > 1 and q.shape == (dof, 1):
-        q = q[:, 0]
-    single = q.ndim == 1
-    if single:
-        q = q[None, :]
-    if q.ndim != 2 or q.shape[1] != dof:
-        raise ValueError(
-            f"{name} must have shape ({dof},), ({dof}, 1) or (N, {dof}), got shape {np.shape(conf)}"
-        )
-    if not np.all(np.isfinite(q)):
-        bad = q[~np.isfinite(q)][0]
-        raise ValueError(f"{name} must be finite joint angles in radians, got {bad}")
-    return q, single
+    return checks.configurations(conf, dof, name)
 
 
 def link_frames(q: np.ndarray, dh: np.ndarray) -> np.ndarray:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from twoD import checks
 from twoD.edge_bounds import EdgeBounds, bisect_edges
 from twoD.environment import MapEnvironment
 from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
@@ -29,13 +30,9 @@ EDGE_CHUNK = 1024
 
 
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
-    """``q`` as a float (N, dof) array and whether it was a single (dof,) configuration."""
-    arr = np.asarray(q, dtype=float)
-    if arr.ndim == 1 and arr.shape[0] == dof:
-        return arr[None, :], True
-    if arr.ndim == 2 and arr.shape[1] == dof:
-        return arr, False
-    raise ValueError(f"{name} must have shape ({dof},) or (N, {dof}), got {arr.shape}")
+    """``q`` as a finite float (N, dof) array and whether it was one configuration
+    (``checks.configurations``)."""
+    return checks.configurations(q, dof, name)
 
 
 class BuildingBlocks2D:

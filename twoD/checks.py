@@ -80,3 +80,33 @@ def vector(value, name: str, length: int | None = None) -> np.ndarray:
     if not np.all(np.isfinite(vec)):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return vec
+
+
+def configurations(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
+    """``q`` as a finite float (N, dof) batch of joint angles, and whether it was one
+    configuration.
+
+    Accepted: one configuration (dof,), a (dof, 1) column (the course's inverse kinematics
+    returns its solutions as matrix columns) or a batch (N, dof), N >= 0; of numbers (strings,
+    bools and complex values are refused, not converted) that are finite.
+    """
+    try:
+        arr = np.asarray(q)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers of shape ({dof},) or (N, {dof})") from None
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be real joint angles (numbers), got dtype {arr.dtype}")
+    arr = arr.astype(float)
+    if dof > 1 and arr.shape == (dof, 1):
+        arr = arr[:, 0]
+    single = arr.ndim == 1
+    if single:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != dof:
+        raise ValueError(
+            f"{name} must have shape ({dof},), ({dof}, 1) or (N, {dof}), got shape {np.shape(q)}"
+        )
+    if not np.all(np.isfinite(arr)):
+        bad = arr[~np.isfinite(arr)][0]
+        raise ValueError(f"{name} must be finite joint angles in radians, got {bad}")
+    return arr, single

@@ -26,21 +26,35 @@ from twoD import checks
 HERE = Path(__file__).resolve().parent
 
 
+# Largest map file read (bytes): a map is a few kilobytes; this refuses a device or a huge file.
+MAX_MAP_BYTES = 10 * 2**20
+
+
 def read_json(path: str | Path) -> dict:
     """Parse the JSON object in ``path``.
 
-    Raises FileNotFoundError naming the path when it does not exist, and ValueError with line and
-    column when the text is not JSON or not an object.
+    Raises FileNotFoundError naming the path when it does not exist, and ValueError when it is
+    not a regular file (a folder, a device such as /dev/zero), is larger than MAX_MAP_BYTES, is
+    not UTF-8 JSON (with line and column), is nested too deeply, or is not an object.
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise FileNotFoundError(f"map file not found: {path}")
+    if not path.is_file():
+        raise ValueError(f"{path} is not a regular file; expected a JSON map")
+    size = path.stat().st_size
+    if size > MAX_MAP_BYTES:
+        raise ValueError(f"{path} has {size:,} bytes; a map file has at most {MAX_MAP_BYTES:,}")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
         raise ValueError(
             f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
         ) from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not UTF-8 text; expected a JSON map") from None
+    except RecursionError:
+        raise ValueError(f"{path}: JSON nested too deeply to be a map") from None
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a JSON object with keys WIDTH, HEIGHT, OBSTACLES")
     return data

@@ -13,10 +13,19 @@ import math
 from collections.abc import Callable, Hashable, Iterable
 
 
+class TooManyNodes(ValueError):
+    """A search reached its ``max_nodes``; ``distance`` is where it was when it stopped."""
+
+    def __init__(self, max_nodes: int, distance: float):
+        super().__init__(f"more than {max_nodes:,} nodes (at distance {distance:.4g})")
+        self.max_nodes, self.distance = max_nodes, distance
+
+
 def shortest_paths(
     source: Hashable,
     edges: Callable[[Hashable, float], Iterable[tuple[Hashable, float]]],
     stop: Callable[[Hashable], bool] | None = None,
+    max_nodes: int | None = None,
 ) -> tuple[dict, dict, Hashable | None]:
     """Dijkstra's algorithm with a binary heap, from ``source`` over edges given on demand.
 
@@ -31,6 +40,9 @@ def shortest_paths(
     stop : callable, optional
         ``stop(node)`` True ends the search as soon as that node is settled (an early exit at
         the target); by default the search runs until every reachable node is settled.
+    max_nodes : int, optional
+        Settle at most this many nodes: one more raises ``TooManyNodes`` (a bound on the work
+        and memory of a search whose size is not known in advance).
 
     Returns
     -------
@@ -57,6 +69,8 @@ def shortest_paths(
         if node in dist:
             continue  # a stale entry: the node was settled at a smaller distance
         dist[node], parent[node] = d, par
+        if max_nodes is not None and len(dist) > max_nodes:
+            raise TooManyNodes(max_nodes, d)
         if stop is not None and stop(node):
             return dist, parent, node
         for nxt, length in edges(node, d):

@@ -11,7 +11,7 @@ import numpy as np
 
 from twoD.environment import HERE, MapEnvironment, as_number, as_points, as_vector
 from twoD.homotopy import Word, as_word
-from twoD.tether_planner import TetherPlanner
+from twoD.tether_planner import GH_MAX_NODES, TetherPlanner
 
 
 @dataclass
@@ -56,18 +56,20 @@ def load_tether_map(path: str | Path = HERE / "map_tether.json") -> TetherMap:
     return TetherMap(env.path, env, base, L, p_s, p_t, w_s)
 
 
-def planner_for(tmap: TetherMap, L: float | None = None) -> TetherPlanner:
-    """The planner of a loaded map, with its own L unless ``L`` is given."""
-    return TetherPlanner(tmap.env.obstacle_vertices, tmap.base, tmap.L if L is None else L)
+def planner_for(tmap: TetherMap, L: float | None = None, max_nodes=GH_MAX_NODES) -> TetherPlanner:
+    """The planner of a loaded map, with its own L unless ``L`` is given (``max_nodes``: the
+    bound on G_h, see ``TetherPlanner``)."""
+    L = tmap.L if L is None else L
+    return TetherPlanner(tmap.env.obstacle_vertices, tmap.base, L, max_nodes=max_nodes)
 
 
-def solve_map(tmap: TetherMap, L: float | None = None):
+def solve_map(tmap: TetherMap, L: float | None = None, max_nodes=GH_MAX_NODES):
     """Build the planner of ``tmap``, answer its query; return (planner, result, summary dict).
 
     The summary holds what a writeup quotes: graph sizes, build and query times in seconds, the
     query and its answer (lengths in map units, words as lists).
     """
-    planner = planner_for(tmap, L)
+    planner = planner_for(tmap, L, max_nodes)
     result = planner.query(tmap.p_s, tmap.p_t, tmap.w_s)
     classes = planner.classes_at(tmap.p_t)
     summary = {
@@ -95,11 +97,11 @@ def solve_map(tmap: TetherMap, L: float | None = None):
     return planner, result, summary
 
 
-def gh_growth(tmap: TetherMap, lengths) -> list[dict]:
+def gh_growth(tmap: TetherMap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
     """G_h node count and build time (seconds) of ``tmap`` for each cable length in ``lengths``."""
     out = []
     for L in lengths:
-        planner = planner_for(tmap, L)
+        planner = planner_for(tmap, L, max_nodes)
         out.append({"L": planner.L, "gh_nodes": planner.n_gh_nodes,
                     "build_time_s": planner.build_seconds})  # fmt: skip
     return out

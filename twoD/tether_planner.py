@@ -16,8 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from twoD import checks
 from twoD.environment import as_number, as_points, as_polygon, as_vector
-from twoD.graph import path_to, shortest_paths
+from twoD.graph import TooManyNodes, path_to, shortest_paths
 from twoD.homotopy import (
     Word,
     as_word,
@@ -31,6 +32,9 @@ from twoD.homotopy import (
 )
 
 Key = tuple[int, Word]  # a placement: (vertex id, reduced word of the cable)
+# The default bound on G_h's size: at most a few seconds and some 100 MB on this project's machine
+# (the default maps need at most 17,472 nodes; G_h grows about exponentially with L).
+GH_MAX_NODES = 100_000
 
 
 # --- results -------------------------------------------------------------------------------------
@@ -90,9 +94,13 @@ class TetherPlanner:
     L : positive cable length, map units.
     refs : optional (n, 2) reference points, one strictly inside each obstacle with distinct x;
         by default `reference_points`. Any valid choice gives the same classes (other words).
+    max_nodes : int or None
+        Largest G_h to build (default ``GH_MAX_NODES``; None: no bound). G_h grows about
+        exponentially with L, so a long cable can ask for more than a machine holds; the
+        build stops with a ValueError naming the cable length reached.
     """
 
-    def __init__(self, obstacles, base, L: float, refs=None):
+    def __init__(self, obstacles, base, L: float, refs=None, max_nodes: int | None = GH_MAX_NODES):
         started = time.perf_counter()
         self.obstacles = [
             as_polygon(np.asarray(p, dtype=float).tolist(), f"obstacle {i}")
@@ -113,6 +121,9 @@ class TetherPlanner:
             self.refs = self._check_refs(refs)
         self.adjacency = self._visibility_graph()
         self.visibility_seconds = time.perf_counter() - started
+        self.max_nodes = (
+            max_nodes if max_nodes is None else checks.positive_int(max_nodes, "max_nodes")
+        )
         self.g, self.parent = self._build_gh()
         self.by_vertex: dict[int, list[tuple[Word, float]]] = {}
         for (v, w), g in self.g.items():
@@ -179,7 +190,14 @@ class TetherPlanner:
             v, w = key
             return (((u, concat(w, c)), n) for u, n, c in self.adjacency[v] if d + n <= self.L)
 
-        g, parent, _ = shortest_paths((self.base_index, ()), edges)
+        try:
+            g, parent, _ = shortest_paths((self.base_index, ()), edges, max_nodes=self.max_nodes)
+        except TooManyNodes as exc:
+            raise ValueError(
+                f"G_h for L = {self.L:g} would exceed {exc.max_nodes:,} nodes (reached at cable "
+                f"length {exc.distance:.4g}); ask for a shorter cable, or lift the bound "
+                "(max_nodes=None; --force on the command line)"
+            ) from None
         return g, parent
 
     def _sight(self, point: np.ndarray, tolerance: float = 0.0):

@@ -192,7 +192,7 @@ def test_report_pdf_builds_and_quotes_the_run(out, capsys):
 @NEEDS_LATEXMK
 def test_latex_error_is_one_line_and_keeps_the_log(out, capsys):
     edit_json(out / "tether.json", lambda d: d["example"].update(map="\\nosuchmacro"))
-    assert run.main(["report", "--out", str(out)]) == 1
+    assert run.main(["report", "--out", str(out)]) == 2  # a bad result file is a user error
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "LaTeX failed" in err[0] and "Undefined control sequence" in err[0]
     assert (out / "report.log").is_file()

@@ -1,0 +1,117 @@
+"""Work bounds: the work a command-line request implies, estimated before it is done.
+
+Each subcommand that can be asked for unbounded work has a few bounds: what is counted, its
+limit, and how a request's amount is estimated from its arguments (milestones, edge checks,
+configurations, samples, ...). ``check`` refuses, in one line with the estimate and the limit, a
+request over a limit, unless ``--force``; ``describe`` gives the bounds for ``--help``. The
+limits keep a request within a few minutes and about a gigabyte on a 2-core machine; the
+defaults are far below them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from threeD.environment import CONF1_DEG, CONF2_DEG
+from twoD.k_rules import resolve_k
+from twoD.tether_planner import GH_MAX_NODES
+
+# Joint-space length of section 5.2.4's conf1 -> conf2 (radians), which the local-planner study
+# checks at each resolution, for each of its two minimums.
+LOCAL_PLANNER_LENGTH = float(np.linalg.norm(np.deg2rad(np.subtract(CONF2_DEG, CONF1_DEG))))
+
+
+@dataclass(frozen=True)
+class Bound:
+    """One bound of a subcommand: ``what`` is counted, at most ``limit``, estimated by
+    ``amount(args)`` from the parsed arguments."""
+
+    what: str
+    limit: float
+    amount: Callable[[object], float]
+
+
+def _k(args, dof: int) -> int:
+    return resolve_k(args.k, max(int(args.n), 1), dof)
+
+
+BOUNDS: dict[str, tuple[Bound, ...]] = {
+    "ball-volume": (Bound("Monte-Carlo samples per d", 2e6, lambda a: a.samples),),
+    "sphere-cover": (Bound("check points per cover", 2e6, lambda a: a.samples),),
+    "prm": (
+        Bound("milestones n", 2e4, lambda a: a.n),
+        Bound("edge checks (n k)", 2e6, lambda a: a.n * _k(a, 4)),
+    ),
+    "prm-study": (Bound("seeds (about 6 s each)", 20, lambda a: a.seeds),),
+    "local-planner": (
+        Bound(
+            "configurations checked over all resolutions",
+            1e6,
+            lambda a: (
+                2
+                * sum(
+                    math.ceil(LOCAL_PLANNER_LENGTH / r) + 1 if r > 0 else 0
+                    for r in (a.resolutions or ())
+                )
+            ),
+        ),
+    ),
+    "inflation-study": (
+        Bound("samples", 1e6, lambda a: a.samples if a.samples is not None else 0),
+    ),
+    "ur5e-prm": (
+        Bound("milestones n", 5e3, lambda a: a.n),
+        Bound("edge checks (n k)", 2e5, lambda a: a.n * _k(a, 6)),
+    ),
+    "ur5e-rrt": (Bound("samples (--max-iterations)", 2e5, lambda a: a.max_iterations),),
+}
+
+
+# Bounds that can only be checked while the work is done (its size is not known in advance).
+CHECKED_WHILE_RUNNING = {
+    "tether": f"G_h nodes <= {GH_MAX_NODES:,} (checked while G_h is built)",
+}
+
+
+def describe(command: str) -> str:
+    """The bounds of ``command`` as one sentence for its ``--help``, or ''."""
+    parts = [f"{b.what} <= {b.limit:,.0f}" for b in BOUNDS.get(command, ())]
+    if command in CHECKED_WHILE_RUNNING:
+        parts.append(CHECKED_WHILE_RUNNING[command])
+    if not parts:
+        return ""
+    return f"Work bounds: {', '.join(parts)}; --force lifts them."
+
+
+def has_bounds(command: str) -> bool:
+    """Whether ``command`` has work bounds (and so a --force option)."""
+    return command in BOUNDS or command in CHECKED_WHILE_RUNNING
+
+
+def check(command: str, args, force: bool = False) -> None:
+    """Refuse a request of ``command`` (its parsed ``args``) that exceeds one of its bounds.
+
+    Arguments that are not numbers of the expected kind are left to the subcommand's own
+    checks, which name them.
+
+    Raises
+    ------
+    ValueError
+        One line: what is counted, the request's amount, the limit, and that --force lifts it.
+    """
+    if force:
+        return
+    for bound in BOUNDS.get(command, ()):
+        try:
+            amount = float(bound.amount(args))
+        except (TypeError, ValueError, OverflowError):
+            continue
+        if amount > bound.limit:
+            raise ValueError(
+                f"the request means {bound.what} = {amount:,.0f}, over the limit "
+                f"{bound.limit:,.0f}; ask for less, or add --force to run it anyway"
+            )
