@@ -129,7 +129,7 @@ def cmd_ur5e(args) -> int:
 
     conf = np.deg2rad(args.q) if args.deg else args.q
     verdict = collision_demo.check(conf, args.env, args.inflation)
-    shown = np.round(verdict.conf, 4).tolist()
+    shown = "[" + ", ".join(f"{x:.4g}" for x in verdict.conf) + "]"
     print(f"ur5e: {shown} rad, env {args.env}, inflation {args.inflation:g}:")
     for line in [verdict.text, *(f"  {contact}" for contact in verdict.contacts())]:
         print(f"ur5e: {line}")

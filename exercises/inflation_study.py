@@ -28,6 +28,7 @@ Only an inflated model whose union contains the finer one's would be free of the
 
 from __future__ import annotations
 
+import hashlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -40,7 +41,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from outputs import atomic_path, figure_saved, write_json  # noqa: E402
+from outputs import atomic_path, figure_saved, write_json, write_text  # noqa: E402
+from twoD import checks  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CACHE = ROOT / ".cache" / "random_samples_100k.npy"
@@ -50,6 +52,8 @@ COURSE_SAMPLES = tuple(
 )
 STAND_IN = "stand-in: numpy.random.default_rng(0).uniform(-pi, pi, size=(100000, 6))"
 N_SAMPLES = 100_000
+# Most configurations read from a samples file (48 MB of float64).
+MAX_SAMPLE_ROWS = 1_000_000
 SAMPLE_SEED = 0
 FACTORS = tuple(round(1.0 + 0.1 * i, 1) for i in range(9))
 ENVS = (0, 1)
@@ -61,35 +65,36 @@ def generate_samples(n: int = N_SAMPLES) -> np.ndarray:
     return np.random.default_rng(SAMPLE_SEED).uniform(-np.pi, np.pi, size=(n, 6))
 
 
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def random_samples(n: int = N_SAMPLES, cache: str | Path | None = CACHE) -> np.ndarray:
     """The first ``n`` of the 100,000 random samples, shape (n, 6), radians.
 
     The full set is read from ``cache`` (a .npy file) when it holds it, otherwise generated and
-    written there atomically. A cache of the wrong shape, or whose first row differs from the
-    generator's first six numbers, is replaced. ``cache=None`` generates without caching.
+    written there atomically, with the SHA-256 of the whole file beside it (``<cache>.sha256``).
+    A cache whose checksum is missing or differs (a damaged row anywhere), or that does not hold
+    the (100000, 6) floats, is replaced. ``cache=None`` generates without caching.
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= N_SAMPLES:
+    n = checks.integer(n, "number of samples", 1, f"an integer in [1, {N_SAMPLES}]")
+    if n > N_SAMPLES:
         raise ValueError(f"number of samples must be an integer in [1, {N_SAMPLES}], got {n!r}")
     if cache is None:
         return generate_samples()[:n]
     cache = Path(cache)
+    checksum = cache.with_name(cache.name + ".sha256")
     samples = None
-    if cache.is_file():
-        try:
+    try:
+        if cache.is_file() and checksum.read_text().strip() == _digest(cache):
             samples = np.load(cache, allow_pickle=False)
-        except (OSError, ValueError):
-            samples = None
-        # The generator fills rows in order, so its first 6 draws are the first row.
-        if (
-            samples is None
-            or samples.shape != (N_SAMPLES, 6)
-            or not np.array_equal(samples[0], generate_samples(1)[0])
-        ):
-            samples = None
-    if samples is None:
+    except (OSError, ValueError):
+        samples = None
+    if samples is None or samples.shape != (N_SAMPLES, 6) or samples.dtype != np.float64:
         samples = generate_samples()
         with atomic_path(cache) as tmp:
             np.save(tmp, samples)
+        write_text(checksum, _digest(cache) + "\n")
     return samples[:n]
 
 
@@ -125,10 +130,11 @@ def load_samples(path) -> np.ndarray:
         what = "an .npz archive" if magic.startswith(b"PK") else "not a .npy file"
         raise ValueError(f"samples file {path} is {what}; {_EXPECTED}")
     try:
-        data = np.load(path, allow_pickle=False)
+        # Mapped, not read: the header's shape and type are checked before the data is loaded.
+        data = np.load(path, allow_pickle=False, mmap_mode="r")
     except ValueError as exc:
         what = (
-            "holds Python objects (pickled data)" if "Object arrays" in str(exc) else "is damaged"
+            "holds Python objects (pickled data)" if "object" in str(exc).lower() else "is damaged"
         )
         raise ValueError(f"samples file {path} {what}; {_EXPECTED}") from None
     except (OSError, EOFError):
@@ -137,10 +143,18 @@ def load_samples(path) -> np.ndarray:
         raise ValueError(f"samples file {path} holds {data.dtype} values; {_EXPECTED}")
     if data.ndim != 2 or data.shape[1] != 6 or len(data) == 0:
         raise ValueError(f"samples file {path} holds an array of shape {data.shape}; {_EXPECTED}")
+    if len(data) > MAX_SAMPLE_ROWS:
+        raise ValueError(
+            f"samples file {path} holds {len(data):,} configurations; at most {MAX_SAMPLE_ROWS:,}"
+        )
+    try:
+        data = np.array(data, dtype=float)
+    except (OSError, ValueError):  # shorter than its header says
+        raise ValueError(f"samples file {path} is damaged; {_EXPECTED}") from None
     bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1))
     if len(bad):
         raise ValueError(f"samples file {path} has a non-finite value in row {bad[0]}; {_EXPECTED}")
-    return data.astype(float)
+    return data
 
 
 def study_samples(n=None, samples_file=None, course_files=COURSE_SAMPLES):

@@ -244,6 +244,7 @@ def inverse_kinematics(pose, tool_length: float = DEFAULT_TOOL_LENGTH, tol: floa
         k <= 8 solutions, joint angles wrapped to [-pi, pi); k = 0 if the pose is out of reach.
         When sin(q5) = 0 (wrist singularity) only q4 + q6 is determined and q6 = 0 is chosen.
     """
+    tol = checks.positive(tol, "tol", "a positive tolerance (a pose entry's error)")
     table = standard_dh_table(tool_length)
     candidates, exact = ik_branches(table, pose)
     sols = _wrap(candidates[exact])

@@ -38,6 +38,8 @@ SELF_COLLISION_PAIRS = (
 COST_WEIGHTS = (0.4, 0.3, 0.2, 0.1, 0.07, 0.05)
 
 DEFAULT_TOOL_LENGTH = 0.135  # metres, a gripper
+# Most spheres on one segment (the model has 3 to 10; a 1 m tool at inflation 1 needs 26).
+MAX_SEGMENT_SPHERES = 1000
 AXES = {"x": 0, "y": 1, "z": 2}
 # The fields a parameters object must carry to describe the arm (the course's names).
 REQUIRED_FIELDS = ("ur_DH", "ur_geometry", "ur_links", "sphere_radius")
@@ -166,6 +168,21 @@ class UR5e_PARAMS:
         self.sphere_radius = {
             link: r * self.inflation_factor for link, r in self.min_sphere_radius.items()
         }
+        self.check_sphere_counts()
+
+    def check_sphere_counts(self) -> None:
+        """ValueError when a segment would get more than ``MAX_SEGMENT_SPHERES`` spheres (a
+        tool metres long, or a tiny inflation factor: more spheres than any use needs, and
+        work and memory without bound)."""
+        for link, offset, axis in self.ur_geometry:
+            length, radius = float(offset[AXES[axis]]), self.sphere_radius[link]
+            count = abs(length / radius)
+            if not count <= MAX_SEGMENT_SPHERES:
+                raise ValueError(
+                    f"{link}'s segment of {abs(length):g} m with spheres of radius {radius:g} m "
+                    f"would need about {count:,.0f} spheres; at most {MAX_SEGMENT_SPHERES:,} "
+                    "(check tool_length and inflation_factor)"
+                )
 
     # --- the same numbers under the other names ---------------------------------------------------
 
@@ -255,6 +272,7 @@ class UR5e_PARAMS:
         if limits is not None:
             out.mechamical_limits = {link: [float(v) for v in limits[link]] for link in links}
         out.ur_links_color.update(getattr(params, "ur_links_color", {}))
+        out.check_sphere_counts()
         return out
 
 

@@ -60,14 +60,16 @@ class BuildingBlocks2D:
 
     def __init__(self, env: MapEnvironment, link_lengths=LINK_LENGTHS, max_depth: int = 24) -> None:
         self.env = env
-        self.links = np.asarray(link_lengths, dtype=float)
+        self.links = checks.vector(link_lengths, "link_lengths", len(LINK_LENGTHS))
+        if np.any(self.links <= 0):
+            raise ValueError(f"link_lengths must be positive, got {self.links.tolist()}")
         self.dof = len(self.links)
         self.dim = self.dof
         self.limits = np.tile([-np.pi, np.pi], (self.dof, 1))
         self.metric_weights = np.ones(self.dof)
         self.ee_fov = EE_FOV
         self.vis_dist = VIS_DIST
-        self.max_depth = int(max_depth)
+        self.max_depth = checks.integer(max_depth, "max_depth", 0)
         scale = max(env.xlimit[1], env.ylimit[1], self.links.sum())
         self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
         self._revision = None
@@ -327,8 +329,12 @@ class BuildingBlocks2D:
         """Why one (4,) configuration is invalid: a list drawn from 'joint limits',
         'out of bounds', 'obstacle', 'self-collision' (empty when valid)."""
         self._sync_obstacles()
-        batch, _ = _as_batch(q, self.dof)
-        q1 = batch[:1]
+        batch, single = _as_batch(q, self.dof)
+        if not single:
+            raise ValueError(
+                f"q must be one configuration of shape ({self.dof},), got {np.shape(q)}"
+            )
+        q1 = batch
         pos, unit = self._joints(q1)
         reasons = []
         if not self._within_limits(q1)[0]:

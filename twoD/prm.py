@@ -22,6 +22,7 @@ import networkx as nx
 import numpy as np
 from scipy.spatial import cKDTree
 
+from twoD import checks
 from twoD.graph import dijkstra
 from twoD.k_rules import SPEC_K_RULES, as_k, resolve_k
 from twoD.k_rules import positive_int as _positive_int
@@ -236,11 +237,21 @@ class PRMController:
         Parameters
         ----------
         configs : (M, dof) array_like or list of (dof,) configurations
-            New milestones (assumed valid, as from ``gen_coords``); M may be 0.
+            New milestones, valid (as from ``gen_coords``; an invalid one is a ValueError);
+            M may be 0.
         k : positive int, or a positive real rounded up (``as_k``)
         """
         k = as_k(k)
-        configs = np.asarray(configs, dtype=float).reshape(-1, self.dof)
+        if len(configs) == 0:
+            configs = np.zeros((0, self.dof))
+        configs, _ = checks.configurations(configs, self.dof, "configs")
+        valid = np.asarray(self.bb.config_validity_checker(configs), dtype=bool).reshape(-1)
+        if not valid.all():
+            bad = int(np.argmin(valid))
+            raise ValueError(
+                f"configs[{bad}] = {configs[bad].tolist()} is not a valid configuration; a "
+                "roadmap node must be collision free and within the limits"
+            )
         first = self.nodes
         ids = range(first, first + len(configs))
         self.graph.add_nodes_from((i, {"config": q}) for i, q in zip(ids, configs, strict=True))

@@ -346,6 +346,11 @@ class TetherPlanner:
         ``samples`` points evenly spaced by arc length, in path order.
         """
         path = np.asarray(path, dtype=float)
+        if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
+            raise ValueError(f"path must be (m, 2) points, m >= 2, got shape {path.shape}")
+        if not np.all(np.isfinite(path)):
+            raise ValueError("path must be finite points")
+        samples = checks.positive_int(samples, "samples")
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg)])
         s = np.union1d(np.linspace(0.0, cum[-1], samples), cum)

@@ -17,7 +17,21 @@ def test_samples_are_the_seeded_uniform_set_and_cached(tmp_path):
     assert np.array_equal(inf.random_samples(100_000, cache), expected)
     assert np.array_equal(np.load(cache), expected)
     assert np.array_equal(inf.random_samples(10, cache), expected[:10])
-    assert list(cache.parent.iterdir()) == [cache]  # no temporary left behind
+    checksum = cache.with_name("samples.npy.sha256")
+    assert sorted(cache.parent.iterdir()) == [cache, checksum]  # no temporary left behind
+
+
+def test_a_damaged_row_anywhere_is_caught_by_the_checksum(tmp_path):
+    cache = tmp_path / "samples.npy"
+    expected = inf.random_samples(100_000, cache)
+    damaged = expected.copy()
+    damaged[77_777, 4] = 0.5  # a plausible value, inside [-pi, pi]: only the checksum sees it
+    np.save(cache, damaged)
+    assert np.array_equal(inf.random_samples(100_000, cache), expected)
+    assert np.array_equal(np.load(cache), expected)  # the cache was written again
+    cache.with_name("samples.npy.sha256").unlink()  # no checksum: not trusted either
+    np.save(cache, damaged)
+    assert np.array_equal(inf.random_samples(100_000, cache), expected)
 
 
 def test_bad_cache_is_replaced(tmp_path):
