@@ -15,7 +15,7 @@ from pathlib import Path
 from outputs import OneLineParser, check_out_dir, out_lock
 
 ROOT = Path(__file__).resolve().parent
-DEFAULT_OUT = Path("out")
+DEFAULT_OUT = "out"
 
 
 def _done(*paths) -> None:
@@ -266,7 +266,8 @@ def cmd_all(args) -> int:
     t0 = time.perf_counter()
     for number, step in enumerate(ALL_STEPS, 1):
         print(f"== [{number}/{len(ALL_STEPS)}] run.py {' '.join(step)}", flush=True)
-        step_args = parser.parse_args([*step, "--out", str(args.out)])
+        step_args = parser.parse_args(step)
+        step_args.out = args.out  # checked and locked by main
         status = step_args.func(step_args)
         if status:
             print(f"run.py all: step {' '.join(step)} failed", file=sys.stderr)
@@ -379,7 +380,7 @@ def build_parser() -> OneLineParser:
     command("all", cmd_all, "run every study and build the report")
 
     for name, p in sub.choices.items():  # last in every subcommand's help
-        opt(p, "--out", Path, DEFAULT_OUT, "output folder (default out/)")
+        opt(p, "--out", str, DEFAULT_OUT, "output folder (default out/)")
         if bounds.has_bounds(name):
             text = "run a request over the work bounds anyway"
             p.add_argument("--force", action="store_true", help=text)
@@ -397,13 +398,16 @@ def main(argv: list[str] | None = None) -> int:
         name = f"run.py {args.command}"
         from exercises import bounds
 
-        out = check_out_dir(args.out)
+        args.out = out = check_out_dir(args.out)
         bounds.check(args.command, args, getattr(args, "force", False))
         with out_lock(out):
             return args.func(args) or 0
     except KeyboardInterrupt:
         print(f"{name}: interrupted; no file was left half-written", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"{name}: terminated; no file was left half-written", file=sys.stderr)
+        return 143
     except MemoryError:
         print(f"{name}: error: out of memory; ask for less work (see --help)", file=sys.stderr)
         return 2
@@ -424,5 +428,18 @@ def _one_line(exc: Exception) -> str:
     return " ".join(str(exc).split())
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that files and the lock are cleaned up."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
 if __name__ == "__main__":
+    import signal
+
+    # Interrupts end the run cleanly even when the shell started us with SIGINT ignored.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _terminate)
     sys.exit(main())

@@ -39,6 +39,17 @@ def _k(args, dof: int) -> int:
     return resolve_k(args.k, max(int(args.n), 1), dof)
 
 
+# The longest UR5e edge within the joint limits [-pi, pi]^6 (radians): a local-planner edge is
+# checked at up to UR5E_LONGEST_EDGE / resolution configurations.
+UR5E_LONGEST_EDGE = 2 * math.pi * math.sqrt(6)
+
+
+def _edge_configs(args) -> float:
+    if args.edge_check != "local-planner" or not args.resolution > 0:
+        return 0.0
+    return UR5E_LONGEST_EDGE / args.resolution
+
+
 BOUNDS: dict[str, tuple[Bound, ...]] = {
     "ball-volume": (Bound("Monte-Carlo samples per d", 2e6, lambda a: a.samples),),
     "sphere-cover": (Bound("check points per cover", 2e6, lambda a: a.samples),),
@@ -66,8 +77,16 @@ BOUNDS: dict[str, tuple[Bound, ...]] = {
     "ur5e-prm": (
         Bound("milestones n", 5e3, lambda a: a.n),
         Bound("edge checks (n k)", 2e5, lambda a: a.n * _k(a, 6)),
+        Bound(
+            "configurations per local-planner edge (15.4 rad / --resolution)", 1e5, _edge_configs
+        ),
     ),
-    "ur5e-rrt": (Bound("samples (--max-iterations)", 2e5, lambda a: a.max_iterations),),
+    "ur5e-rrt": (
+        Bound("samples (--max-iterations)", 2e5, lambda a: a.max_iterations),
+        Bound(
+            "configurations per local-planner edge (15.4 rad / --resolution)", 1e5, _edge_configs
+        ),
+    ),
 }
 
 
@@ -112,6 +131,11 @@ def check(command: str, args, force: bool = False) -> None:
             continue
         if amount > bound.limit:
             raise ValueError(
-                f"the request means {bound.what} = {amount:,.0f}, over the limit "
+                f"the request means {bound.what} = {_count(amount)}, over the limit "
                 f"{bound.limit:,.0f}; ask for less, or add --force to run it anyway"
             )
+
+
+def _count(amount: float) -> str:
+    """A count for a message: with thousands separators, or as 1.54e+16 when huge."""
+    return f"{amount:,.0f}" if amount < 1e9 else f"{amount:.3g}"

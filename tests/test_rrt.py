@@ -400,3 +400,9 @@ def test_rrt_without_a_seed_draws_as_the_ur5e_blocks_from_the_global_state():
     new = RRTPlanner(bb, start, goal, 0.5, p_bias=bb.p_bias).plan()
     np.testing.assert_array_equal(new.tree.configs, old.tree.configs)
     np.testing.assert_array_equal(new.path, old.path)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, 0.0, -1.0, "0.5", True])
+def test_a_bad_max_step_is_refused_at_once(bad):
+    with pytest.raises(ValueError, match="max_step must be a positive number"):
+        RRTPlanner(PointSpace([[0, 10], [0, 10]]), [1, 1], [9, 9], max_step=bad)

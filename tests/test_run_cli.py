@@ -7,6 +7,7 @@ this process, ``run_process`` runs ``python run.py`` in a real one.
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -426,3 +427,178 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, message):
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
     assert not list(tmp_path.iterdir())
+
+
+# --- hostile input: every class of defect, in real processes ------------------------------------
+# Each case: the arguments (``{out}`` is replaced by a fresh output folder holding one sentinel
+# file, ``{tmp}`` by a scratch folder) and what the one stderr line must say. Every case must exit
+# 2 with exactly that one line, no traceback, and leave the output folder as it was.
+
+LONG_NAME = "x" * 300
+HOSTILE = [
+    # Counts that would overflow or could not be honoured (a wrong answer before).
+    (["ur5e-rrt", "--edge-check", "local-planner", "--resolution", "1e-300", "--no-gif"],
+     "configurations per local-planner edge"),
+    (["ur5e-prm", "--edge-check", "local-planner", "--resolution", "1e-300", "--no-gif"],
+     "configurations per local-planner edge"),
+    (["local-planner", "--resolutions", "1e-300"], "configurations checked over all resolutions"),
+    # Work over the bounds.
+    (["prm", "--n", "1000000000"], "milestones n = 1e\\+09, over the limit 20,000"),
+    (["prm", "--n", "15000", "--k", "500"], "edge checks \\(n k\\) = 7,500,000"),
+    (["local-planner", "--resolutions", "1e-7"], "over the limit 1,000,000"),
+    (["ball-volume", "--samples", "1000000000"], "Monte-Carlo samples per d"),
+    (["sphere-cover", "--samples", "1000000000"], "check points per cover"),
+    (["prm-study", "--seeds", "1000"], "seeds \\(about 6 s each\\) = 1,000"),
+    (["ur5e-prm", "--n", "100000", "--no-gif"], "milestones n = 100,000"),
+    (["ur5e-rrt", "--max-iterations", "1000000000", "--no-gif"], "samples \\(--max-iterations\\)"),
+    (["inflation-study", "--samples", "50000000"], "samples = 50,000,000"),
+    (["ur5e", "0", "0", "0", "0", "0", "0", "--inflation", "1e-9"], "would need about"),
+    # Inputs that gave tracebacks.
+    (["arm", "--map", "{tmp}/deep.json"], "nested too deeply"),
+    (["arm", "--map", "/dev/zero"], "is not a regular file"),
+    (["arm", "--map", "{tmp}"], "is not a regular file"),
+    (["arm", "--map", "{tmp}/strings.json"], "must be a list of numbers"),
+    (["arm", "--map", "{tmp}/bool_start.json"], "START must be a list of numbers"),
+    (["arm", "0.1", "0.2", "0.3", "1e400"], "joint angles must be finite numbers"),
+    (["ur5e", "1e309", "0", "0", "0", "0", "0"], "must be finite joint angles"),
+    # Output folders that are not normal writable folders (the case's own folder stays as is).
+    (["arm", "--out", ""], "--out must name a folder, got an empty path"),
+    (["arm", "--out", "/dev"], "special file system"),
+    (["arm", "--out", "/sys/run_py_out"], "special file system"),
+    (["arm", "--out", "{tmp}/a_file/out"], "which is a file"),
+    (["arm", "--out", "{tmp}/a_file"], "is a file, not a folder"),
+    (["arm", "--out", "{tmp}/" + LONG_NAME], "File name too long"),
+]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def hostile_runs(tmp_path_factory):
+    """Run every HOSTILE case in its own real process, four at a time; return, per case, the
+    process and the listing of its output folder before and after."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    base = tmp_path_factory.mktemp("hostile")
+    (base / "deep.json").write_text('{"WIDTH": ' + "[" * 100_000 + "]" * 100_000 + "}")
+    good = {"WIDTH": 300, "HEIGHT": 300}
+    (base / "strings.json").write_text(json.dumps({**good, "OBSTACLES": [[["130", 80]] * 3]}))
+    bad_start = {**good, "OBSTACLES": [], "START": [True, 0, 0, 0]}
+    (base / "bool_start.json").write_text(json.dumps(bad_start))
+    (base / "a_file").write_text("not a folder")
+
+    def one(case):
+        i, (argv, _) = case
+        out = base / f"out{i}"
+        out.mkdir()
+        (out / "sentinel.txt").write_text("kept")
+        argv = [a.replace("{tmp}", str(base)) for a in argv]
+        if "--out" not in argv:
+            argv += ["--out", str(out)]
+        before = sorted(p.name for p in out.iterdir())
+        proc = run_process(argv, cwd=out)  # --out "" would write into the working folder
+        after = sorted(p.name for p in out.iterdir())
+        return proc, before, after, (out / "sentinel.txt").read_text()
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        return list(pool.map(one, enumerate(HOSTILE)))
+
+
+@pytest.mark.parametrize("case", range(len(HOSTILE)), ids=[" ".join(c[0])[:60] for c in HOSTILE])
+def test_hostile_input_is_one_line_exit_2_and_changes_nothing(hostile_runs, case):
+    proc, before, after, sentinel = hostile_runs[case]
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2, (proc.returncode, proc.stderr[-800:])
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-800:]
+    assert lines[0].startswith("run.py ") and re.search(HOSTILE[case][1], lines[0]), lines[0]
+    assert after == before == ["sentinel.txt"] and sentinel == "kept"
+
+
+# --- interrupts, kills and two runs at once -------------------------------------------------------
+
+
+def start_process(argv) -> subprocess.Popen:
+    """``python run.py *argv`` started in a real process (text output captured)."""
+    return subprocess.Popen(
+        [sys.executable, str(ROOT / "run.py"), *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def wait_for_lock(out: Path, proc: subprocess.Popen, timeout: float = 30.0) -> None:
+    """Wait until ``proc`` holds ``out``'s lock (its work has begun)."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while not (out / ".lock").exists():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the run never took the lock"
+        time.sleep(0.02)
+
+
+def assert_only_whole_files(out: Path) -> None:
+    """Every file in ``out`` is whole (its format reads), none is temporary or a lock."""
+    names = sorted(p.name for p in out.iterdir())
+    assert ".partial" not in names and ".lock" not in names, names
+    for path in out.iterdir():
+        if path.suffix == ".json":
+            json.loads(path.read_text())
+        elif path.suffix in (".png", ".gif"):
+            assert iio.imread(path, index=0).size > 0, path
+        else:
+            raise AssertionError(f"unexpected file {path.name}")
+
+
+def test_an_interrupt_is_one_line_exit_130_and_leaves_no_temporary(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "out"
+    proc = start_process(["prm-study", "--seeds", "10", "--out", str(out)])
+    wait_for_lock(out, proc)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.strip().splitlines() == [
+        "run.py prm-study: interrupted; no file was left half-written"
+    ]
+    if out.exists():  # made by the run; removed again if nothing was written
+        assert_only_whole_files(out)
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.9, 1.6])
+def test_a_killed_run_leaves_only_whole_files_after_the_next_run(tmp_path, delay):
+    import time
+
+    out = tmp_path / "out"
+    out.mkdir()
+    # The tether study writes several PNGs and a GIF: kill it somewhere among them.
+    proc = start_process(["tether", "--out", str(out)])
+    wait_for_lock(out, proc)
+    time.sleep(delay)
+    proc.kill()
+    proc.wait(timeout=30)
+    for path in out.iterdir():  # what has a real name is whole already
+        if not path.name.startswith("."):
+            assert path.suffix in (".json", ".png", ".gif") and path.stat().st_size > 0
+    again = run_process(["arm", "--out", str(out)])
+    assert again.returncode == 0, again.stderr
+    assert_only_whole_files(out)  # the dead run's temporaries and lock are gone
+
+
+def test_a_second_run_into_a_busy_out_folder_is_refused(tmp_path):
+    out = tmp_path / "out"
+    busy = start_process(["prm-study", "--seeds", "10", "--out", str(out)])
+    try:
+        wait_for_lock(out, busy)
+        second = run_process(["arm", "--out", str(out)])
+        lines = second.stderr.strip().splitlines()
+        assert second.returncode == 2 and len(lines) == 1
+        assert f"is in use by another run (process {busy.pid})" in lines[0]
+        assert not (out / "arm.json").exists()
+    finally:
+        busy.terminate()
+        busy.communicate(timeout=60)
+    assert busy.returncode == 143
+    assert not (out / ".lock").exists()

@@ -62,6 +62,13 @@ def positive_int(value, name: str) -> int:
     return integer(value, name, 1, "a positive integer")
 
 
+def _holds_bool(value) -> bool:
+    """Whether a (nested) list or tuple holds a bool (numpy would read True as 1)."""
+    if isinstance(value, (list, tuple)):
+        return any(_holds_bool(v) for v in value)
+    return isinstance(value, _BOOL)
+
+
 def vector(value, name: str, length: int | None = None) -> np.ndarray:
     """``value`` as a finite float vector (of ``length`` entries when given).
 
@@ -71,7 +78,7 @@ def vector(value, name: str, length: int | None = None) -> np.ndarray:
         arr = np.asarray(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a list of numbers, got {value!r}") from None
-    if arr.dtype.kind not in "iuf":
+    if arr.dtype.kind not in "iuf" or _holds_bool(value):
         raise ValueError(f"{name} must be a list of numbers, got {value!r}")
     if arr.ndim != 1 or (length is not None and arr.shape[0] != length):
         want = f"{length} numbers" if length is not None else "a flat list of numbers"
@@ -94,8 +101,8 @@ def configurations(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
         arr = np.asarray(q)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be numbers of shape ({dof},) or (N, {dof})") from None
-    if arr.dtype.kind not in "iuf":
-        raise ValueError(f"{name} must be real joint angles (numbers), got dtype {arr.dtype}")
+    if arr.dtype.kind not in "iuf" or _holds_bool(q):
+        raise ValueError(f"{name} must be real joint angles (numbers), got {arr.dtype.name} values")
     arr = arr.astype(float)
     if dof > 1 and arr.shape == (dof, 1):
         arr = arr[:, 0]

@@ -92,3 +92,10 @@ def test_singular_pose_keeps_distinct_solutions():
 def test_bad_pose_is_a_value_error(pose):
     with pytest.raises(ValueError, match="pose"):
         inverse_kinematics(pose)
+
+
+@pytest.mark.parametrize("tol", [-1.0, 0.0, math.nan, "1e-7"])
+def test_a_bad_tolerance_is_refused(tol):
+    pose = forward_kinematics(np.zeros(6))
+    with pytest.raises(ValueError, match="tol must be a positive tolerance"):
+        inverse_kinematics(pose, tol=tol)

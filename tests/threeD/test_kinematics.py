@@ -166,3 +166,9 @@ def test_joint_reach_bounds_sphere_motion():
     # Joints after a sphere's link do not move it.
     shoulder = transform.link_slices["shoulder_link"]
     assert np.all(transform.sphere_joint_reach[shoulder, 1:] == 0)
+
+
+@pytest.mark.parametrize("kwargs", [{"tool_length": 1e6}, {"inflation_factor": 1e-9}])
+def test_sphere_counts_are_bounded(kwargs):
+    with pytest.raises(ValueError, match="spheres; at most 1,000"):
+        UR5e_PARAMS(**kwargs)

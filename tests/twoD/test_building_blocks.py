@@ -527,3 +527,22 @@ def test_edge_special_cases(bb, env):
     assert not bb.edge_validity_checker(env.start, [0.78, -0.78, 0, 4.0])  # beyond the limits
     with pytest.raises(ValueError, match="same shape"):
         bb.edge_validity_checker(np.zeros((3, 4)), np.zeros((2, 4)))
+
+
+def test_bad_arguments_are_value_errors_naming_them(bb):
+    env = bb.env
+    for links, message in (
+        ([80, 70, 40], "link_lengths must be 4 numbers"),
+        ([80, 70, 0, 40], "link_lengths must be positive"),
+        ([80, 70, "40", 40], "link_lengths must be a list of numbers"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            BuildingBlocks2D(env, links)
+    with pytest.raises(ValueError, match=r"q must be one configuration of shape \(4,\)"):
+        bb.invalidity_reasons(np.zeros((0, 4)))
+    with pytest.raises(ValueError, match="config must be real joint angles"):
+        bb.config_validity_checker(np.array([0.78 + 1j, -0.78, 0, 0]))  # not truncated
+    with pytest.raises(ValueError, match="config must be real joint angles"):
+        bb.config_validity_checker(config=[True, False, 0.0, 0.0])
+    with pytest.raises(ValueError, match="must be finite"):
+        bb.compute_forward_kinematics([np.nan, 0, 0, 0])

@@ -226,3 +226,29 @@ def test_contains_points_boundary_included():
     env = MapEnvironment()
     inside = env.contains_points(np.array([[0, 0], [299, 299], [299.5, 10], [10, -1e-9]]))
     np.testing.assert_array_equal(inside, [True, True, False, False])
+
+
+@pytest.mark.parametrize(
+    "key, value",
+    [("START", ["0.78", -0.78, 0, 0]), ("START", [True, 0, 0, 0]), ("GOAL", [0.8, 0.8, 0.3, "x"])],
+)
+def test_map_values_must_be_numbers_not_strings_or_bools(tmp_path, key, value):
+    with pytest.raises(ValueError, match=f"{key} must be a list of numbers"):
+        MapEnvironment(write_map(tmp_path, **good(**{key: value})))
+
+
+@pytest.mark.parametrize("vertex", [["130", 80], [True, 80], [130, None]])
+def test_obstacle_vertices_must_be_numbers(tmp_path, vertex):
+    ring = [vertex, *RING[1:]]
+    with pytest.raises(ValueError, match=r"OBSTACLES\[0\]\[0\] must be a list of numbers"):
+        MapEnvironment(write_map(tmp_path, **good(OBSTACLES=[ring])))
+
+
+def test_a_map_that_is_not_a_regular_file_is_refused(tmp_path):
+    for path in ("/dev/zero", tmp_path):
+        with pytest.raises(ValueError, match="is not a regular file"):
+            MapEnvironment(path)
+    deep = tmp_path / "deep.json"
+    deep.write_text('{"WIDTH": ' + "[" * 100_000 + "]" * 100_000 + "}")
+    with pytest.raises(ValueError, match="nested too deeply"):
+        MapEnvironment(deep)

@@ -271,3 +271,23 @@ def write_map(tmp_path, **changes):
 def test_map_errors(tmp_path, changes, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         load_tether_map(write_map(tmp_path, **changes))
+
+
+def test_cables_along_needs_a_path_and_cable_lengths_may_be_numpy_integers():
+    planner = TetherPlanner([RECT], (-1, 1), np.int64(10))
+    assert planner.L == 10.0
+    for path in ([], [[-1, 2]], [[-1, 2], [np.nan, 1]]):
+        with pytest.raises(ValueError, match="path must be"):
+            planner.cables_along(path, ())
+    with pytest.raises(ValueError, match="samples must be a positive integer"):
+        planner.cables_along([[-1, 2], [-1, 3]], (), samples=0)
+    with pytest.raises(ValueError, match="L must be a finite number"):
+        TetherPlanner([RECT], (-1, 1), "10")
+
+
+def test_a_growing_g_h_is_bounded():
+    planner = TetherPlanner([RECT], (-1, 1), 60.0, max_nodes=None)
+    size = planner.n_gh_nodes
+    assert TetherPlanner([RECT], (-1, 1), 60.0, max_nodes=size).n_gh_nodes == size
+    with pytest.raises(ValueError, match=f"would exceed {size - 1:,} nodes"):
+        TetherPlanner([RECT], (-1, 1), 60.0, max_nodes=size - 1)
