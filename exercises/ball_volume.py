@@ -310,9 +310,11 @@ def draw(study: BallVolumeStudy, out_dir) -> list[Path]:
 
 
 def to_json(study: BallVolumeStudy) -> dict:
-    """The study as the JSON object the writeup quotes (eta keys are eps as text, e.g. "0.2")."""
+    """The study as the JSON object the writeup quotes (eta keys are eps as text, e.g. "0.2");
+    ``keep`` is 1 - eta, the fraction of the volume inside the inner ball, and
+    ``monte_carlo.comparisons`` the number of (d, eps) at which the sampler was compared."""
     key = [f"{e:g}" for e in study.eps]
-    return {
+    data = {
         "d": study.d.tolist(),
         "eps": study.eps.tolist(),
         "eta": {k: row.tolist() for k, row in zip(key, study.eta, strict=True)},
@@ -328,7 +330,10 @@ def to_json(study: BallVolumeStudy) -> dict:
         },
         "warmup": study.warmup,
         "connection": study.connection,
+        "keep": {k: (1.0 - row).tolist() for k, row in zip(key, study.eta, strict=True)},
     }
+    data["monte_carlo"]["comparisons"] = int(study.eta.size)
+    return data
 
 
 def save(study: BallVolumeStudy, out_dir) -> list[Path]:

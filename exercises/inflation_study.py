@@ -327,8 +327,38 @@ def draw(study: InflationStudy, out_dir) -> list[Path]:
     return [path]
 
 
+def analyse(env: EnvStudy, study: InflationStudy) -> dict:
+    """What the writeup states of one environment: totals and extremes of the counts, the time's
+    range, collision and false-positive shares, the first factor at which every sample collides
+    (None if none), the spheres of the model per factor, and the false negatives of all
+    environments together.
+
+    Fractions are of the ``n_samples`` samples, except ``false_positives_last_of_free``: the
+    false positives at the largest factor over the samples free at factor 1.0.
+    """
+    n = study.n_samples
+    hits, fp = env.in_collision, env.false_positives
+    every = [float(f) for f, h in zip(env.factor, hits, strict=True) if h == n]
+    return {
+        "false_negatives_total": int(np.sum(env.false_negatives)),
+        "false_negatives_max": int(np.max(env.false_negatives)),
+        "false_positives_max": int(np.max(fp)),
+        "time_min_s": float(np.min(env.time_s)),
+        "time_max_s": float(np.max(env.time_s)),
+        "time_ratio": float(np.max(env.time_s) / np.min(env.time_s)),
+        "in_collision_fraction_first": float(hits[0] / n),
+        "in_collision_fraction_last": float(hits[-1] / n),
+        "false_positives_fraction_last": float(fp[-1] / n),
+        "false_positives_last_of_free": float(fp[-1] / max(n - hits[0], 1)),
+        "all_collide_from": round(every[0], 10) if every else None,
+        "spheres_total": {f: sum(links.values()) for f, links in study.spheres.items()},
+        "false_negatives_all_envs": int(sum(np.sum(e.false_negatives) for e in study.envs)),
+    }
+
+
 def to_json(study: InflationStudy) -> dict:
-    """The study as the JSON object the writeup quotes, keyed by environment index."""
+    """The study as the JSON object the writeup quotes, keyed by environment index; each entry's
+    ``analysis`` is :func:`analyse`."""
     out = {}
     for env in study.envs:
         out[str(env.env_idx)] = {
@@ -341,6 +371,7 @@ def to_json(study: InflationStudy) -> dict:
             "spheres_per_link": study.spheres,
             "total_time_s": study.total_time_s,
             "samples_source": study.samples_source,
+            "analysis": analyse(env, study),
         }
     return out
 

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import HERE, MapEnvironment
@@ -55,7 +56,8 @@ def compute(
 
 
 def to_json(plan: PlanarPlan) -> dict:
-    """Content of ``prm.json``: the settings, the outcome and the path (radians)."""
+    """Content of ``prm.json``: the settings, the outcome, the path (radians) and the k rule's
+    label in the writeup (``k_rule_tex``)."""
     result = plan.result
     return {
         "map": str(plan.map_path),
@@ -69,6 +71,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "edges": result.edges,
         "runtime_s": result.runtime_s,
         "path": None if result.path is None else result.path.tolist(),
+        "k_rule_tex": rule_labels(plan.k_rule)["tex"],
     }
 
 

@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from exercises.prm_analysis import analyse, rule_labels  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
 from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k  # noqa: E402
@@ -127,10 +128,11 @@ def compute(
 
 
 def summarise(runs: list[dict]) -> list[dict]:
-    """Per (k_rule, n): success count and the mean, std, median, min, max of cost and runtime.
+    """Per (k_rule, n): success count, the mean, std, median, min, max of cost and runtime, the
+    cost's range (max - min) and the mean number of roadmap edges.
 
-    Cost statistics are over the runs that found a path (None when none did); runtime statistics
-    over all runs.
+    Cost statistics are over the runs that found a path (None when none did); runtime and edge
+    statistics over all runs (edges None unless every run gives them).
     """
     groups: dict[tuple, list[dict]] = {}
     for run in runs:
@@ -151,12 +153,17 @@ def summarise(runs: list[dict]) -> list[dict]:
         ):
             row[f"cost_{name}"] = float(fn(costs)) if len(costs) else None
             row[f"runtime_{name}"] = float(fn(times))
+        row["cost_range"] = float(costs.max() - costs.min()) if len(costs) else None
+        edges = [r["edges"] for r in group if "edges" in r]
+        row["edges_mean"] = float(np.mean(edges)) if len(edges) == len(group) else None
         out.append(row)
     return out
 
 
 def to_json(study: PRMStudy) -> dict:
-    """Content of ``prm_study.json``: settings, k rules with their rounding, runs, summary."""
+    """Content of ``prm_study.json``: settings, k rules with their rounding and their labels in
+    the writeup (``k_rule_labels``: tex, key), runs, summary and ``analysis``
+    (``exercises.prm_analysis.analyse``; None without runs)."""
     runs = study.runs
     rules = list(dict.fromkeys(r["k_rule"] for r in runs))
     return {
@@ -169,6 +176,8 @@ def to_json(study: PRMStudy) -> dict:
         "timing": TIMING_DOC,
         "runs": runs,
         "summary": study.summary,
+        "k_rule_labels": {rule: rule_labels(rule) for rule in rules},
+        "analysis": analyse(runs) if runs else None,
     }
 
 

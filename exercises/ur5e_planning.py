@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import query
@@ -188,7 +189,11 @@ def compute_rrt(
 
 
 def to_json(plan: UR5ePlan) -> dict:
-    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes."""
+    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes,
+    then what the writeup derives: for the PRM the k rule's TeX label (``k_rule_tex``); the
+    straight motion's cost start -> goal in the planner's metric (``straight_cost``,
+    ``BuildingBlocks3D.compute_distance``) and the path's cost over it (``detour_ratio``, None
+    without a path)."""
     data = {
         "command": plan.command,
         "env": plan.query.env,
@@ -206,6 +211,12 @@ def to_json(plan: UR5ePlan) -> dict:
     if plan.iterations is not None:
         data["iterations"] = plan.iterations
     data["nodes"], data["edges"] = plan.nodes, plan.edges
+    if "k_rule" in plan.settings:
+        data["k_rule_tex"] = rule_labels(plan.settings["k_rule"])["tex"]
+    bb = plan.bb if plan.bb is not None else plan.query.blocks()
+    straight = float(bb.compute_distance(plan.start, plan.goal))
+    data["straight_cost"] = straight
+    data["detour_ratio"] = None if plan.cost is None or straight == 0 else plan.cost / straight
     return data
 
 

@@ -25,7 +25,10 @@ MAIN = "report.tex"
 TEX_PACKAGES = "latexmk texlive-latex-recommended"
 LATEX_TIMEOUT_S = 180
 
-_VAL = re.compile(r"\\(fig)?val\{([^}]*)\}")
+# \val{key}, \figval{key} and the conditionals \ifvalzero{key}, \ifvalone{key},
+# \ifvaleq{key}{key}; a key holding "#" is a macro's parameter (report.tex), not a key.
+_VAL = re.compile(r"\\(fig)?val\{([^}#]*)\}")
+_IFVAL = re.compile(r"\\ifval(?:zero|one)\{([^}#]*)\}|\\ifvaleq\{([^}#]*)\}\{([^}#]*)\}")
 _STATIC_FIGURE = re.compile(r"\\includegraphics(?:\[[^\]]*\])?\{([^\\}][^}]*)\}")
 
 
@@ -41,9 +44,12 @@ def _uncommented(path: Path) -> str:
 
 
 def used_keys(sources: list[Path]) -> set[str]:
-    """Every key quoted by ``\\val{...}`` or ``\\figval{...}`` in ``sources``."""
-    found = (m for path in sources for m in _VAL.findall(_uncommented(path)))
-    return {f"fig.{key}" if fig else key for fig, key in found}
+    """Every key quoted by ``\\val{...}``, ``\\figval{...}`` or a conditional (``\\ifvalzero``,
+    ``\\ifvalone``, ``\\ifvaleq``) in ``sources``."""
+    texts = [_uncommented(path) for path in sources]
+    found = {f"fig.{key}" if fig else key for text in texts for fig, key in _VAL.findall(text)}
+    tested = {key for text in texts for keys in _IFVAL.findall(text) for key in keys if key}
+    return found | tested
 
 
 def static_figures(sources: list[Path]) -> set[str]:

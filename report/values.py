@@ -106,6 +106,44 @@ def word(letters: Iterable[int]) -> str:
     return r"\ensuremath{" + r"\,".join(parts) + "}"
 
 
+def vector(q, digits: int = 3) -> str:
+    """A configuration as ``[a, b, ...]`` for the text."""
+    # \allowbreak: a long configuration may wrap after a comma.
+    return r"\ensuremath{[" + r",\allowbreak\ ".join(f"{x:.{digits}f}" for x in q) + "]}"
+
+
+def point(p) -> str:
+    """A point of the plane, ``(x, y)``, in math mode."""
+    return f"\\ensuremath{{({float(p[0]):g}, {float(p[1]):g})}}"
+
+
+def plain_word(w) -> str:
+    """A word as the figures print it, e.g. ``(+4, +1)``."""
+    return "(" + ", ".join(f"{int(x):+d}" for x in w) + ")"
+
+
+def times_r(x: float) -> str:
+    """A length in units of r, e.g. ``0.5r``; ``0`` stays ``0``."""
+    if abs(x) < 1e-12:
+        return "0"
+    return "r" if abs(x - 1) < 1e-12 else f"{x:g}r"
+
+
+def flag(x) -> str:
+    """A yes/no result as ``1`` or ``0``, for the text's conditionals (``\\ifvalone``)."""
+    return "1" if x else "0"
+
+
+def count(n) -> str:
+    """A count as plain digits, for the text's conditionals (``\\ifvalzero``, ``\\ifnum``)."""
+    return str(int(n))
+
+
+def or_dash(x, fmt) -> str:
+    """``fmt(x)``, or ``--`` where the study found no such value (``x`` is None)."""
+    return "--" if x is None else fmt(x)
+
+
 # --- reading result files ------------------------------------------------------------------------
 
 
@@ -126,6 +164,14 @@ def floats(data, key, src: Source) -> np.ndarray:
         return np.array([np.nan if v is None else v for v in need(data, key, src)], dtype=float)
     except (TypeError, ValueError):
         raise Malformed(f"{src.file}: {key!r} must be a list of numbers") from None
+
+
+def figure(values: Values, key: str, name, src: Source) -> None:
+    """Let the text show ``name`` (a file in the output folder, made by ``src``) as ``key``."""
+    if not isinstance(name, str) or not name:
+        raise Malformed(f"{src.file}: figure file for {key!r} must be a file name, got {name!r}")
+    values.figures[Path(name).name] = src
+    values[f"fig.{key}"] = Path(name).name
 
 
 def read_sources(out_dir: Path, sources: Iterable[Source]) -> dict[str, object]:
