@@ -38,4 +38,5 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     assert [p.name for p in written] == ["prm.json"]
     data = json.loads(written[0].read_text())
     keys = ["map", "n", "k_rule", "k", "seed", "success", "cost", "nodes", "edges", "runtime_s"]
-    assert list(data) == [*keys, "path"] and data["path"] is None
+    assert list(data) == [*keys, "path", "k_rule_tex"] and data["path"] is None
+    assert data["k_rule_tex"] == r"\texttt{1}"  # a plain number, not a rule of the table

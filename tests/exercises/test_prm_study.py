@@ -207,28 +207,44 @@ def hand_study() -> prm_study.PRMStudy:
 def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
     from report.extract import generate
 
-    (tmp_path / "prm_study.json").write_text(json.dumps(prm_study.to_json(hand_study())))
-    v = generate(tmp_path, ["prm_study.json"]).text
+    data = prm_study.to_json(hand_study())
+    a = data["analysis"]
     # Steps where both runs found a path: k = 5 seed 0: 2, seed 1: 1; 10 ln n seed 0: 2, seed 1: 1.
-    assert (v["prm.seedrises"], v["prm.seedsteps"]) == ("1", "6")
-    assert v["prm.rise.max"] == "1.00"
-    assert "seed 1, $n=200\\to300$" in v["prm.rise.where"]
-    assert "in 1 of 3 steps, by up to 1.00" in v["prm.rise.groups"]
-    assert "in 0 of 3 steps" in v["prm.rise.groups"]
+    rises = a["seed_rises"]
+    assert (rises["rises"], rises["steps"]) == (1, 6)
+    assert rises["largest"] == {"rule": "5", "seed": 1, "n0": 200, "n1": 300, "rise": 1.0}
+    groups = rises["groups"]
+    assert (groups["few_neighbours"]["rises"], groups["few_neighbours"]["steps"]) == (1, 3)
+    assert (groups["more_neighbours"]["rises"], groups["more_neighbours"]["steps"]) == (0, 3)
     # Means of k = 5: 10 (seed 0 alone), 10.75, 11: two rises; the first only because seed 1
     # joins (seed 0 alone falls 10 -> 9.5), the second a rise of seed 1 itself. The means of
     # 10 ln n fall: 8.5, 7.5, 7.
-    text = v["prm.artefact"]
-    assert text.startswith("The mean cost rose in 2 of the 4 steps")
-    assert "In 1 of them a seed without a path is the cause" in text
-    assert "from 10.00 at $n=100$ (over 1 seed) to 10.75 at $n=200$ (over 2)" in text
-    assert "falls from 10.00 to 9.50; the 1 seed that joins at $n=200$ cost 12.00" in text
-    assert "The other is a rise of the seeds' own costs" in text
+    mean = a["mean_rises"]
+    assert (mean["rises"], mean["steps"], mean["by_membership"], mean["own"]) == (2, 4, 1, 1)
+    ex = mean["example"]
+    assert {k: ex[k] for k in ("rule", "n0", "n1", "mean_n0", "mean_n1", "joined_costlier")} == {
+        "rule": "5", "n0": 100, "n1": 200, "mean_n0": 10, "mean_n1": 10.75, "joined_costlier": True
+    }  # fmt: skip
+    assert (ex["seeds_n0"], ex["seeds_n1"], ex["seeds_both"], ex["seeds_joined"]) == (
+        [0], [0, 1], [0], [1]
+    )  # fmt: skip
+    assert (ex["both_mean_n0"], ex["both_mean_n1"], ex["joined_mean_n1"]) == (10, 9.5, 12)
     # Failures: one at n = 100 (k = 5), one lost at n = 300 (10 ln n, seed 1).
-    assert (v["prm.fail"], v["prm.fail.first"], v["prm.fail.kmax"]) == ("2", "1", "5")
-    assert v["prm.fail.kok"] == str(resolve_k("10logn", 100, 4))
-    later = v["prm.fail.later"]
-    assert later.startswith("The other 1 is $k=\\lceil 10\\ln n\\rceil$, seed 1, at $n=300$ after")
+    fail = a["failures"]
+    assert (fail["count"], fail["at_smallest_n"]["count"], fail["at_smallest_n"]["k_max"]) == (
+        2, 1, 5
+    )  # fmt: skip
+    assert fail["at_smallest_n"]["k_min_connecting_every_seed"] == resolve_k("10logn", 100, 4)
+    later = fail["later"]
+    assert later == {"count": 1, "lost": 1, "places": [{"rule": "10logn", "seed": 1, "ns": [300]}]}
+    # The writeup quotes them.
+    (tmp_path / "prm_study.json").write_text(json.dumps(data))
+    v = generate(tmp_path, ["prm_study.json"]).text
+    assert (v["prm.seedrises"], v["prm.seedsteps"], v["prm.rise.max"]) == ("1", "6", "1.00")
+    assert "seed 1, $n=200\\to300$" in v["prm.rise.where"]
+    assert (v["prm.meanrise.ex.seeds0"], v["prm.meanrise.ex.late"]) == ("1", "12.00")
+    assert (v["prm.fail"], v["prm.fail.later.count"], v["prm.fail.later.lost"]) == ("2", "1", "1")
+    assert v["prm.fail.later.places"] == "$k=\\lceil 10\\ln n\\rceil$, seed 1, at $n=300$"
 
 
 def test_create_graph_is_the_study_on_the_spec_rules(arm):

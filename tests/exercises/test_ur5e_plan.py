@@ -10,12 +10,13 @@ from threeD.environment import QUERIES_DEG, query
 
 PRM_KEYS = [
     "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
-    "success", "path", "cost", "runtime_s", "nodes", "edges",
+    "success", "path", "cost", "runtime_s", "nodes", "edges", "k_rule_tex", "straight_cost",
+    "detour_ratio",
 ]  # fmt: skip
 RRT_KEYS = [
     "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
     "edge_check", "resolution", "success", "path", "cost", "runtime_s", "iterations", "nodes",
-    "edges",
+    "edges", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 
 

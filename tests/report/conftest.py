@@ -1,9 +1,12 @@
 """A small run for the writeup: tiny real runs where they are quick, stand-ins where they are not.
 
 Real (small) runs: ball-volume, sphere-cover, local-planner, collision-demo, ur5e-rrt, arm and
-the tether maps. Stand-ins, in the shape the studies write them, for the long studies (prm-study,
-inflation-study), the planar PRM example and the UR5e PRM, and for the figures of those; their
-values are chosen here, so the tests know what the text must quote.
+the tether maps. Stand-ins for the long studies (prm-study, inflation-study), the planar PRM
+example and the UR5e PRM, and for the figures of those: their runs and counts are chosen here, so
+the tests know what the text must quote, and the studies' own ``to_json`` writes them (with the
+analysis the writeup quotes), except the planar PRM's, written by hand. Test modules build
+variants with ``standin_runs``, ``prm_study_json`` and ``inflation_json``
+(``from tests.report.conftest import ...``).
 """
 
 from __future__ import annotations
@@ -17,6 +20,9 @@ import numpy as np
 import pytest
 
 import run
+from exercises import inflation_study as inf
+from exercises import prm_study, ur5e_planning
+from exercises.prm_analysis import rule_labels
 
 K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm": None}
 NS = list(range(100, 701, 100))
@@ -38,47 +44,70 @@ def k_of(rule: str, n: int) -> int:
     }[rule]
 
 
-def prm_study_standin() -> dict:
-    """Two seeds; seed 1 finds no path at n = 100 for k = 5; cost 20 - n / 100 - k / 100 + seed."""
+def standin_runs(
+    seeds=(0, 1), missing=(("5", 1, 100),), cost=lambda n, k, seed: 20 - n / 100 - k / 100 + seed
+) -> list[dict]:
+    """Runs of every rule at n = 100, ..., 700 for ``seeds``; no path at the (rule, seed, n) of
+    ``missing``; ``cost(n, k, seed)`` elsewhere, runtime n k 10^-5 s, n k / 2 edges."""
     runs = []
-    for seed in (0, 1):
+    for seed in seeds:
         for rule in K_RULES:
             for n in NS:
                 k = k_of(rule, n)
-                success = not (seed == 1 and rule == "5" and n == 100)
+                success = (rule, seed, n) not in missing
                 runs.append(
                     {
                         "n": n,
                         "k_rule": rule,
                         "k": k,
                         "seed": seed,
-                        "cost": 20 - n / 100 - k / 100 + seed if success else None,
+                        "cost": cost(n, k, seed) if success else None,
                         "runtime_s": n * k * 1e-5,
                         "success": success,
                         "edges": n * k // 2,
                     }
                 )
-    return {"ns": NS, "seeds": [0, 1], "runs": runs}
+    return runs
+
+
+def prm_study_json(runs: list[dict]) -> dict:
+    """prm_study.json of ``runs``, as the study writes it (with its analysis)."""
+    start, goal = [0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]
+    return prm_study.to_json(prm_study.PRMStudy(np.array(start), np.array(goal), 4, runs))
+
+
+def prm_study_standin() -> dict:
+    """Two seeds; seed 1 finds no path at n = 100 for k = 5; cost 20 - n / 100 - k / 100 + seed."""
+    return prm_study_json(standin_runs())
+
+
+def inflation_json(false_negatives=(0, 0, 1, 0, 2, 0, 0, 0, 0), envs=(0, 1)) -> dict:
+    """inflation_study.json as the study writes it: 100,000 samples, factors 1.0, ..., 1.8,
+    60,000 + 5,000 i in collision and 5,000 i false positives at the i-th factor."""
+    factors = np.round(1 + 0.1 * np.arange(9), 1)
+    links = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link"]
+    i = np.arange(9)
+    study = inf.InflationStudy(
+        envs=[
+            inf.EnvStudy(
+                env_idx=env,
+                factor=factors,
+                time_s=0.5 - 0.01 * i,
+                in_collision=60_000 + 5000 * i,
+                false_negatives=np.array(false_negatives),
+                false_positives=5000 * i,
+            )
+            for env in envs
+        ],
+        n_samples=100_000,
+        total_time_s=4.0,
+        spheres={f"{f:.1f}": {ln: 10 - j for ln in links} for j, f in enumerate(factors)},
+    )
+    return inf.to_json(study)
 
 
 def inflation_standin() -> dict:
-    factors = [round(1 + 0.1 * i, 1) for i in range(9)]
-    links = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link"]
-    return {
-        env: {
-            "factor": factors,
-            "time_s": [0.5 - 0.01 * i for i in range(9)],
-            "in_collision": [60_000 + 5000 * i for i in range(9)],
-            "false_negatives": [0, 0, 1, 0, 2, 0, 0, 0, 0],
-            "false_positives": [5000 * i for i in range(9)],
-            "n_samples": 100_000,
-            "spheres_per_link": {
-                f"{f:.1f}": {ln: 10 - i for ln in links} for i, f in enumerate(factors)
-            },
-            "total_time_s": 4.0,
-        }
-        for env in ("0", "1")
-    }
+    return inflation_json()
 
 
 def prm_standin() -> dict:
@@ -93,28 +122,27 @@ def prm_standin() -> dict:
         "edges": 12345,
         "runtime_s": 0.8,
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
+        "k_rule_tex": rule_labels("10logn")["tex"],
     }
 
 
 def ur5e_prm_standin() -> dict:
+    """A UR5e PRM path conf1 -> (midpoint + 0.5) -> conf2 of cost 1.5, written by the study."""
     conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
     conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])
-    return {
-        "env": 1,
-        "start": conf1.tolist(),
-        "goal": conf2.tolist(),
-        "n": 300,
-        "k_rule": "kprm",
-        "k": 19,
-        "seed": 0,
-        "resolution": 0.1,
-        "success": True,
-        "path": [conf1.tolist(), ((conf1 + conf2) / 2 + 0.5).tolist(), conf2.tolist()],
-        "cost": 1.5,
-        "runtime_s": 2.0,
-        "nodes": 302,
-        "edges": 3000,
-    }
+    plan = ur5e_planning.UR5ePlan(
+        command="ur5e-prm",
+        query=ur5e_planning.Query(env=1, seed=0, edge_check="local-planner", resolution=0.1),
+        start=conf1,
+        goal=conf2,
+        settings={"n": 300, "k_rule": "kprm", "k": 19},
+        path=np.array([conf1, (conf1 + conf2) / 2 + 0.5, conf2]),
+        cost=1.5,
+        runtime_s=2.0,
+        nodes=302,
+        edges=3000,
+    )
+    return ur5e_planning.to_json(plan)
 
 
 def write_small_run(out: Path) -> None:

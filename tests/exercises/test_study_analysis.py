@@ -1,0 +1,77 @@
+"""Derived numbers the studies write for the writeup: known answers by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from exercises import ball_volume as bv
+from exercises import inflation_study as inf
+from exercises import ur5e_planning as up
+
+
+def made_up_inflation(false_negatives=((0, 1, 0), (0, 0, 0))) -> inf.InflationStudy:
+    """Two environments, 10 samples, factors 1.0, 1.1, 1.2; env 0 collides 4, 6, 10 times, env 1
+    2, 3, 9 times; false positives 0, 3, 6 and 0, 1, 7."""
+    factors = np.array([1.0, 1.1, 1.2])
+    rows = (([4, 6, 10], [0, 3, 6], [0.2, 0.1, 0.4]), ([2, 3, 9], [0, 1, 7], [0.3, 0.3, 0.3]))
+    envs = [
+        inf.EnvStudy(e, factors, np.array(t), np.array(hits), np.array(fn), np.array(fp))
+        for e, ((hits, fp, t), fn) in enumerate(zip(rows, false_negatives, strict=True))
+    ]
+    spheres = {"1.0": {"a": 3, "b": 4}, "1.1": {"a": 3, "b": 3}, "1.2": {"a": 2, "b": 2}}
+    return inf.InflationStudy(envs, 10, 1.3, spheres)
+
+
+def test_inflation_analysis_by_hand():
+    data = inf.to_json(made_up_inflation())
+    assert list(data) == ["0", "1"]
+    a0, a1 = data["0"]["analysis"], data["1"]["analysis"]
+    assert (a0["false_negatives_total"], a0["false_negatives_max"], a0["false_positives_max"]) == (
+        1, 1, 6
+    )  # fmt: skip
+    assert (a0["time_min_s"], a0["time_max_s"], a0["time_ratio"]) == (0.1, 0.4, 4.0)
+    assert (a0["in_collision_fraction_first"], a0["in_collision_fraction_last"]) == (0.4, 1.0)
+    # 6 false positives at factor 1.2 of the 6 samples free at factor 1.0: all of them.
+    assert (a0["false_positives_fraction_last"], a0["false_positives_last_of_free"]) == (0.6, 1.0)
+    assert a0["all_collide_from"] == 1.2 and a1["all_collide_from"] is None
+    assert a1["false_positives_last_of_free"] == 7 / 8
+    assert a0["spheres_total"] == {"1.0": 7, "1.1": 6, "1.2": 4}
+    # The total over both environments, in each entry.
+    assert a0["false_negatives_all_envs"] == a1["false_negatives_all_envs"] == 1
+    none = inf.to_json(made_up_inflation(((0, 0, 0), (0, 0, 0))))
+    assert none["1"]["analysis"]["false_negatives_all_envs"] == 0
+
+
+def test_ur5e_straight_cost_is_the_planners_metric_by_hand():
+    conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
+    conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+    plan = up.UR5ePlan(
+        command="ur5e-prm",
+        query=up.Query(env=1),
+        start=conf1,
+        goal=conf2,
+        settings={"n": 3, "k_rule": "kprm", "k": 2},
+        path=np.array([conf1, conf2]),
+        cost=1.5,
+        runtime_s=1.0,
+        nodes=3,
+        edges=2,
+    )
+    data = up.to_json(plan)
+    # sqrt(sum w_i dq_i^2) with the UR5e's weights 0.4, 0.3, 0.2, 0.1, 0.07, 0.05.
+    straight = math.sqrt(np.dot([0.4, 0.3, 0.2, 0.1, 0.07, 0.05], (conf2 - conf1) ** 2))
+    assert data["straight_cost"] == pytest.approx(straight, rel=1e-12)
+    assert data["detour_ratio"] == pytest.approx(1.5 / straight, rel=1e-12)
+    assert data["k_rule_tex"] == r"$k$-PRM$^*$"
+    lost = up.to_json(
+        up.UR5ePlan("ur5e-rrt", up.Query(env=1), conf1, conf2, {}, None, None, 1.0, 1, 0, 9)
+    )
+    assert lost["detour_ratio"] is None and "k_rule_tex" not in lost
+
+
+def test_ball_volume_keeps_the_inner_ball():
+    data = bv.to_json(bv.compute(n_samples=200, seed=0))
+    # d = 2, eps = 0.1: the inner ball of radius 0.9 keeps 0.81 of the area.
+    assert data["keep"]["0.1"][0] == pytest.approx(0.81)
+    assert data["monte_carlo"]["comparisons"] == len(data["d"]) * len(data["eps"])
