@@ -228,8 +228,9 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
 
 
 def write_json(path: str | os.PathLike, data) -> Path:
-    """Write ``data`` as indented JSON to ``path`` atomically; return the path."""
-    return write_text(path, json.dumps(data, indent=2) + "\n")
+    """Write ``data`` as indented JSON to ``path`` atomically; return the path. NaN and infinity
+    are refused (ValueError): JSON has no such numbers, and a result holding one is a bug."""
+    return write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
 def save_figure(fig, path: str | os.PathLike, **savefig_kwargs) -> Path:

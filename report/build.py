@@ -12,10 +12,9 @@ from __future__ import annotations
 import re
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
-from outputs import atomic_path
+from outputs import atomic_path, partial_dir
 from report.extract import EXTRACTORS, generate, write_numbers
 from report.values import Missing, Values
 
@@ -112,8 +111,9 @@ def build(out_dir: Path) -> tuple[Path, Path | None]:
     numbers = write_numbers(out_dir, values)
     if not latexmk_available():
         return numbers, None
-    with tempfile.TemporaryDirectory(prefix="report-") as tmp:
-        work = Path(tmp)
+    # The LaTeX build's files live in out_dir/.partial while it runs (a killed build's folder
+    # is removed by the next write into out_dir).
+    with partial_dir(out_dir, "report-") as work:
         for path in sources:
             target = work / path.relative_to(HERE)
             target.parent.mkdir(parents=True, exist_ok=True)

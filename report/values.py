@@ -183,11 +183,24 @@ def read_sources(out_dir: Path, sources: Iterable[Source]) -> dict[str, object]:
         raise Missing(f"missing in {out_dir}: {listed}")
     loaded = {}
     for s in sources:
+        path = out_dir / s.file
         try:
-            loaded[s.file] = json.loads((out_dir / s.file).read_text(encoding="utf-8"))
-        except json.JSONDecodeError as exc:
+            loaded[s.file] = json.loads(
+                path.read_text(encoding="utf-8"), parse_constant=_not_a_number(path, s)
+            )
+        except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
+            why = f"{exc.msg} at line {exc.lineno}" if hasattr(exc, "lineno") else "not UTF-8"
             raise Malformed(
-                f"{out_dir / s.file}: not JSON ({exc.msg} at line {exc.lineno}); "
-                f"rerun `python run.py {s.command}`"
+                f"{path}: not JSON ({why}); rerun `python run.py {s.command}`"
             ) from None
     return loaded
+
+
+def _not_a_number(path: Path, src: Source):
+    """A ``parse_constant`` for json.loads that refuses NaN and Infinity: the studies write
+    neither (missing values are null), so a file holding them is damaged."""
+
+    def refuse(name: str):
+        raise Malformed(f"{path}: holds {name}, not a number; rerun `python run.py {src.command}`")
+
+    return refuse

@@ -250,3 +250,24 @@ def test_submission_without_pdf_says_how_to_build_it(tmp_path):
 def test_ci_installs_the_tex_packages_the_report_names():
     script = (Path(__file__).resolve().parents[2] / ".ci" / "run").read_text()
     assert all(package in script.split() for package in build.TEX_PACKAGES.split())
+
+
+@pytest.mark.parametrize("constant", ["NaN", "Infinity", "-Infinity"])
+def test_a_result_file_with_nan_is_one_line_and_exit_2(out, capsys, constant):
+    path = out / "ball_volume.json"
+    text = path.read_text()
+    path.write_text(text.replace('"eta": {', f'"bad": {constant}, "eta": {{', 1))
+    assert run.main(["report", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"holds {constant}, not a number" in err[0]
+
+
+def test_a_report_build_keeps_its_work_files_inside_out(out, monkeypatch):
+    import tempfile
+
+    def no_tmp(*args, **kwargs):
+        raise AssertionError("the build must not use the system's temporary folder")
+
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_tmp)
+    assert run.main(["report", "--out", str(out)]) == 0
+    assert not (out / ".partial").exists()
