@@ -1,5 +1,5 @@
 """Output files written whole or not at all: text, JSON, figures (PNG, through ``save_figure``)
-and GIFs (``save_gif``); the output folder's checks and lock; the command lines' one-line errors.
+and GIFs (``save_gif``); the output folder's checks and lock.
 
 An unfinished file is a temporary one in the hidden folder ``.partial/`` of its destination,
 named after the writing process; it is renamed onto its real name when whole. A temporary file
@@ -9,11 +9,9 @@ no fragment outlives its run for long and none ever carries a real name.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import shutil
-import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
@@ -278,12 +276,3 @@ def save_gif(path: str | os.PathLike, frames, duration_ms: float, loop: int = 0)
     with atomic_path(path) as tmp:
         iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=duration_ms, loop=loop)
     return Path(path)
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are a single line on stderr and exit status 2 (the
-    convention of ``run.py`` and ``threeD/exercise_5_graph.py``)."""
-
-    def error(self, message: str):
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)

@@ -12,7 +12,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from outputs import OneLineParser, check_out_dir, out_lock
+import cli
+from cli import OneLineParser
+from outputs import check_out_dir, out_lock
 
 ROOT = Path(__file__).resolve().parent
 DEFAULT_OUT = "out"
@@ -391,55 +393,22 @@ def build_parser() -> OneLineParser:
 def main(argv: list[str] | None = None) -> int:
     """Parse, check the output folder and the work bounds, run the subcommand under the
     folder's lock; the exit status (0, 1 for a run that found no path, 2 for an error, 130 for
-    an interrupt)."""
-    name = "run.py"
-    try:
-        args = build_parser().parse_args(argv)
-        name = f"run.py {args.command}"
+    an interrupt; ``cli.guarded``)."""
+    name = ["run.py"]
+
+    def body() -> int:
         from exercises import bounds
 
+        args = build_parser().parse_args(argv)
+        name[0] = f"run.py {args.command}"
         args.out = out = check_out_dir(args.out)
         bounds.check(args.command, args, getattr(args, "force", False))
         with out_lock(out):
             return args.func(args) or 0
-    except KeyboardInterrupt:
-        print(f"{name}: interrupted; no file was left half-written", file=sys.stderr)
-        return 130
-    except Terminated:
-        print(f"{name}: terminated; no file was left half-written", file=sys.stderr)
-        return 143
-    except MemoryError:
-        print(f"{name}: error: out of memory; ask for less work (see --help)", file=sys.stderr)
-        return 2
-    except RecursionError:
-        print(f"{name}: error: the input is nested too deeply", file=sys.stderr)
-        return 2
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"{name}: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
-    except OSError as exc:  # a folder that cannot be written, a full disk, ...
-        where = f": {exc.filename}" if exc.filename else ""
-        print(f"{name}: error: {exc.strerror or exc}{where}", file=sys.stderr)
-        return 2
 
-
-def _one_line(exc: Exception) -> str:
-    """An error's message on one line."""
-    return " ".join(str(exc).split())
-
-
-class Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that files and the lock are cleaned up."""
-
-
-def _terminate(signum, frame):
-    raise Terminated
+    return cli.guarded(body, lambda: name[0])
 
 
 if __name__ == "__main__":
-    import signal
-
-    # Interrupts end the run cleanly even when the shell started us with SIGINT ignored.
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, _terminate)
+    cli.install_signal_handlers()
     sys.exit(main())

@@ -17,7 +17,9 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script from threeD/: the packages live one level up
     sys.path.insert(0, str(ROOT))
 
-from outputs import OneLineParser  # noqa: E402
+import cli  # noqa: E402
+from cli import OneLineParser  # noqa: E402
+from outputs import check_out_dir, out_lock  # noqa: E402
 
 PROG = "exercise_5_graph.py"
 
@@ -36,31 +38,32 @@ def build_parser() -> OneLineParser:
         "--envs", type=int, nargs="+", default=[0, 1], help="environments (default 0 1)"
     )
     parser.add_argument(
-        "--out", type=Path, default=ROOT / "out", help="output folder (default <root>/out)"
+        "--out", type=str, default=str(ROOT / "out"), help="output folder (default <root>/out)"
     )
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the study; 0 on success, 2 (one line on stderr) on bad input."""
-    args = build_parser().parse_args(argv)
-    from exercises import inflation_study
+    """Run the study; 0 on success, 2 (one line on stderr) on bad input (``cli.guarded``)."""
 
-    try:
-        if args.out.exists() and not args.out.is_dir():
-            raise ValueError(f"--out {args.out} is a file, not a folder")
+    def body() -> int:
+        from exercises import inflation_study
+
+        args = build_parser().parse_args(argv)
+        out = check_out_dir(args.out)
         samples, source = inflation_study.study_samples(args.samples, args.samples_file)
         print(f"samples: {inflation_study.describe_samples(samples, source)}", flush=True)
         study = inflation_study.compute(
             samples, envs=args.envs, progress=print, samples_source=source
         )
-        for path in inflation_study.save(study, args.out):
-            print(f"wrote {path}")
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+        with out_lock(out):
+            for path in inflation_study.save(study, out):
+                print(f"wrote {path}")
+        return 0
+
+    return cli.guarded(body, lambda: PROG)
 
 
 if __name__ == "__main__":
+    cli.install_signal_handlers()
     sys.exit(main())

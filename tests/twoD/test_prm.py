@@ -481,3 +481,18 @@ def test_arm_invalid_goal_is_named(arm):
     env, bb = arm
     with pytest.raises(ValueError, match="goal configuration"):
         PRMController(env.start, [np.pi, 0, 0, 0], bb)  # the arm points out of the map
+
+
+def test_add_to_graph_refuses_an_invalid_node():
+    bb = plane_world()
+    prm = PRMController(START2, GOAL2, bb, seed=0)
+    inside = [0.5, 0.5]  # the centre of a disc
+    with pytest.raises(
+        ValueError, match=r"configs\[1\] = \[0.5, 0.5\] is not a valid configuration"
+    ):
+        prm.add_to_graph([[0.05, 0.95], inside], 3)
+    assert prm.nodes == 2 and prm.coordinates_history == []  # nothing was added
+    with pytest.raises(ValueError, match="configs must have shape"):
+        prm.add_to_graph(np.zeros((4, 3)), 3)
+    prm.add_to_graph([], 3)  # no milestones: nothing to add
+    assert prm.nodes == 2
