@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
 from twoD.edge_bounds import Steps, bisect_edges
 from twoD.environment import MapEnvironment
-from twoD.segments import EdgeSet, points_in_polygon
+from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
 
 PI = math.pi
 BB = BuildingBlocks2D(MapEnvironment())  # for property tests, which cannot take fixtures
@@ -546,3 +546,66 @@ def test_bad_arguments_are_value_errors_naming_them(bb):
         bb.config_validity_checker(config=[True, False, 0.0, 0.0])
     with pytest.raises(ValueError, match="must be finite"):
         bb.compute_forward_kinematics([np.nan, 0, 0, 0])
+
+
+# --- certified edges on an empty map: only the self-collision and border clearances decide ------
+
+
+@pytest.fixture(scope="module")
+def empty_bb(tmp_path_factory):
+    path = tmp_path_factory.mktemp("empty") / "empty.json"
+    path.write_text(json.dumps({"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": []}))
+    return BuildingBlocks2D(MapEnvironment(path))
+
+
+# Short edges whose end configurations are valid while the middle of the motion folds the arm
+# onto itself (the named pair of links crosses; found by search, the collision checked below).
+FOLDS = [
+    ((0, 3), [0.394686, 1.955797, 1.814038, 1.058262],
+             [0.394686, 1.909293, 2.082858, 1.182637]),
+    ((0, 3), [1.040871, -2.145387, -2.30172, -1.392574],
+             [1.040871, -1.939159, -2.163107, -1.235075]),
+    ((1, 3), [0.974381, 0.794725, -2.780848, -0.769135],
+             [0.974381, 0.794725, -2.633788, -1.015219]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("pair, a, b", FOLDS)
+def test_an_edge_folding_the_arm_onto_itself_in_the_middle_is_invalid(empty_bb, pair, a, b):
+    bb = empty_bb
+    a, b = np.array(a), np.array(b)
+    assert bb.config_validity_checker(a) and bb.config_validity_checker(b)
+    dense = a + np.linspace(0, 1, 2001)[:, None] * (b - a)
+    pos, unit = bb._joints(dense)
+    crossing = chain_self_tests(pos, unit, bb.links, (pair,), bb.tol, False)[0]
+    assert crossing.any() and not crossing[[0, -1]].any()  # only in the middle
+    assert np.all(crossing == ~bb.config_validity_checker(dense))  # nothing else is hit
+    assert bb.edge_validity_checker(a, b) is False
+    assert not bb.edge_validity_checker(np.vstack([a, b]), np.vstack([b, a])).any()
+
+
+def swing(height: float, half: float) -> tuple[np.ndarray, np.ndarray]:
+    """An edge that holds link 1 with joint 1 at ``height`` and swings link 2 (70 long) through
+    straight down by +-``half`` rad; links 3 and 4 point away to the right (0.3 rad)."""
+    q1 = math.asin(height / 80)
+    down = -math.pi / 2 - q1  # q2 that points link 2 straight down
+    a = np.array([q1, down - half, 0.3 - (q1 + down), 0.0])
+    b = np.array([q1, down + half, 0.3 - (q1 + down), 0.0])
+    return a, b
+
+
+def test_an_edge_whose_joint_dips_out_of_the_map_in_the_middle_is_invalid(empty_bb):
+    # Joint 2 is at height 69.9 - 70 cos(0.06) = 0.026 at both ends and dips to 69.9 - 70 = -0.1,
+    # below the border y = 0, in the middle; the links stay far apart, so only the border
+    # clearance can reject this short edge.
+    bb = empty_bb
+    a, b = swing(69.9, 0.06)
+    assert bb.config_validity_checker(a) and bb.config_validity_checker(b)
+    middle = 0.5 * (a + b)
+    assert bb.compute_forward_kinematics(middle)[1, 1] == pytest.approx(-0.1)
+    assert bb.invalidity_reasons(middle) == ["out of bounds"]
+    assert bb.edge_validity_checker(a, b) is False
+    # The same swing from higher up keeps joint 2 above the border (at 0.1): valid.
+    a, b = swing(70.1, 0.06)
+    assert bb.compute_forward_kinematics(0.5 * (a + b))[1, 1] == pytest.approx(0.1)
+    assert bb.edge_validity_checker(a, b) is True
