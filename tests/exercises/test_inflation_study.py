@@ -65,14 +65,19 @@ def test_ground_truth_has_no_errors_and_counts_add_up(small_study):
         assert np.all(env.time_s > 0)
 
 
-def test_counts_match_one_by_one_checks():
-    samples = inf.random_samples(300, cache=None)
+def test_counts_match_an_unpruned_reference():
+    # The reference compares every sphere pair (collision_report: no pruning, no filters), so a
+    # wrong ground truth (factor 1.0) would show here too, not only a wrong inflated model.
+    samples = inf.random_samples(150, cache=None)
     study = inf.compute(samples, envs=(0, 1))
     for env in study.envs:
         checkers = [inf.make_checker(env.env_idx, float(f)) for f in env.factor]
-        one_by_one = [np.array([c.is_in_collision(q) for q in samples]) for c in checkers]
-        truth = one_by_one[0]
-        for i, hit in enumerate(one_by_one):
+        reference = [
+            np.array([any(c.collision_report(q).values()) for q in samples]) for c in checkers
+        ]
+        truth = reference[0]
+        assert 0 < truth.sum() < len(samples)
+        for i, hit in enumerate(reference):
             assert env.in_collision[i] == hit.sum()
             assert env.false_negatives[i] == np.sum(truth & ~hit)
             assert env.false_positives[i] == np.sum(hit & ~truth)

@@ -178,15 +178,23 @@ def test_report_pdf_builds_and_quotes_the_run(out, capsys):
     assert pdf.read_bytes().startswith(b"%PDF")
     assert f"wrote {pdf}" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir() if p.name.startswith(".")) == []  # no temporaries
-    if shutil.which("pdftotext"):
-        text = subprocess.run(
-            ["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True
-        ).stdout
-        text = " ".join(text.split())  # line breaks fall anywhere
-        assert "cost 4.32" in text
-        assert "61.3%" in text
-        for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
-            assert title in text
+
+
+@NEEDS_LATEXMK
+@pytest.mark.skipif(
+    shutil.which("pdftotext") is None, reason="pdftotext (poppler-utils) reads the PDF's text"
+)
+def test_report_pdf_says_the_numbers_of_the_run(out):
+    edit_json(out / "prm.json", lambda d: d.update(cost=4.321))
+    assert run.main(["report", "--out", str(out)]) == 0
+    text = subprocess.run(
+        ["pdftotext", str(out / "report.pdf"), "-"], capture_output=True, text=True, check=True
+    ).stdout
+    text = " ".join(text.split())  # line breaks fall anywhere
+    assert "cost 4.32" in text
+    assert "61.3%" in text
+    for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
+        assert title in text
 
 
 @NEEDS_LATEXMK

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
@@ -198,16 +198,14 @@ point = st.tuples(coords, coords)
 @settings(max_examples=300, deadline=None)
 @given(st.lists(point, min_size=3, max_size=3), st.lists(point, min_size=2, max_size=2))
 def test_chain_against_polygon_edges_matches_shapely(chain_pts, tri):
-    # A 2-link chain against the boundary of a triangle with vertices tri[0], tri[1], (6, 0)...
+    # A 2-link chain (3 distinct points) against the boundary of the triangle with vertices
+    # tri[0], tri[1] and (6, 6) (a proper triangle: drawings that degenerate are discarded).
     tri = [tri[0], tri[1], (6, 6)]
     poly = shapely.Polygon(tri)
-    if not poly.is_valid or poly.area == 0 or len(set(chain_pts)) < 3:
-        return
+    assume(poly.is_valid and poly.area > 0 and len(set(chain_pts)) == 3)
     pts = np.array(chain_pts, dtype=float)
     vec = np.diff(pts, axis=0)
     lengths = np.hypot(vec[:, 0], vec[:, 1])
-    if np.any(lengths == 0):
-        return
     edges = EdgeSet([np.array(tri, dtype=float)], 1e-9)
     hits, clear = edges.chain_tests(pts[None], (vec / lengths[:, None])[None], lengths, True)
     boundary = poly.exterior
@@ -220,9 +218,9 @@ def test_chain_against_polygon_edges_matches_shapely(chain_pts, tri):
 @settings(max_examples=400, deadline=None)
 @given(st.lists(point, min_size=5, max_size=5))
 def test_validate_robot_matches_shapely(pts):
-    # Small integer chains: collinear, touching and folded links are frequent and exact.
-    if any(pts[i] == pts[i + 1] for i in range(4)):
-        return
+    # Small integer chains: collinear, touching and folded links are frequent and exact. Links
+    # have positive length (a drawing with a repeated joint is discarded).
+    assume(all(pts[i] != pts[i + 1] for i in range(4)))
     links = [shapely.LineString(pts[i : i + 2]) for i in range(4)]
     crossing = any(links[a].intersects(links[c]) for a, c in [(0, 2), (0, 3), (1, 3)])
     folded = any(links[i].intersection(links[i + 1]).length > 0 for i in range(3))
