@@ -88,8 +88,19 @@ def test_small_chunks_give_the_same_answer():
 
 def test_batch_equals_single_row_by_row():
     bb = make_bb(1)
-    q = np.random.default_rng(9).uniform(-math.pi, math.pi, size=(300, 6))
+    # Known answers first: the arm upright (free), folded onto itself (5.2.3a's example), the
+    # midpoint of 5.2.4's transition (against the wall); then random configurations.
+    known = np.array(
+        [
+            [0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0],
+            [0.0, -1.5708, 2.9, 0.6, 0.0, 0.0],
+            np.deg2rad([50, -81, 95.5, -105, -90, -10]),
+        ]
+    )
+    random = np.random.default_rng(9).uniform(-math.pi, math.pi, size=(300, 6))
+    q = np.vstack([known, random])
     batch = bb.is_in_collision(q)
+    assert batch[:3].tolist() == [False, True, True]
     singles = [bb.is_in_collision(conf) for conf in q]
     assert all(isinstance(s, bool) for s in singles)
     assert np.array_equal(batch, singles)

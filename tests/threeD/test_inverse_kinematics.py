@@ -33,7 +33,9 @@ def test_end_effector_rotated_base_by_hand():
 
 def test_batch_pose_equals_single():
     q = np.random.default_rng(0).uniform(-math.pi, math.pi, size=(30, 6))
+    q[0] = [math.pi / 2, 0, 0, 0, 0, 0]  # known: the tool at (0.3676, -0.8172, 0.0628) m
     batch = forward_kinematics(q)
+    assert np.allclose(batch[0, :3, 3], [0.3676, -0.8172, 0.0628], atol=1e-4)
     assert np.array_equal(batch, np.stack([forward_kinematics(row) for row in q]))
 
 

@@ -261,8 +261,14 @@ def test_invalidity_reasons_match_reference(bb, env):
 
 
 def test_config_validity_batch_equals_single(bb):
-    q = mixed_configurations(np.random.default_rng(5), 1500)
+    # Known answers first: the spec's start and goal (valid), links 3 and 4 crossing link 1
+    # (self-collision), the arm pointing left out of the map, link 2 through the ring's wall.
+    known = [[0.78, -0.78, 0, 0], [0.8, 0.8, 0.3, 0.5], [0, 2.5, 2.5, 0], [math.pi, 0, 0, 0],
+             [0.78, 0.0, 0.0, 0.0]]  # fmt: skip
+    q = np.vstack([known, mixed_configurations(np.random.default_rng(5), 1500)])
     batch = bb.config_validity_checker(q)
+    assert batch[:5].tolist() == [True, True, False, False, False]
+    assert bb.invalidity_reasons(known[4]) == ["obstacle"]
     assert batch.dtype == bool and batch.shape == (len(q),)
     assert all(batch[i] == bb.config_validity_checker(q[i]) for i in range(len(q)))
 
@@ -513,8 +519,14 @@ def test_accepted_edges_survive_a_five_times_finer_recheck(bb):
 
 
 def test_edge_validity_batch_equals_single(bb):
+    # Known answers first: staying at the start (valid), the straight start -> goal (link 2
+    # sweeps through the ring's bottom-left corner), a small turn of the first joint (valid).
+    start, goal = np.array([0.78, -0.78, 0, 0]), np.array([0.8, 0.8, 0.3, 0.5])
     qa, qb = random_edges(bb, np.random.default_rng(8), 150)
+    qa = np.vstack([start, start, start, qa])
+    qb = np.vstack([start, goal, start + [0.05, 0, 0, 0], qb])
     batch = bb.edge_validity_checker(qa, qb)
+    assert batch[:3].tolist() == [True, False, True]
     assert batch.dtype == bool and 0 < batch.sum() < len(batch)
     assert all(batch[i] == bb.edge_validity_checker(qa[i], qb[i]) for i in range(len(qa)))
 
