@@ -77,11 +77,9 @@ class BuildingBlocks3D:
         end points and the midpoint).
     chunk_size : int
         Configurations processed at once by the batch collision checker; bounds memory.
-    certify_margin : float
-        Largest margin [m] by which ``certified_edge_validity_checker`` grows every arm sphere
-        at the configurations it checks, spaced so that no sphere centre moves more than the
-        margin in between; edges it cannot certify are retried at a quarter and a sixteenth
-        (default 0.01).
+    certify_depth : int
+        Halvings of an edge before ``certified_edge_validity_checker`` gives up on certifying it
+        and answers invalid (default 16; ``edge_checks.CertifiedEdges``).
     certify_edges : bool
         Chooses ``edge_check``, the planners' edge test: True (default) certifies whole edges,
         so a planned path is collision free all along; False checks the local planner's
@@ -103,7 +101,7 @@ class BuildingBlocks3D:
         changing it changes what is checked).
     local_check, certified_check : edge_checks.LocalPlannerEdges, edge_checks.CertifiedEdges
         The rules of ``local_planner`` (``resolution`` and ``min_configs`` are its fields) and
-        of ``certified_edge_validity_checker`` (margins: ``certify_margin``, 1/4, 1/16 of it).
+        of ``certified_edge_validity_checker`` (``certify_depth`` is its ``max_depth``).
     edge_check : the rule of ``edge_validity_checker``, one of the two (``certify_edges``); any
         object with their method ``valid(checker, q1, q2, max_configs)`` may be assigned.
     """
@@ -120,7 +118,7 @@ class BuildingBlocks3D:
         seed=None,
         min_configs: int = 3,
         chunk_size: int = 16384,
-        certify_margin: float = 0.01,
+        certify_depth: int = 16,
         certify_edges: bool = True,
     ):
         self.transform = Transform.of(transform)
@@ -135,12 +133,7 @@ class BuildingBlocks3D:
         self.limits = self.ur_params.joint_limits
         self.single_mechanical_limit = float(self.limits[-1, 1])
         self.cost_weights = list(COST_WEIGHTS)
-        self.certify_margin = checks.positive(
-            certify_margin, "certify_margin", "a positive number of metres"
-        )
-        # Finer margins retry the edges a coarser one cannot certify, so that near-contact edges
-        # are not rejected for the margin alone.
-        self.certified_check = CertifiedEdges.retrying(self.certify_margin, retries=2)
+        self.certified_check = CertifiedEdges(max_depth=certify_depth)
         self.certify_edges = certify_edges
         self.possible_link_collisions = [list(pair) for pair in SELF_COLLISION_PAIRS]
         self._chunk_size = chunk_size
@@ -342,10 +335,14 @@ class BuildingBlocks3D:
         """True when the transition prev_conf -> current_conf (each (6,), radians) is valid.
 
         Checks the configurations of ``local_planner_configs``: with min_configs = 2 and a coarse
-        resolution only the two given configurations, else evenly spaced intermediate ones too.
+        resolution only the two given configurations, else evenly spaced intermediate ones too
+        (built and checked in parts of at most 2**18, however many there are).
         """
-        configs = self.local_planner_configs(prev_conf, current_conf)
-        return not bool(np.any(self.is_in_collision(configs)))
+        q1, single1 = as_conf_batch(prev_conf, name="prev_conf")
+        q2, single2 = as_conf_batch(current_conf, name="current_conf")
+        if not (single1 and single2):
+            raise ValueError("prev_conf and current_conf must each have shape (6,)")
+        return bool(self._edges_by(self.local_check, q1, q2, 1 << 18)[0])
 
     def edge_validity_checker(self, prev_conf, current_conf, max_configs: int = 1 << 18):
         """Whether straight joint-space edges are collision free, by the rule of ``edge_check``.
@@ -372,12 +369,13 @@ class BuildingBlocks3D:
     def certified_edge_validity_checker(self, prev_conf, current_conf, max_configs=1 << 18):
         """Whether whole straight joint-space edges are collision free (certified).
 
-        Every arm sphere is grown by a margin and checked at configurations spaced so that no
-        sphere centre moves more than that margin in between (``edge_checks.CertifiedEdges``):
-        then every configuration of the edge, not only the checked ones, is collision free with
-        the true radii. Edges not certified with ``certify_margin`` are retried with a quarter
-        and a sixteenth of it, unless a checked configuration already collides with the true
-        radii. The answer may be a false "invalid" within the last margin, never a false
+        The clearances of the spheres at checked configurations are compared with a bound on
+        how far the spheres move in between; where they do not cover it the step is halved, all
+        pending steps of all edges together (``edge_checks``, which states the bound and its
+        proof). A True answer proves every configuration of the edge collision free; a False
+        answer is a collision at a checked configuration, or an edge not certified after
+        ``certify_depth`` halvings (one coming within about M / 2**(certify_depth + 1) of a
+        contact, M the edge's motion bound): a false "invalid" at worst, never a false
         "valid". Arguments and answer as ``edge_validity_checker``'s.
         """
         return self._edges_by(self.certified_check, prev_conf, current_conf, max_configs)

@@ -141,12 +141,24 @@ class SphereCollisionChecker:
 
         self.true_model = self.model(0.0)
 
+    @property
+    def floor_segments(self) -> np.ndarray:
+        """(F,) the segments that must stay above the floor (all but the shoulder's)."""
+        return self._floor_segments
+
+    @property
+    def pair_segments(self) -> tuple[np.ndarray, np.ndarray]:
+        """(P,) and (P,): the two segments of each checked segment pair, in the order of the
+        link pairs the checker was given."""
+        return self._pair_a, self._pair_b
+
     def model(self, margin: float = 0.0) -> SimpleNamespace:
         """Radius-dependent thresholds of the collision rules, every arm sphere grown by margin [m].
 
         ``radius`` (G,) per segment; ``floor`` (F, 1) for the segments that must clear the floor;
-        ``reach2`` (P,) squared sum of radii and ``bound2`` (P,) squared sum of bounding radii
-        (midpoint to farthest sphere surface) of each checked segment pair.
+        ``reach`` (P,) sum of radii and ``bound`` (P,) sum of bounding radii (midpoint to
+        farthest sphere surface) of each checked segment pair, ``reach2`` and ``bound2`` their
+        squares.
         """
         t = self.transform
         radius = t.segment_radius + margin
@@ -158,7 +170,9 @@ class SphereCollisionChecker:
             margin=margin,
             radius=radius,
             floor=radius[self._floor_segments][:, None],
+            reach=reach,
             reach2=reach * reach,
+            bound=bound[self._pair_a] + bound[self._pair_b],
             bound2=(bound[self._pair_a] + bound[self._pair_b]) ** 2,
         )
 
@@ -265,6 +279,101 @@ class SphereCollisionChecker:
             stop = start + self.chunk_size
             out[start:stop] = self._collide_chunk(q[start:stop], model)
         return out
+
+    def clearances(
+        self, start, step, end, exact: float, near: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Collision verdicts and clearances of configurations given by their segment points.
+
+        The verdicts are ``collide``'s (the same rules, the same squared distances). A
+        clearance is a lower bound of the smallest gap between spheres (centre distance minus
+        the sum of the radii; for the floor, centre height minus radius), metres, per row:
+
+        - floor, one row per ``floor_segments``: exact (the lowest centre of a segment is one
+          of its ends);
+        - obstacles, one row per segment: the distance of the segment's box to the obstacles'
+          bounding box (grown by their radius) where that is ``near`` or more; else the least
+          distance of its spheres to that box; exact (nearest obstacle centre, KD-tree) for
+          spheres within ``exact`` of the box, ``exact`` when no obstacle is that close;
+          +inf without obstacles;
+        - pairs, one row per ``pair_segments``: the distance of the two segments' bounding
+          spheres (midpoint, half length + radius) where that is ``near`` or more; else of the
+          segments themselves (on which the centres lie), exact over the sphere pairs where
+          that is below ``exact``.
+
+        Parameters
+        ----------
+        start, step : ndarray, shape (G, 3, N)
+            ``Transform.segment_points``, metres.
+        end : ndarray, shape (G, 3, N)
+            The last centre of each segment, start + (n_g - 1) step.
+        exact, near : float
+            Gaps [m] below which clearances are exact, and computed from the segments.
+
+        Returns
+        -------
+        colliding : ndarray of bool, shape (N,)
+        clearance : ndarray, shape (F + G + P, N)
+            Meaningful where not colliding (negative somewhere where colliding).
+        """
+        model = self.true_model
+        fl = self._floor_segments
+        low = np.minimum(start[fl, 2], end[fl, 2])
+        hit = np.any(low < model.floor, axis=0)
+        obstacle = self._obstacle_clearance(start, step, end, exact, near, hit)
+        pair = self._pair_clearance(start, step, end, exact, near, hit)
+        return hit, np.concatenate([low - model.floor, obstacle, pair])
+
+    def _obstacle_clearance(self, start, step, end, exact, near, hit) -> np.ndarray:
+        """Obstacle rows of ``clearances`` (G, N); sets ``hit`` where a sphere meets one."""
+        t = self.transform
+        if self._obstacle_tree is None:
+            return np.full((len(t.segment_link), start.shape[2]), np.inf)
+        lo, hi = self._obstacle_lo, self._obstacle_hi
+        gap = np.maximum(np.maximum(lo - np.maximum(start, end), np.minimum(start, end) - hi), 0)
+        clear = np.sqrt(squared_norm(gap, axis=1)) - t.segment_radius[:, None]  # (G, N)
+        for g in np.flatnonzero(np.any(clear < near, axis=1)):
+            cols = np.flatnonzero(clear[g] < near)
+            centres = self._segment_centres(start, step, g, cols)  # (n_g, 3, c)
+            gap = np.maximum(np.maximum(lo - centres, centres - hi), 0.0)
+            sphere = np.sqrt(squared_norm(gap, axis=1)) - t.segment_radius[g]  # (n_g, c)
+            k, j = np.nonzero(sphere < exact)
+            if len(k):
+                flat = centres[k, :, j]  # (K, 3)
+                reach = t.segment_radius[g] + self.obstacle_radius
+                dist, idx = self._obstacle_tree.query(flat, distance_upper_bound=reach + exact)
+                found = np.flatnonzero(np.isfinite(dist))
+                d2 = squared_norm(flat[found] - self.obstacles[idx[found]], axis=-1)
+                hit[cols[j[found[d2 < reach * reach]]]] = True
+                sphere[k, j] = exact
+                sphere[k[found], j[found]] = np.sqrt(d2) - reach
+            clear[g, cols] = sphere.min(axis=0)
+        return clear
+
+    def _pair_clearance(self, start, step, end, exact, near, hit) -> np.ndarray:
+        """Pair rows of ``clearances`` (P, N); sets ``hit`` where two spheres overlap."""
+        pa, pb, model = self._pair_a, self._pair_b, self.true_model
+        mid = 0.5 * (start + end)
+        gap = np.sqrt(squared_norm(mid[pa] - mid[pb], axis=1))
+        clear = gap - model.bound[:, None]  # (P, N)
+        pair, col = np.nonzero(clear < near)
+        if not len(pair):
+            return clear
+        ga, gb, delta = pa[pair], pb[pair], end - start
+        d2 = segment_distance2(
+            start[ga, :, col], delta[ga, :, col], start[gb, :, col], delta[gb, :, col]
+        )
+        clear[pair, col] = np.sqrt(d2) - model.reach[pair]
+        close = clear[pair, col] < exact
+        pair, col = pair[close], col[close]
+        for i in np.unique(pair):
+            cols = col[pair == i]
+            ca = self._segment_centres(start, step, pa[i], cols)[:, None]
+            cb = self._segment_centres(start, step, pb[i], cols)[None, :]
+            s2 = squared_norm(ca - cb, axis=2).min(axis=(0, 1))  # (c,)
+            hit[cols[s2 < model.reach2[i]]] = True
+            clear[i, cols] = np.sqrt(s2) - model.reach[i]
+        return clear
 
 
 def collision_report(transform: Transform, checker: SphereCollisionChecker, pairs, q) -> dict:

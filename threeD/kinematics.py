@@ -285,6 +285,12 @@ class Transform:
             out[link] = (np.array(self.local_sphere_coords[link]) @ pose.T)[:, :3]
         return out
 
+    def frames(self, conf) -> np.ndarray:
+        """Base-frame axes and origin of every link frame: ``link_frames`` of configurations
+        ``conf`` (N, 6) [rad], shape (6, 4, 3, N) (rows x, y, z axis, origin; metres)."""
+        q, _ = as_conf_batch(conf)
+        return link_frames(q, self._dh)
+
     def segment_points(self, conf) -> tuple[np.ndarray, np.ndarray]:
         """Base-frame start and step of every sphere segment, configurations last.
 
@@ -299,10 +305,12 @@ class Transform:
             Centre k of segment g in configuration n is start[g, :, n] + k step[g, :, n],
             metres, base_link frame.
         """
-        q, _ = as_conf_batch(conf)
-        frames = link_frames(q, self._dh)  # (6, 4, 3, N)
-        n_seg = len(self.segment_link)
-        start, step = np.empty((n_seg, 3, len(q))), np.empty((n_seg, 3, len(q)))
+        return self.segment_points_of(self.frames(conf))
+
+    def segment_points_of(self, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``segment_points`` from link frames (6, 4, 3, N) already computed (``frames``)."""
+        n_seg, n = len(self.segment_link), frames.shape[3]
+        start, step = np.empty((n_seg, 3, n)), np.empty((n_seg, 3, n))
         for g, link in enumerate(self.segment_link):
             # Local coordinates weight the frame's axes; the segments are axis-aligned, so
             # only their few non-zero coordinates cost work (no matrix product needed).

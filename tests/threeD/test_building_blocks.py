@@ -257,10 +257,10 @@ def test_certified_spec_edge_is_invalid_and_a_clear_edge_valid():
 
 
 def test_the_keyword_chooses_the_edge_strategy():
-    certified = make_bb(1, certify_margin=0.02)
+    certified = make_bb(1, certify_depth=9)
     assert isinstance(certified.edge_check, CertifiedEdges) and certified.certify_edges
     assert certified.edge_check is certified.certified_check
-    assert certified.certified_check.margins == (0.02, 0.005, 0.00125)
+    assert certified.certified_check.max_depth == 9
     local = make_bb(1, resolution=0.3, min_configs=4, certify_edges=False)
     assert isinstance(local.edge_check, LocalPlannerEdges) and not local.certify_edges
     assert local.edge_check is local.local_check
@@ -287,13 +287,14 @@ def test_the_strategies_answer_as_the_building_blocks_do():
     assert np.array_equal(
         local.counts(a, b), [len(bb.local_planner_configs(x, y)) for x, y in zip(a, b, strict=True)]
     )
-    certified = CertifiedEdges.retrying(0.01, retries=2)
+    certified = CertifiedEdges()
     verdicts = certified.valid(bb.checker, a, b, 1 << 18)
     assert np.array_equal(verdicts, bb.certified_edge_validity_checker(a, b))
     assert 0 < verdicts.sum() < len(a)
     assert not np.any(verdicts & ~np.array(looped))  # certified edges pass the local planner
-    # One strict margin alone certifies no more edges than with its finer retries.
-    assert np.all(CertifiedEdges([0.01]).valid(bb.checker, a, b, 1 << 18) <= verdicts)
+    # A shallower bisection certifies no more edges, and groups of edges answer alike.
+    assert np.all(CertifiedEdges(max_depth=2).valid(bb.checker, a, b, 1 << 18) <= verdicts)
+    assert np.array_equal(CertifiedEdges(edge_chunk=7).valid(bb.checker, a, b, 5), verdicts)
 
 
 def test_any_strategy_object_can_be_assigned():
@@ -311,21 +312,23 @@ def test_any_strategy_object_can_be_assigned():
     assert not bb.certify_edges
 
 
-def test_certified_models_follow_the_checker():
+def test_the_certified_bound_follows_the_checker():
     bb = make_bb(1)
-    models = bb.certified_check.models(bb.checker)
-    assert [m.margin for m in models] == [0.01, 0.0025, 0.000625]
-    assert bb.certified_check.models(bb.checker) is models  # kept while the checker is the same
+    bound = bb.certified_check.bound(bb.checker)
+    assert bb.certified_check.bound(bb.checker) is bound  # kept while the checker is the same
     bb.possible_link_collisions = bb.possible_link_collisions[:3]
-    fresh = bb.certified_check.models(bb.checker)
-    assert fresh is not models
-    assert len(fresh[0].reach2) < len(models[0].reach2)  # fewer pairs checked
+    fresh = bb.certified_check.bound(bb.checker)
+    assert fresh is not bound
+    assert fresh.clearance_rows < bound.clearance_rows  # fewer pairs checked
 
 
-@pytest.mark.parametrize("margin", [0.0, -0.01, float("inf")])
-def test_bad_certify_margin_is_a_value_error(margin):
-    with pytest.raises(ValueError, match="certify_margin"):
-        make_bb(certify_margin=margin)
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [({"certify_depth": -1}, "max_depth"), ({"certify_depth": 2.5}, "max_depth")],
+)
+def test_bad_certify_depth_is_a_value_error(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        make_bb(**kwargs)
 
 
 def test_params_must_match_the_transform():
