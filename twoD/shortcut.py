@@ -139,13 +139,16 @@ def shortcut(
     path = work.shortcut_round(path, points, rng)
     rounds = idle = 0
     if iterations and in_time():
-        path = work.cut(path, pieces)
+        path, origin = work.cut(path, pieces)
+        still = np.ones(len(path), dtype=bool)
         while rounds < iterations and idle < 2 and in_time():
             moved = work.relax_round(path, rounds % 2, rng)
             idle = 0 if moved is not None else idle + 1
-            path = path if moved is None else moved
+            if moved is not None:
+                path, which = moved
+                still[which] = False
             rounds += 1
-        path = work.shortcut_round(path, 0, rng)
+        path = work.shortcut_round(_drop_cuts(path, origin, still), 0, rng)
     seconds = time.perf_counter() - t0
     after = work.cost(path)
     return path, ShortcutResult(before, after, rounds, seconds, work.checked, vertices, len(path))
@@ -204,19 +207,22 @@ class _Work:
         shorter = corners[keep[::-1]]
         return shorter if self.cost(shorter) < self.cost(path) else path
 
-    def cut(self, path: np.ndarray, pieces: int) -> np.ndarray:
-        """``path`` with each segment cut into pieces of at most 1 / ``pieces`` of its length."""
+    def cut(self, path: np.ndarray, pieces: int) -> tuple[np.ndarray, np.ndarray]:
+        """``path`` with each segment cut into pieces of at most 1 / ``pieces`` of its length,
+        and the segment each new vertex was cut from (-1 for the path's own vertices)."""
         step = self.lengths(path[:-1], path[1:])
         total = float(step.sum())
-        out = [path[:1]]
+        out, origin = [path[:1]], [[-1]]
         for s in range(len(path) - 1):
             n = max(1, math.ceil(pieces * step[s] / total)) if total > 0 else 1
             f = np.arange(1, n + 1) / n
             out.append((1 - f)[:, None] * path[s] + f[:, None] * path[s + 1])
-        return np.concatenate(out)
+            origin.append([s] * (n - 1) + [-1])
+        return np.concatenate(out), np.concatenate(origin)
 
-    def relax_round(self, path: np.ndarray, parity: int, rng) -> np.ndarray | None:
-        """Step 2 on the interior vertices of one parity: the moved path, or None."""
+    def relax_round(self, path: np.ndarray, parity: int, rng):
+        """Step 2 on the interior vertices of one parity: the moved path and the indices of the
+        vertices moved, or None when none moved."""
         idx = np.arange(1 + parity, len(path) - 1, 2)
         if not len(idx):
             return None
@@ -246,7 +252,18 @@ class _Work:
         vertex, first = np.unique(rows // k, return_index=True)
         moved = path.copy()
         moved[idx[vertex]] = flat[rows[first]]
-        return moved
+        return moved, idx[vertex]
+
+
+def _drop_cuts(path: np.ndarray, origin: np.ndarray, still: np.ndarray) -> np.ndarray:
+    """``path`` without the cut vertices that relaxation left where they were cut and whose
+    neighbours stayed on the same segment: the edge that replaces them is a piece of it."""
+    keep = np.ones(len(path), dtype=bool)
+    on = still & (origin >= 0)
+    for i in range(1, len(path) - 1):
+        if on[i] and all(still[j] and origin[j] in (origin[i], -1) for j in (i - 1, i + 1)):
+            keep[i] = False
+    return path[keep]
 
 
 def _joint_subsets(dof: int, rng) -> list[np.ndarray]:
