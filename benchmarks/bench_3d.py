@@ -10,9 +10,11 @@ Figures per environment (0: floor and self-collision only; 1: a wall of 56 spher
 The configurations are numpy.random.default_rng(0).uniform(-pi, pi, (100000, 6)), radians.
 
 Edge checks, env 1: EDGES edges between valid configurations, each a fifth of the way from one
-random valid configuration towards another: ``edge_validity_checker`` at resolution 0.1 (the
-local planner's configurations) and ``certified_edge_validity_checker`` (whole edges), with the
-mean number of configurations each checks per edge and the share of edges each accepts.
+random valid configuration towards another (numpy.random.default_rng(1)), checked in the same run
+by ``edge_validity_checker`` in the local planner's mode (resolution 0.1, blind between its
+configurations) and by ``certified_edge_validity_checker`` (whole edges proven free), alternating,
+REPEATS times each: the median rate of each, their ratio, the configurations each evaluates per
+edge, the share of edges each accepts, and whether every certified edge is local-planner valid.
 """
 
 from __future__ import annotations
@@ -23,13 +25,13 @@ import tracemalloc
 import numpy as np
 
 from threeD.building_blocks import BuildingBlocks3D
-from threeD.edge_checks import certified_counts
 from threeD.environment import Environment
 from threeD.kinematics import SELF_COLLISION_PAIRS, Transform, UR5e_PARAMS
 
 N_SAMPLES = 100_000
 LOOP_SAMPLES = 2_000
-EDGES = 2_000
+EDGES = 5_000
+REPEATS = 3
 
 
 def loop_in_collision(transform: Transform, env: Environment, conf: np.ndarray) -> bool:
@@ -98,22 +100,37 @@ def bench_edges() -> None:
     b = a + 0.2 * (free[EDGES:] - a)
     length = np.linalg.norm(b - a, axis=1).mean()
     print(f"edge checks, env 1, {EDGES} edges between valid configurations, mean {length:.2f} rad")
-    for name, check, counts in (
-        (
-            "edge_validity_checker, local planner mode",
-            bb.edge_validity_checker,
-            bb.local_check.counts(a, b),
-        ),
-        (
-            "certified_edge_validity_checker",
-            bb.certified_edge_validity_checker,
-            certified_counts(a, b, bb.transform.sphere_joint_reach, bb.certified_check.margins[0]),
-        ),
-    ):
+    certified = bb.certified_check
+    evaluations = [0]
+    evaluate = certified.evaluate
+
+    def counting(checker, configs):
+        evaluations[0] += len(configs)
+        return evaluate(checker, configs)
+
+    certified.evaluate = counting  # counts the configurations the bisection evaluates
+    bb.edge_validity_checker(a[:100], b[:100])  # warm up both
+    bb.certified_edge_validity_checker(a[:100], b[:100])
+    rates = {"local": [], "certified": []}
+    for _ in range(REPEATS):
         t0 = time.perf_counter()
-        valid = check(a, b)
-        seconds = time.perf_counter() - t0
-        print(
-            f"{name}: {seconds:.3f} s ({EDGES / seconds:.0f} edges/s), "
-            f"{counts.mean():.0f} configurations per edge (first pass), {valid.mean():.1%} valid"
-        )
+        local = bb.edge_validity_checker(a, b)
+        rates["local"].append(EDGES / (time.perf_counter() - t0))
+        evaluations[0] = 0
+        t0 = time.perf_counter()
+        proven = bb.certified_edge_validity_checker(a, b)
+        rates["certified"].append(EDGES / (time.perf_counter() - t0))
+    local_rate, proven_rate = np.median(rates["local"]), np.median(rates["certified"])
+    runs = ", ".join(f"{r / 1000:.1f}" for r in rates["local"])
+    print(
+        f"edge_validity_checker, local planner mode: {local_rate / 1000:.1f} k edges/s (median of "
+        f"{REPEATS}: {runs} k), {bb.local_check.counts(a, b).mean():.1f} configurations per edge, "
+        f"{local.mean():.1%} valid"
+    )
+    runs = ", ".join(f"{r / 1000:.1f}" for r in rates["certified"])
+    print(
+        f"certified_edge_validity_checker, the same edges: {proven_rate / 1000:.1f} k edges/s "
+        f"(median of {REPEATS}: {runs} k), {proven_rate / local_rate:.2f} x the local planner's; "
+        f"{evaluations[0] / EDGES:.2f} configurations evaluated per edge, {proven.mean():.1%} "
+        f"certified valid, all of them local-planner valid: {bool(np.all(local[proven]))}"
+    )

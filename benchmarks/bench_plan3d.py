@@ -4,7 +4,9 @@ Figures:
 - PRM (k by the k-PRM* rule, k = ceil(e (1 + 1/d) ln n)) for a few n over SEEDS seeds, with the
   local planner's edge check (configurations 0.1 rad apart) and with certified edges (whole edges
   proven collision free, the default of ``run.py ur5e-prm``): success rate, median wall time of
-  ``run_PRM`` (sampling, connecting, query) and median path cost;
+  ``run_PRM`` (sampling, connecting, query) and median path cost; for the certified PRM at
+  SHORTCUT_N, the paths shortened by ``twoD.shortcut.shortcut`` (default settings, the run's seed):
+  median cost before and after, median added time;
 - RRT (maximum step 0.5 in the UR5e metric, at most 20,000 samples, certified edges) for p_bias
   0.05 and 0.2 over RRT_SEEDS seeds: success rate, median and worst time, median samples, median
   cost;
@@ -26,9 +28,11 @@ from threeD.environment import query
 from twoD.planning import PlanResult
 from twoD.prm import PRMController, resolve_k
 from twoD.rrt import RRTPlanner
+from twoD.shortcut import shortcut
 
 CONF1, CONF2 = query(1)
-PRM_NS = {"local planner": (100, 200, 300, 500), "certified": (100, 200)}
+PRM_NS = {"local planner": (100, 200, 300, 500), "certified": (100, 200, 500)}
+SHORTCUT_N = 200
 SEEDS = 5
 RRT_P_BIAS = (0.05, 0.2)
 RRT_SEEDS = 10
@@ -61,6 +65,14 @@ def bench_prm(edges: str) -> None:
             f"{_median(times)} s, median cost {_median(costs)}, median edges "
             f"{np.median([p.edges for p in plans]):.0f}"
         )
+        if edges == "certified" and n == SHORTCUT_N:
+            short = [shortcut(p.path, bb, seed=s)[1] for s, p in enumerate(plans) if p.success]
+            print(
+                f"  n = {n:4d}, shortcut: median cost {_median([r.cost_before for r in short])} -> "
+                f"{_median([r.cost_after for r in short])}, median added time "
+                f"{_median([r.seconds for r in short])} s, median edges checked "
+                f"{np.median([r.edges_checked for r in short]):.0f}"
+            )
 
 
 def bench_rrt() -> None:
