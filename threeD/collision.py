@@ -4,7 +4,8 @@ The rules (every sphere of the arm is checked; two spheres collide when their ce
 than the sum of their radii): the link pairs it is given (the building blocks give the nine that
 can touch), every link but the shoulder against the floor z = 0, every link against every
 obstacle sphere. The checker answers exactly by these rules; cheap exact bounds only decide which
-sphere pairs need comparing.
+sphere pairs need comparing. ``SphereCollisionChecker.clearances`` gives the same verdicts with
+lower bounds of every gap, the clearances of the certified edges (``threeD.edge_checks``).
 """
 
 from __future__ import annotations

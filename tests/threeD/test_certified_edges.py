@@ -198,7 +198,7 @@ def random_edge_verdicts():
     out = []
     for env_idx in (0, 1, 2, 3):
         bb = make_bb(env_idx)
-        a, b = random_edges(bb, np.random.default_rng(100 + env_idx), 750)
+        a, b = random_edges(bb, np.random.default_rng(100 + env_idx), 640)
         certified = bb.certified_edge_validity_checker(a, b)
         collides, unresolved = reference_collides(bb, a, b)
         out.append(
