@@ -41,7 +41,6 @@ import numpy as np
 from twoD import checks
 from twoD.sampling import make_rng
 
-# Moves of a corner towards the midpoint of its neighbours, as fractions of the way.
 # Moves of a corner towards the midpoint of its neighbours in all joints, as fractions of the
 # way; moves in fewer joints go all the way.
 RELAX_FRACTIONS = (1.0, 0.5, 0.25, 0.125)
