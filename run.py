@@ -88,7 +88,7 @@ def cmd_prm(args) -> int:
     from exercises import planar_prm
 
     say = _progress("prm")
-    plan = planar_prm.compute(args.map, args.n, args.k, args.seed, progress=say)
+    plan = planar_prm.compute(args.map, args.n, args.k, args.seed, say, args.shortcut)
     result = plan.result
     if result.success:
         say(f"path cost {result.cost:.4f} rad through {len(result.path)} configurations")
@@ -201,7 +201,7 @@ def cmd_ur5e_prm(args) -> int:
     from exercises import ur5e_planning
 
     say = _progress("ur5e-prm")
-    plan = ur5e_planning.compute_prm(_ur5e_query(args), args.n, args.k, progress=say)
+    plan = ur5e_planning.compute_prm(_ur5e_query(args), args.n, args.k, say, args.shortcut)
     return _ur5e_plan_done(args, plan)
 
 
@@ -211,7 +211,7 @@ def cmd_ur5e_rrt(args) -> int:
 
     query, say = _ur5e_query(args), _progress("ur5e-rrt")
     plan = ur5e_planning.compute_rrt(
-        query, args.p_bias, args.max_step, args.max_iterations, progress=say
+        query, args.p_bias, args.max_step, args.max_iterations, say, args.shortcut
     )
     return _ur5e_plan_done(args, plan)
 
@@ -254,8 +254,10 @@ def cmd_submission(args) -> int:
 ALL_STEPS: list[list[str]] = [
     step.split()
     for step in (
-        "ball-volume", "tether", "arm", "prm", "prm-study", "sphere-cover", "collision-demo",
-        "local-planner --gif", "inflation-study", "ur5e-prm", "ur5e-rrt", "report",
+        "ball-volume", "tether", "arm", "prm --shortcut", "prm-study", "sphere-cover",
+        "collision-demo",
+        "local-planner --gif", "inflation-study", "ur5e-prm --shortcut", "ur5e-rrt --shortcut",
+        "report",
     )
 ]  # fmt: skip
 
@@ -298,6 +300,10 @@ def build_parser() -> OneLineParser:
     def add_map(p, name: str, text: str = "map JSON") -> None:
         opt(p, "--map", Path, ROOT / "twoD" / name, text)
 
+    def add_shortcut(p) -> None:
+        text = "also shorten the path by certified shortcuts (cost, time, dense re-check in JSON)"
+        p.add_argument("--shortcut", action="store_true", help=text)
+
     def add_k(p, default: str) -> None:
         text = f"neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default {default}; "
         opt(p, "--k", str, default, text + "logarithms natural, rounded up)")
@@ -322,6 +328,7 @@ def build_parser() -> OneLineParser:
     opt(p, "--n", int, 700, "number of milestones (default 700)")
     add_k(p, "10logn")
     opt(p, "--seed", int, 0, "seed of the milestones (default 0)")
+    add_shortcut(p)
     add_map(p, "map_mp.json")
 
     p = command("prm-study", cmd_prm_study, "P1/P2: PRM cost vs n and vs runtime (section 4.3)")
@@ -368,6 +375,7 @@ def build_parser() -> OneLineParser:
         opt(p, "--edge-check", str, "certified", text, choices=("certified", "local-planner"))
         opt(p, "--resolution", float, 0.1, "local planner step, radians (default 0.1)")
         p.add_argument("--no-gif", action="store_true", help="skip the PNG and the GIF")
+        add_shortcut(p)
         if name == "ur5e-prm":
             opt(p, "--n", int, 200, "number of milestones (default 200)")
             add_k(p, "kprm")

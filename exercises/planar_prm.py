@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from exercises import shortcutting
 from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from twoD.building_blocks import BuildingBlocks2D
@@ -31,6 +32,7 @@ class PlanarPlan:
     seed: int
     result: PlanResult
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
+    shortcut: shortcutting.ShortcutRun | None = None
 
 
 def compute(
@@ -39,9 +41,11 @@ def compute(
     k_rule="10logn",
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
+    shortcut: bool = False,
 ) -> PlanarPlan:
-    """A fresh PRM of ``n`` milestones from the map's START to its GOAL; ``progress`` is called
-    with a line before the work and one after."""
+    """A fresh PRM of ``n`` milestones from the map's START to its GOAL, its path shortened too
+    when ``shortcut`` (``exercises.shortcutting``); ``progress`` is called with a line before
+    the work and one after."""
     env = MapEnvironment(map_path)
     if env.start is None or env.goal is None:
         raise ValueError(f"{map_path}: the map needs START and GOAL for the PRM")
@@ -52,7 +56,12 @@ def compute(
     result = PRMController(env.start, env.goal, bb, seed=seed).plan(n, k)
     if progress:
         progress(f"{result.nodes} nodes, {result.edges} edges, {result.runtime_s:.2f} s")
-    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb)
+    short = None
+    if shortcut and result.success:
+        short = shortcutting.run(result.path, bb, seed)
+        if progress:
+            progress(shortcutting.summary_line(short))
+    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb, short)
 
 
 def to_json(plan: PlanarPlan) -> dict:
@@ -72,6 +81,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "runtime_s": result.runtime_s,
         "path": None if result.path is None else result.path.tolist(),
         "k_rule_tex": rule_labels(plan.k_rule)["tex"],
+        **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),
     }
 
 

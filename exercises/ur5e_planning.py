@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from exercises import shortcutting
 from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
@@ -100,6 +101,8 @@ class UR5ePlan:
         Samples the RRT drew (None for the PRM).
     bb : BuildingBlocks3D
         The building blocks planned with (for the pictures).
+    shortcut : ShortcutRun or None
+        The path shortened by ``exercises.shortcutting`` when asked for.
     """
 
     command: str
@@ -114,6 +117,15 @@ class UR5ePlan:
     edges: int
     iterations: int | None = None
     bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
+    shortcut: shortcutting.ShortcutRun | None = None
+
+    def shortened(self, progress: Callable[[str], None] | None = None) -> UR5ePlan:
+        """This plan with its path shortened (``exercises.shortcutting``), if it has one."""
+        if self.path is not None:
+            self.shortcut = shortcutting.run(self.path, self.bb, self.query.seed)
+            if progress:
+                progress(shortcutting.summary_line(self.shortcut))
+        return self
 
     @property
     def success(self) -> bool:
@@ -148,9 +160,11 @@ def compute_prm(
     n: int = 200,
     k_rule="kprm",
     progress: Callable[[str], None] | None = None,
+    shortcut: bool = False,
 ) -> UR5ePlan:
     """A fresh PRM of ``n`` milestones, k from ``k_rule`` (``twoD.prm.resolve_k``), for
-    ``query``; ``progress`` is called with a line before the work."""
+    ``query``, its path shortened too when ``shortcut``; ``progress`` is called with a line
+    before the work."""
     start, goal = query.configurations()
     bb = query.blocks()
     k = resolve_k(k_rule, n, bb.dof)
@@ -158,7 +172,8 @@ def compute_prm(
         progress(f"env {query.env}, n = {n}, k = {k} (rule {k_rule}), seed {query.seed} ...")
     plan = PRMController(start, goal, bb, seed=query.seed).plan(n, k)
     settings = {"n": n, "k_rule": str(k_rule), "k": k}
-    return _plan("ur5e-prm", query, bb, settings, plan, edges=plan.edges)
+    result = _plan("ur5e-prm", query, bb, settings, plan, edges=plan.edges)
+    return result.shortened(progress) if shortcut else result
 
 
 def compute_rrt(
@@ -167,10 +182,12 @@ def compute_rrt(
     max_step: float = 0.5,
     max_iterations: int = 20000,
     progress: Callable[[str], None] | None = None,
+    shortcut: bool = False,
 ) -> UR5ePlan:
     """A goal-biased RRT (goal bias ``p_bias``, extensions up to ``max_step`` in the UR5e's
-    weighted metric, at most ``max_iterations`` samples) for ``query``; ``progress`` is called
-    with a line before the work and with the tree's growth."""
+    weighted metric, at most ``max_iterations`` samples) for ``query``, its path shortened too
+    when ``shortcut``; ``progress`` is called with a line before the work and with the tree's
+    growth."""
     start, goal = query.configurations()
     bb = query.blocks()
     if progress:
@@ -185,7 +202,8 @@ def compute_rrt(
     res = planner.plan(grown)
     settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
     # A tree has one edge fewer than nodes.
-    return _plan("ur5e-rrt", query, bb, settings, res, res.nodes - 1, res.iterations)
+    result = _plan("ur5e-rrt", query, bb, settings, res, res.nodes - 1, res.iterations)
+    return result.shortened(progress) if shortcut else result
 
 
 def to_json(plan: UR5ePlan) -> dict:
@@ -217,6 +235,8 @@ def to_json(plan: UR5ePlan) -> dict:
     straight = float(bb.compute_distance(plan.start, plan.goal))
     data["straight_cost"] = straight
     data["detour_ratio"] = None if plan.cost is None or straight == 0 else plan.cost / straight
+    if plan.shortcut is not None:
+        data["shortcut"] = shortcutting.to_json(plan.shortcut)
     return data
 
 

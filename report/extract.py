@@ -40,6 +40,7 @@ from report.values import (
     read_sources,
     sci,
     seconds,
+    shortcut_values,
     sig,
     vector,
     word,
@@ -184,6 +185,7 @@ def _prm_path(data, src: Source, v: Values) -> None:
     path = np.asarray(need(data, "path", src), dtype=float)
     v["path.waypoints"] = str(len(path))
     v["path.start"], v["path.goal"] = vector(path[0], 2), vector(path[-1], 2)
+    shortcut_values(data, src, v, "path")
     figure(v, "path", "prm_path.png", src)
 
 
@@ -200,14 +202,14 @@ EXTRACTORS: dict[str, tuple[Source, Extractor]] = {
     for src, fn in (
         (Source("ball_volume.json", "ball-volume", "ball"), _ball_volume),
         (Source("tether.json", "tether", "tether"), _tether),
-        (Source("arm.json", "arm 0.78 -0.78 0 0", "arm"), _arm),
-        (Source("prm.json", "prm", "path"), _prm_path),
+        (Source("arm.json", "arm", "arm"), _arm),
+        (Source("prm.json", "prm --shortcut", "path"), _prm_path),
         (Source("prm_study.json", "prm-study", "prm"), _prm_study),
         (Source("sphere_cover.json", "sphere-cover", "cover"), ur5e_values.sphere_cover),
         (Source("collision_demo.json", "collision-demo", "demo"), ur5e_values.collision_demo),
         (Source("local_planner.json", "local-planner", "lp"), ur5e_values.local_planner),
-        (Source("ur5e_prm.json", "ur5e-prm", "urprm"), ur5e_values.ur5e_prm),
-        (Source("ur5e_rrt.json", "ur5e-rrt", "urrrt"), ur5e_values.ur5e_rrt),
+        (Source("ur5e_prm.json", "ur5e-prm --shortcut", "urprm"), ur5e_values.ur5e_prm),
+        (Source("ur5e_rrt.json", "ur5e-rrt --shortcut", "urrrt"), ur5e_values.ur5e_rrt),
         (Source("inflation_study.json", "inflation-study", "inflation"), ur5e_values.inflation),
     )
 }

@@ -25,6 +25,7 @@ from report.values import (
     or_dash,
     percent,
     seconds,
+    shortcut_values,
     sig,
     times_r,
     vector,
@@ -174,6 +175,7 @@ def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     check = str(data.get("edge_check", "local-planner"))
     known = check in ("certified", "local-planner")
     v[f"{p}.edgecheck"] = check if known else rf"\texttt{{{check}}}"
+    shortcut_values(data, src, v, p)
     figure(v, p, Path(src.file).with_suffix(".png").name, src)
 
 

@@ -204,3 +204,21 @@ def _not_a_number(path: Path, src: Source):
         raise Malformed(f"{path}: holds {name}, not a number; rerun `python run.py {src.command}`")
 
     return refuse
+
+
+def shortcut_values(data, src: Source, v: Values, p: str) -> None:
+    """The ``shortcut`` object of a planning file (``exercises.shortcutting``) under ``p.sc``:
+    costs before and after, the gain in percent, the median time and its range over the
+    repeats, the configurations, the dense re-check's step and outcome (1/0)."""
+    sc = need(data, "shortcut", src)
+    before, after = float(need(sc, "cost_before", src)), float(need(sc, "cost_after", src))
+    v[f"{p}.sc.before"], v[f"{p}.sc.after"] = fixed(before, 3), fixed(after, 3)
+    v[f"{p}.sc.gain"] = percent(1 - after / before, 0) if before > 0 else "--"
+    v[f"{p}.sc.time"] = seconds(need(sc, "time_median_s", src))
+    v[f"{p}.sc.tmin"] = seconds(need(sc, "time_min_s", src))
+    v[f"{p}.sc.tmax"] = seconds(need(sc, "time_max_s", src))
+    v[f"{p}.sc.repeats"] = str(len(need(sc, "time_s", src)))
+    v[f"{p}.sc.vbefore"] = str(need(sc, "vertices_before", src))
+    v[f"{p}.sc.vafter"] = str(need(sc, "vertices_after", src))
+    v[f"{p}.sc.step"] = f"{float(need(sc, 'dense_step_rad', src)):g}"
+    v[f"{p}.sc.dense"] = flag(need(sc, "dense_valid_after", src))

@@ -236,6 +236,23 @@ def test_cli_prm_writes_json_png_and_gif(tmp_path, capsys):
     )
     assert data["path"][0] == [0.78, -0.78, 0.0, 0.0] and data["path"][-1] == [0.8, 0.8, 0.3, 0.5]
     assert (tmp_path / "prm_path.gif").read_bytes()[:6] == b"GIF89a"
+    assert "shortcut" not in data  # only when asked for
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["prm", "--n", "200", "--k", "10", "--seed", "1"], ["ur5e-rrt", "--no-gif"]],
+    ids=["prm", "ur5e-rrt"],
+)
+def test_shortcut_option_adds_the_shortened_path_to_the_json(tmp_path, capsys, argv):
+    assert cli([*argv, "--shortcut", "--out", str(tmp_path)]) == 0
+    assert "shortcut: cost" in capsys.readouterr().out
+    name = "prm.json" if argv[0] == "prm" else "ur5e_rrt.json"
+    data = json.loads((tmp_path / name).read_text())
+    sc = data["shortcut"]
+    assert sc["cost_before"] == pytest.approx(data["cost"])
+    assert sc["cost_after"] <= sc["cost_before"] and sc["dense_valid_after"] is True
+    assert sc["path"][0] == data["path"][0] and sc["path"][-1] == data["path"][-1]
 
 
 def test_cli_prm_without_a_path_says_so_and_fails(tmp_path, capsys):

@@ -293,3 +293,18 @@ def _shortest_ordered(step, i, j, direct) -> tuple[float, np.ndarray]:
             if best[a] + d < best[b]:
                 best[b], prev[b] = best[a] + d, a
     return float(best[-1]), prev
+
+
+def densely_valid(path, bb, step: float) -> bool:
+    """Whether every configuration of ``path`` (m, dof), sampled along each straight segment at
+    most ``step`` radians apart (joint-space norm) and at its vertices, is valid for
+    ``bb.config_validity_checker``: an independent re-check of a path, finer than any checker's
+    own spacing."""
+    path = np.asarray(path, dtype=float)
+    step = checks.positive(step, "step", "a positive joint-space step in radians")
+    for a, b in itertools.pairwise(path):
+        m = max(2, math.ceil(float(np.linalg.norm(b - a)) / step) + 1)
+        t = np.linspace(0.0, 1.0, m)[:, None]
+        if not np.all(bb.config_validity_checker((1 - t) * a + t * b)):
+            return False
+    return True

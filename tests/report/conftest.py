@@ -21,7 +21,7 @@ import pytest
 
 import run
 from exercises import inflation_study as inf
-from exercises import prm_study, ur5e_planning
+from exercises import prm_study, shortcutting, ur5e_planning
 from exercises.prm_analysis import rule_labels
 
 K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm": None}
@@ -110,6 +110,22 @@ def inflation_standin() -> dict:
     return inflation_json()
 
 
+def shortcut_standin(before: float, after: float, path) -> dict:
+    """A ``shortcut`` object as exercises.shortcutting writes it: five runs of 0.1 .. 0.14 s."""
+    run = shortcutting.ShortcutRun(
+        path=np.asarray(path, dtype=float),
+        cost_before=before,
+        cost_after=after,
+        seconds=[0.10, 0.11, 0.12, 0.13, 0.14],
+        vertices_before=len(path) + 2,
+        vertices_after=len(path),
+        dense_step=0.002,
+        dense_valid_before=True,
+        dense_valid_after=True,
+    )
+    return shortcutting.to_json(run)
+
+
 def prm_standin() -> dict:
     return {
         "n": 700,
@@ -123,6 +139,7 @@ def prm_standin() -> dict:
         "runtime_s": 0.8,
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
         "k_rule_tex": rule_labels("10logn")["tex"],
+        "shortcut": shortcut_standin(7.25, 6.5, [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]]),
     }
 
 
@@ -142,7 +159,9 @@ def ur5e_prm_standin() -> dict:
         nodes=302,
         edges=3000,
     )
-    return ur5e_planning.to_json(plan)
+    data = ur5e_planning.to_json(plan)
+    data["shortcut"] = shortcut_standin(1.5, 1.0, [conf1, conf2])
+    return data
 
 
 def write_small_run(out: Path) -> None:
@@ -153,7 +172,7 @@ def write_small_run(out: Path) -> None:
         ["sphere-cover", "--samples", "2000"],
         ["local-planner"],
         ["collision-demo"],
-        ["ur5e-rrt", "--no-gif"],
+        ["ur5e-rrt", "--no-gif", "--shortcut"],
         ["arm", "0.78", "-0.78", "0", "0"],
     ]
     for step in steps:

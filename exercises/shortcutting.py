@@ -1,0 +1,84 @@
+"""Certified shortcutting of a planned path, as the planning studies report it.
+
+``run`` shortens a path with ``twoD.shortcut.shortcut`` (seeded, so every repeat gives the same
+path), times it ``REPEATS`` times (median and spread, the writeup's rule for every time), and
+re-checks the result densely (``twoD.shortcut.densely_valid`` at ``DENSE_STEP`` radians).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from twoD.shortcut import densely_valid, shortcut
+
+REPEATS = 5
+DENSE_STEP = 0.002  # radians: far below the local planner's 0.1 and the arms' sphere radii
+
+
+@dataclass
+class ShortcutRun:
+    """A shortened path, its cost before and after, its repeated times (seconds) and the
+    outcome of the dense re-check of the input and of the output."""
+
+    path: np.ndarray
+    cost_before: float
+    cost_after: float
+    seconds: list[float]
+    vertices_before: int
+    vertices_after: int
+    dense_step: float
+    dense_valid_before: bool
+    dense_valid_after: bool
+
+
+def run(path, bb, seed: int = 0, repeats: int = REPEATS) -> ShortcutRun:
+    """Shorten ``path`` (m, dof) for ``bb`` with ``seed``; time it ``repeats`` times."""
+    times, shortened, result = [], None, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        shortened, result = shortcut(path, bb, seed=seed)
+        times.append(time.perf_counter() - t0)
+    return ShortcutRun(
+        path=shortened,
+        cost_before=result.cost_before,
+        cost_after=result.cost_after,
+        seconds=times,
+        vertices_before=result.vertices_before,
+        vertices_after=result.vertices_after,
+        dense_step=DENSE_STEP,
+        dense_valid_before=densely_valid(path, bb, DENSE_STEP),
+        dense_valid_after=densely_valid(shortened, bb, DENSE_STEP),
+    )
+
+
+def to_json(run: ShortcutRun) -> dict:
+    """The run as the planning JSON files hold it (key ``shortcut``)."""
+    times = np.asarray(run.seconds)
+    return {
+        "cost_before": run.cost_before,
+        "cost_after": run.cost_after,
+        "gain": run.cost_before - run.cost_after,
+        "time_s": run.seconds,
+        "time_median_s": float(np.median(times)),
+        "time_min_s": float(times.min()),
+        "time_max_s": float(times.max()),
+        "vertices_before": run.vertices_before,
+        "vertices_after": run.vertices_after,
+        "dense_step_rad": run.dense_step,
+        "dense_valid_before": run.dense_valid_before,
+        "dense_valid_after": run.dense_valid_after,
+        "path": run.path.tolist(),
+    }
+
+
+def summary_line(run: ShortcutRun) -> str:
+    """One line for the command line's progress."""
+    return (
+        f"shortcut: cost {run.cost_before:.4f} -> {run.cost_after:.4f}, "
+        f"{run.vertices_before} -> {run.vertices_after} configurations, median "
+        f"{np.median(run.seconds):.3f} s of {len(run.seconds)}, dense re-check at "
+        f"{run.dense_step:g} rad: {'passed' if run.dense_valid_after else 'FAILED'}"
+    )

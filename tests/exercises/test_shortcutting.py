@@ -1,0 +1,35 @@
+"""The planning studies' shortcutting: repeated timings, one path, the dense re-check."""
+
+import numpy as np
+import pytest
+
+from exercises import planar_prm, shortcutting
+from twoD.shortcut import densely_valid
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return planar_prm.compute(n=300, k_rule="10logn", seed=1, shortcut=True)
+
+
+def test_the_planar_plan_is_shortened_and_rechecked(plan):
+    run, result = plan.shortcut, plan.result
+    assert run.cost_before == pytest.approx(result.cost)
+    assert run.cost_after < run.cost_before
+    assert run.cost_after == pytest.approx(plan.bb.compute_path_cost(run.path))
+    np.testing.assert_array_equal(run.path[[0, -1]], result.path[[0, -1]])
+    assert len(run.seconds) == shortcutting.REPEATS and min(run.seconds) > 0
+    assert run.dense_valid_before and run.dense_valid_after
+    data = planar_prm.to_json(plan)["shortcut"]
+    assert data["time_median_s"] == pytest.approx(np.median(run.seconds))
+    assert data["time_min_s"] <= data["time_median_s"] <= data["time_max_s"]
+    assert data["gain"] == pytest.approx(run.cost_before - run.cost_after)
+
+
+def test_repeats_give_the_same_path_and_the_dense_check_sees_a_collision(plan):
+    again = shortcutting.run(plan.result.path, plan.bb, seed=plan.seed, repeats=2)
+    np.testing.assert_array_equal(again.path, plan.shortcut.path)
+    # A straight start -> goal motion crosses the ring: the dense re-check must say so.
+    straight = plan.result.path[[0, -1]]
+    assert not densely_valid(straight, plan.bb, shortcutting.DENSE_STEP)
+    assert densely_valid(plan.result.path, plan.bb, shortcutting.DENSE_STEP)
