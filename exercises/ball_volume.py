@@ -6,7 +6,8 @@ lies within ``eps`` of its surface is therefore
 
     eta_d(eps) = (V_d(1) - V_d(1 - eps)) / V_d(1) = 1 - (1 - eps)^d,
 
-which tends to 1 as d grows: in high dimensions almost all of the volume, hence almost all uniform
+which rises towards 1 and levels off there as d grows (the inner ball's share (1 - eps)^d is what
+shrinks geometrically): in high dimensions almost all of the volume, hence almost all uniform
 samples, sit in a thin shell. The formula is checked by Monte Carlo with samples drawn uniformly
 in the ball by a method that does not use the r^d law: normalise a standard normal vector in
 R^(d+2) onto the unit sphere S^(d+1) and keep its first d coordinates (Voelker, Gosmann and
@@ -18,12 +19,23 @@ Connection radii. PRM* connects each of n samples to all others within
 (Karaman and Frazzoli, "Sampling-based algorithms for optimal motion planning", IJRR 2011,
 Theorem 34); zeta_d is the unit ball's volume. The expected number of samples inside a connection
 ball is proportional to r^d, so shrinking the radius by a factor (1 - eps) loses the fraction
-eta_d(eps) of the neighbours: in d = 9 a 10 % smaller radius keeps only about 39 % of them, which
-is why the radius cannot be cut much below its asymptotic value without losing the connectivity
-the optimality proof relies on. Conversely, for a free space the size of the unit ball, r_n stays
-comparable with the whole space for any practical n once d is large: it drops below the
-thickness of the shell holding half of the volume at about 400 samples in d = 2 but only at about
-2e16 in d = 10. The study computes these figures (``connection`` in the JSON).
+eta_d(eps) of the neighbours, hence of the edges and their collision checks: in d = 10 a 10 %
+smaller radius saves 65 % of them. Which radius is safe is set by gamma > gamma*, not by the
+shells; what the shells say is how much a valid reduction saves. At gamma = gamma* a sample has
+zeta_d gamma*^d / mu(X_free) log n = 2^d (1 + 1/d) log n expected neighbours (about 1126 log n in
+d = 10), against e (1 + 1/d) log n (about 2.99 log n) for k-PRM* (Theorem 35): both rules grow
+like log n, with constants that differ by a factor 2^d / e, and the k rule needs no mu(X_free).
+For a free space the size of the unit ball, r_n stays comparable with the whole space for any
+practical n once d is large: it drops below the thickness of the shell holding half of the volume
+(then fewer than half of the samples lie within r_n of the free space's boundary, whose
+neighbourhood balls it cuts) at about 400 samples in d = 2 but only at about 2e16 in d = 10. The
+study computes these figures (``connection`` in the JSON).
+
+The Monte-Carlo estimates of one d share its samples, so the 27 estimates are 9 independent
+groups of 3 correlated ones. Their largest |z| is nevertheless unremarkable by Sidak's
+inequality (for jointly normal estimates, whatever their correlation,
+P(max |Z_i| < z) >= prod P(|Z_i| < z)): the JSON gives the bound
+1 - (1 - 2 (1 - Phi(z_max)))^27 on the chance of so large a deviation.
 """
 
 from __future__ import annotations
@@ -38,6 +50,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 from scipy.special import gamma as gamma_function  # noqa: E402
+from scipy.stats import norm  # noqa: E402
 
 from outputs import figure_saved, write_json  # noqa: E402
 
@@ -214,6 +227,11 @@ def connection_material(dims=DIMENSIONS, counts=SAMPLE_COUNTS) -> dict:
             samples_for_radius(h, k) for h, k in zip(half, d, strict=True)
         ],
         "neighbours_kept_if_radius_cut_10pct": (1.0 - shell_fraction(d, 0.1)).tolist(),
+        # Expected neighbours per log n: r-disc at gamma* (zeta_d gamma*^d / mu = 2^d (1 + 1/d),
+        # any mu) and k-PRM* (e (1 + 1/d)); their ratio 2^d / e.
+        "neighbours_per_log_n_rdisc": (2.0**d * (1.0 + 1.0 / d)).tolist(),
+        "neighbours_per_log_n_knn": (np.e * (1.0 + 1.0 / d)).tolist(),
+        "rdisc_over_knn": (2.0**d / np.e).tolist(),
     }
 
 
@@ -256,7 +274,7 @@ def _draw_eta(study: BallVolumeStudy, path) -> Path:
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     with figure_saved(fig, path, dpi=150):
         for i, e in enumerate(study.eps):
-            (line,) = ax.plot(study.d, study.eta[i], "-", label=f"formula, eps = {e:g}")
+            (line,) = ax.plot(study.d, study.eta[i], "-", label=rf"formula, $\varepsilon$ = {e:g}")
             ax.errorbar(
                 study.d,
                 study.mc_eta[i],
@@ -265,12 +283,14 @@ def _draw_eta(study: BallVolumeStudy, path) -> Path:
                 mfc="none",
                 color=line.get_color(),
                 capsize=3,
-                label=f"Monte Carlo, eps = {e:g}",
+                label=rf"Monte Carlo, $\varepsilon$ = {e:g}",
             )
         ax.set_xlabel("dimension d")
         ax.set_ylabel(r"$\eta_d(\varepsilon)$")
         ax.set_title(
-            f"Volume within eps of the unit ball's surface (MC: {study.n_samples} samples/d)"
+            rf"Volume within $\varepsilon$ of the unit ball's surface "
+            f"(MC: {study.n_samples:,} samples per d)",
+            fontsize=10,
         )
         ax.set_ylim(0, 1)
         ax.grid(alpha=0.3)
@@ -285,14 +305,20 @@ def _draw_connection(study: BallVolumeStudy, path) -> Path:
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     with figure_saved(fig, path, dpi=150):
         for n in c["n"]:
-            ax.plot(study.d, c["prm_star_radius"][str(n)], "o-", label=f"PRM* radius, n = {n:.0e}")
+            exponent = int(round(np.log10(n)))
+            ax.plot(
+                study.d,
+                c["prm_star_radius"][str(n)],
+                "o-",
+                label=rf"PRM$^*$ radius $r_n$, $n = 10^{{{exponent}}}$",
+            )
         ax.plot(study.d, c["shell_thickness_50"], "k--", label="shell holding 50 % of the volume")
         ax.plot(study.d, c["shell_thickness_90"], "k:", label="shell holding 90 % of the volume")
         ax.axhline(1.0, color="gray", lw=0.8)
         ax.set_yscale("log")
         ax.set_xlabel("dimension d")
         ax.set_ylabel("length (unit-ball radii)")
-        ax.set_title("PRM* connection radius, free space = unit ball")
+        ax.set_title(r"PRM$^*$ radius $\gamma^*(\log n/n)^{1/d}$, free space = unit ball")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
         fig.tight_layout()
@@ -332,8 +358,18 @@ def to_json(study: BallVolumeStudy) -> dict:
         "connection": study.connection,
         "keep": {k: (1.0 - row).tolist() for k, row in zip(key, study.eta, strict=True)},
     }
-    data["monte_carlo"]["comparisons"] = int(study.eta.size)
+    mc = data["monte_carlo"]
+    mc["comparisons"] = int(study.eta.size)
+    mc["independent_groups"] = int(len(study.d))
+    mc["max_abs_z_chance_bound"] = sidak_bound(mc["max_abs_z"], mc["comparisons"])
     return data
+
+
+def sidak_bound(z: float, count: int) -> float:
+    """Upper bound on the chance that the largest |Z| of ``count`` jointly normal standard
+    deviates reaches ``z``, whatever their correlation (Sidak 1967):
+    1 - (1 - 2 (1 - Phi(z)))^count."""
+    return float(1.0 - (1.0 - 2.0 * norm.sf(z)) ** count)
 
 
 def save(study: BallVolumeStudy, out_dir) -> list[Path]:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from exercises import link_pairs
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
 
@@ -71,10 +72,24 @@ class Verdict:
 
     @property
     def title(self) -> str:
-        """The snapshot's title."""
-        if self.name is None:
-            return f"env {self.env}, inflation {self.inflation:g}: {self.text}"
-        return f"{self.name}: env {self.env}, inflation {self.inflation:g}, {self.text}"
+        """The snapshot's title: environment, inflation, verdict and what collides."""
+        what = "; ".join(self.what())
+        return f"env {self.env}, inflation {self.inflation:g}: {self.text}" + (
+            f" ({what})" if what else ""
+        )
+
+    def what(self) -> list[str]:
+        """What collides, shortly: link pairs, floor links, obstacle spheres by link."""
+
+        def name(link):
+            return link.removesuffix("_link").replace("_", " ")
+
+        out = [f"{name(a)} - {name(b)}" for a, b in self.collisions["self"]]
+        out += [f"{name(link)} - floor" for link in self.collisions["floor"]]
+        hit = list(dict.fromkeys(name(h["link"]) for h in self.collisions["obstacles"]))
+        if hit:
+            out.append("obstacle - " + ", ".join(hit))
+        return out
 
     @property
     def file(self) -> str:
@@ -138,9 +153,11 @@ def save_verdict(verdict: Verdict, out_dir) -> list[Path]:
 
 @dataclass
 class CollisionDemo:
-    """The verdicts of the spec's examples, in the order of ``CASES``."""
+    """The verdicts of the spec's examples, in the order of ``CASES``, and the analysis of the
+    link pairs of the self-collision check (``exercises.link_pairs.analysis``)."""
 
     snapshots: list[Verdict]
+    link_pairs: dict = field(default_factory=dict)
 
 
 def compute(cases=CASES, progress: Callable[[str], None] | None = None) -> CollisionDemo:
@@ -156,18 +173,28 @@ def compute(cases=CASES, progress: Callable[[str], None] | None = None) -> Colli
             for line in verdict.contacts():
                 progress(f"  {line}")
         snapshots.append(verdict)
-    return CollisionDemo(snapshots)
+    pairs = link_pairs.analysis()
+    if progress:
+        for row in pairs["one_link_apart"]:
+            a, b = row["pair"]
+            progress(
+                f"{a} - {b} ({'checked' if row['checked'] else 'not checked'}): gap "
+                f"{row['gap_min_m']:.4f} to {row['gap_max_m']:.4f} m at factor 1, always "
+                f"overlapping from factor {row['always_overlap_from']}"
+            )
+    return CollisionDemo(snapshots, pairs)
 
 
 def to_json(demo: CollisionDemo) -> dict:
     """Content of ``collision_demo.json``: per example its name and ``verdict_json``, whose
-    ``within_limits`` it leaves out (the spec's examples all lie within the limits)."""
+    ``within_limits`` it leaves out (the spec's examples all lie within the limits), and the
+    link pairs (``link_pairs``)."""
     rows = []
     for verdict in demo.snapshots:
         row = {"name": verdict.name, **verdict_json(verdict)}
         del row["within_limits"]
         rows.append(row)
-    return {"snapshots": rows}
+    return {"snapshots": rows, "link_pairs": demo.link_pairs}
 
 
 def draw(demo: CollisionDemo, out_dir) -> list[Path]:

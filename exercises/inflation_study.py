@@ -9,27 +9,22 @@ inflation factor 1.0, 1.1, ..., 1.8 every sample is checked with the batch colli
 negative is a sample that collides at 1.0 but not at the factor, a false positive one that is free
 at 1.0 but collides at the factor. Times cover the checking call only, not building the model.
 
-Why an inflated model can miss collisions the finer one finds. Inflating does not simply grow
-each sphere of the factor-1.0 model. A segment of length L covered by spheres of radius f r gets
-max(ceil(L / (f r)) + 1, 3) of them, evenly spaced from one end to the other, so a larger radius
-means fewer spheres whose centres sit at different places. Between two neighbouring centres a
-distance h apart the union of the spheres is only sqrt((f r)^2 - (h / 2)^2) thick, which can be
-less than r, while a sphere of the finer model may be centred exactly there and reach r from the
-axis. Example: the upper arm's x segment (L = 0.425 m, r = 0.05 m) has 10 spheres at factor 1.0
-and 9 at factor 1.1 (spacing 0.0531 m); the fine sphere centred 0.1889 m along the segment lies
-0.0236 m from the nearest coarse centre, where the coarse union is
-sqrt(0.055^2 - 0.0236^2) = 0.0497 m thick, less than the fine sphere's 0.05 m. An obstacle or
-another link touching that part of the fine sphere collides in the fine model and not in the
-inflated one. Hence false negatives need not be zero, nor fall monotonically with the factor,
-even though inflation mostly adds false positives; they are rare, because such a contact needs an
-obstacle or link within a fraction of a millimetre of a thin spot (the JSON holds the counts).
-Only an inflated model whose union contains the finer one's would be free of them.
+Times: each check of the samples at one factor is a timed unit of ``exercises.timing``; the
+units of an environment run in rounds over the factors, so a slow spell of a shared machine
+falls on every factor alike. ``time_s`` is the median of a unit's repeats, ``time_s_repeats``
+keeps them all.
+
+False negatives. Inflating does not simply grow each sphere of the factor-1.0 model: a segment
+of length L covered by spheres of radius f r gets max(ceil(L / (f r)) + 1, 3) of them, fewer for
+a larger f, at other places. ``exercises.inflation_bound`` proves that for f >= 2 / sqrt(3) the
+inflated spheres of a segment still contain every sphere of the finer model, so a collision of
+the finer model is one of the inflated model too: no false negatives from factor 1.2 on. At 1.1
+containment fails (the upper arm's fine spheres poke out by up to about 2 mm), so a false
+negative is possible there, though rare (the JSON holds the counts).
 """
 
 from __future__ import annotations
 
-import hashlib
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,160 +36,26 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from outputs import atomic_path, figure_saved, write_json, write_text  # noqa: E402
-from twoD import checks  # noqa: E402
-
-ROOT = Path(__file__).resolve().parent.parent
-CACHE = ROOT / ".cache" / "random_samples_100k.npy"
-# Where the course's study template looks for the course's samples, under either spelling.
-COURSE_SAMPLES = tuple(
-    ROOT / "threeD" / name for name in ("random_samples_100k.npy", "random_samples_100K.npy")
+from exercises import timing  # noqa: E402
+from exercises.inflation_bound import F_MIN, cover_analysis  # noqa: E402
+from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samples, re-exported)
+    CACHE,
+    COURSE_SAMPLES,
+    MAX_SAMPLE_ROWS,
+    N_SAMPLES,
+    SAMPLE_SEED,
+    STAND_IN,
+    describe_samples,
+    generate_samples,
+    load_samples,
+    random_samples,
+    study_samples,
 )
-STAND_IN = "stand-in: numpy.random.default_rng(0).uniform(-pi, pi, size=(100000, 6))"
-N_SAMPLES = 100_000
-# Most configurations read from a samples file (48 MB of float64).
-MAX_SAMPLE_ROWS = 1_000_000
-SAMPLE_SEED = 0
+from outputs import figure_saved, write_json  # noqa: E402
+
 FACTORS = tuple(round(1.0 + 0.1 * i, 1) for i in range(9))
 ENVS = (0, 1)
 TOOL_LENGTH = 0.135  # metres, the gripper
-
-
-def generate_samples(n: int = N_SAMPLES) -> np.ndarray:
-    """The homework's random configurations ``default_rng(0).uniform(-pi, pi, (n, 6))``, radians."""
-    return np.random.default_rng(SAMPLE_SEED).uniform(-np.pi, np.pi, size=(n, 6))
-
-
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def random_samples(n: int = N_SAMPLES, cache: str | Path | None = CACHE) -> np.ndarray:
-    """The first ``n`` of the 100,000 random samples, shape (n, 6), radians.
-
-    The full set is read from ``cache`` (a .npy file) when it holds it, otherwise generated and
-    written there atomically, with the SHA-256 of the whole file beside it (``<cache>.sha256``).
-    A cache whose checksum is missing or differs (a damaged row anywhere), or that does not hold
-    the (100000, 6) floats, is replaced. ``cache=None`` generates without caching.
-    """
-    n = checks.integer(n, "number of samples", 1, f"an integer in [1, {N_SAMPLES}]")
-    if n > N_SAMPLES:
-        raise ValueError(f"number of samples must be an integer in [1, {N_SAMPLES}], got {n!r}")
-    if cache is None:
-        return generate_samples()[:n]
-    cache = Path(cache)
-    checksum = cache.with_name(cache.name + ".sha256")
-    samples = None
-    try:
-        if cache.is_file() and checksum.read_text().strip() == _digest(cache):
-            samples = np.load(cache, allow_pickle=False)
-    except (OSError, ValueError):
-        samples = None
-    if samples is None or samples.shape != (N_SAMPLES, 6) or samples.dtype != np.float64:
-        samples = generate_samples()
-        with atomic_path(cache) as tmp:
-            np.save(tmp, samples)
-        write_text(checksum, _digest(cache) + "\n")
-    return samples[:n]
-
-
-_EXPECTED = "expected a .npy file holding an (N, 6) array of finite floats (joint angles, radians)"
-
-
-def load_samples(path) -> np.ndarray:
-    """The configurations of a samples file such as the course's random_samples_100k.npy.
-
-    Parameters
-    ----------
-    path : path-like
-        A .npy file holding an (N, 6) float array, N >= 1, of joint angles in radians.
-
-    Returns
-    -------
-    ndarray, shape (N, 6), float
-
-    Raises
-    ------
-    FileNotFoundError
-        If there is no such file.
-    ValueError
-        In one line naming the file and what was expected, if the file is not a plain .npy
-        array (pickled objects are never loaded), or its dtype, shape or values are wrong.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"samples file {path} not found ({_EXPECTED})")
-    with path.open("rb") as handle:
-        magic = handle.read(6)
-    if magic != b"\x93NUMPY":  # what np.save writes first; anything else would be unpickled
-        what = "an .npz archive" if magic.startswith(b"PK") else "not a .npy file"
-        raise ValueError(f"samples file {path} is {what}; {_EXPECTED}")
-    try:
-        # Mapped, not read: the header's shape and type are checked before the data is loaded.
-        data = np.load(path, allow_pickle=False, mmap_mode="r")
-    except ValueError as exc:
-        what = (
-            "holds Python objects (pickled data)" if "object" in str(exc).lower() else "is damaged"
-        )
-        raise ValueError(f"samples file {path} {what}; {_EXPECTED}") from None
-    except (OSError, EOFError):
-        raise ValueError(f"samples file {path} is damaged; {_EXPECTED}") from None
-    if not np.issubdtype(data.dtype, np.floating):
-        raise ValueError(f"samples file {path} holds {data.dtype} values; {_EXPECTED}")
-    if data.ndim != 2 or data.shape[1] != 6 or len(data) == 0:
-        raise ValueError(f"samples file {path} holds an array of shape {data.shape}; {_EXPECTED}")
-    if len(data) > MAX_SAMPLE_ROWS:
-        raise ValueError(
-            f"samples file {path} holds {len(data):,} configurations; at most {MAX_SAMPLE_ROWS:,}"
-        )
-    try:
-        data = np.array(data, dtype=float)
-    except (OSError, ValueError):  # shorter than its header says
-        raise ValueError(f"samples file {path} is damaged; {_EXPECTED}") from None
-    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1))
-    if len(bad):
-        raise ValueError(f"samples file {path} has a non-finite value in row {bad[0]}; {_EXPECTED}")
-    return data
-
-
-def study_samples(n=None, samples_file=None, course_files=COURSE_SAMPLES):
-    """The samples of the study and a line saying where they come from.
-
-    ``samples_file`` when given, else the first of ``course_files`` that exists (the course's
-    random_samples_100k.npy in threeD/), else the stand-in ``random_samples``; of them the first
-    ``n`` (default all).
-
-    Returns
-    -------
-    samples : ndarray, shape (n, 6)
-        Joint angles, radians.
-    source : str
-        "file <path>" or ``STAND_IN``.
-    """
-    path = samples_file or next((f for f in course_files if Path(f).is_file()), None)
-    if path is None:
-        return random_samples(N_SAMPLES if n is None else n), STAND_IN
-    samples = load_samples(path)
-    if n is not None:
-        if (
-            isinstance(n, bool)
-            or not isinstance(n, (int, np.integer))
-            or not 1 <= n <= len(samples)
-        ):
-            raise ValueError(
-                f"number of samples must be an integer in [1, {len(samples)}] (the rows of "
-                f"{path}), got {n!r}"
-            )
-        samples = samples[:n]
-    return samples, f"file {path}"
-
-
-def describe_samples(samples: np.ndarray, source: str) -> str:
-    """One line saying how many samples the study uses and where they come from."""
-    where = source
-    if source == STAND_IN:
-        where += f" (the course's random_samples_100k.npy is not in {COURSE_SAMPLES[0].parent})"
-    return f"{len(samples)} samples, {where}"
 
 
 def make_checker(env_idx: int, factor: float):
@@ -214,7 +75,11 @@ def spheres_per_link(factor: float) -> dict[str, int]:
 
 @dataclass
 class EnvStudy:
-    """Results for one environment; arrays are indexed like ``factor``."""
+    """Results for one environment; arrays are indexed like ``factor``.
+
+    ``time_s`` holds the median time [s] of each factor's repeats, ``time_s_repeats`` all of
+    them (one list per factor; a single time each when not given).
+    """
 
     env_idx: int
     factor: np.ndarray
@@ -222,18 +87,24 @@ class EnvStudy:
     in_collision: np.ndarray
     false_negatives: np.ndarray
     false_positives: np.ndarray
+    time_s_repeats: list | None = None
+
+    def __post_init__(self):
+        if self.time_s_repeats is None:
+            self.time_s_repeats = [[float(t)] for t in np.asarray(self.time_s)]
 
 
 @dataclass
 class InflationStudy:
     """The whole study: one :class:`EnvStudy` per environment, the sample count, total time,
-    spheres per link per factor and where the samples came from."""
+    spheres per link per factor, where the samples came from and the timing rule."""
 
     envs: list[EnvStudy]
     n_samples: int
     total_time_s: float
     spheres: dict = field(default_factory=dict)
     samples_source: str = STAND_IN
+    timing_rule: timing.Rule = timing.RULE
 
 
 def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
@@ -246,39 +117,46 @@ def study_env(
     samples: np.ndarray,
     factors=FACTORS,
     progress: Callable[[str], None] | None = None,
+    timing_rule: timing.Rule = timing.RULE,
 ) -> EnvStudy:
-    """Check ``samples`` (N, 6) [rad] at every factor in ``env_idx``; factor 1.0 is the truth."""
+    """Check ``samples`` (N, 6) [rad] at every factor in ``env_idx``; factor 1.0 is the truth.
+
+    Each factor's check of all samples is one timed unit; the units run in rounds (every factor,
+    then again those the timing rule asks for), each after a first call on a few samples that
+    keeps one-time allocations out of the timing.
+    """
     factors = np.asarray(factors, dtype=float)
     if factors.size == 0 or not np.isclose(factors[0], 1.0):
         raise ValueError(f"factors must start with the ground truth 1.0, got {factors.tolist()}")
     if np.any(factors <= 0):
         raise ValueError(f"inflation factors must be positive, got {factors.tolist()}")
-    times, counts, fns, fps = [], [], [], []
-    truth = None
-    for f in factors:
-        checker = make_checker(env_idx, float(f))
-        checker.is_in_collision(samples[:8])  # first call: allocations outside the timing
-        start = time.perf_counter()
-        hit = checker.is_in_collision(samples)
-        times.append(time.perf_counter() - start)
-        if truth is None:
-            truth = hit
+    checkers = [make_checker(env_idx, float(f)) for f in factors]
+    for checker in checkers:
+        checker.is_in_collision(samples[:8])
+    timed = timing.repeat_each(
+        [lambda c=c: c.is_in_collision(samples) for c in checkers], rule=timing_rule
+    )
+    truth = timed[0][0]
+    counts, fns, fps = [], [], []
+    for f, (hit, times) in zip(factors, timed, strict=True):
         fn, fp = compare(truth, hit)
         counts.append(int(np.count_nonzero(hit)))
         fns.append(fn)
         fps.append(fp)
         if progress:
             progress(
-                f"env {env_idx}, factor {f:.1f}: {times[-1]:.2f} s, {counts[-1]} in collision, "
-                f"{fn} false negatives, {fp} false positives"
+                f"env {env_idx}, factor {f:.1f}: {np.median(times):.3f} s (median of "
+                f"{len(times)}), {counts[-1]} in collision, {fn} false negatives, "
+                f"{fp} false positives"
             )
     return EnvStudy(
         env_idx=int(env_idx),
         factor=factors,
-        time_s=np.array(times),
+        time_s=np.array([np.median(t) for _, t in timed]),
         in_collision=np.array(counts),
         false_negatives=np.array(fns),
         false_positives=np.array(fps),
+        time_s_repeats=[list(t) for _, t in timed],
     )
 
 
@@ -288,64 +166,124 @@ def compute(
     factors=FACTORS,
     progress: Callable[[str], None] | None = None,
     samples_source: str = STAND_IN,
+    timing_rule: timing.Rule = timing.RULE,
 ) -> InflationStudy:
     """Run :func:`study_env` for each environment on the same samples (N, 6), radians.
 
     ``samples_source`` says where the samples came from (``study_samples``); it goes into the
-    JSON.
+    JSON, as does ``timing_rule``.
     """
+    import time
+
     samples = np.asarray(samples, dtype=float)
     if samples.ndim != 2 or samples.shape[1] != 6 or len(samples) == 0:
         raise ValueError(f"samples must have shape (N, 6) with N >= 1, got {samples.shape}")
     start = time.perf_counter()
-    results = [study_env(e, samples, factors, progress) for e in envs]
+    results = [study_env(e, samples, factors, progress, timing_rule) for e in envs]
     return InflationStudy(
         envs=results,
         n_samples=len(samples),
         total_time_s=time.perf_counter() - start,
         spheres={f"{f:.1f}": spheres_per_link(float(f)) for f in factors},
         samples_source=samples_source,
+        timing_rule=timing_rule,
     )
 
 
 def draw(study: InflationStudy, out_dir) -> list[Path]:
-    """inflation_study.png in ``out_dir``: per environment, the checking time (left axis), false
-    negatives and false positives (right)."""
+    """inflation_study.png in ``out_dir``, three panels against the factor, both environments
+    in each: the checking time (median, bars min-max of the repeats), the false positives in %
+    of the samples free at factor 1.0, and the false negatives (counts), with the factors from
+    which ``exercises.inflation_bound`` rules them out shaded."""
     path = Path(out_dir) / "inflation_study.png"
-    fig, axes = plt.subplots(1, len(study.envs), figsize=(6.2 * len(study.envs), 4.4))
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.9))
+    markers = ("o", "s", "^", "D")
     with figure_saved(fig, path, dpi=150):
-        for ax, env in zip(np.atleast_1d(axes), study.envs, strict=True):
-            ax.plot(env.factor, env.time_s, "o-", color="tab:blue", label="time")
-            ax.set_xlabel("inflation factor (sphere radius / minimum radius)")
-            ax.set_ylabel(f"time to check {study.n_samples} samples (s)", color="tab:blue")
-            ax.set_ylim(0, 1.15 * env.time_s.max())
-            fn_ax = ax.twinx()
-            fn_ax.plot(
-                env.factor, env.false_negatives, "s-", color="tab:red", label="false negatives"
-            )
-            fn_ax.set_ylabel("false negatives", color="tab:red")
-            fn_ax.set_ylim(0, max(1, env.false_negatives.max()) * 1.15)
-            fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-            fp_ax = ax.twinx()
-            fp_ax.spines["right"].set_position(("outward", 55))
-            fp_ax.plot(
-                env.factor, env.false_positives, "^--", color="tab:green", label="false positives"
-            )
-            fp_ax.set_ylabel("false positives", color="tab:green")
-            fp_ax.set_ylim(0, max(1, env.false_positives.max()) * 1.15)
-            handles = [a.get_lines()[0] for a in (ax, fn_ax, fp_ax)]
-            ax.legend(handles, [h.get_label() for h in handles], loc="upper left", fontsize=8)
-            ax.set_title(f"environment {env.env_idx}: factor 1.0 is the ground truth")
+        t_ax, fp_ax, fn_ax = axes
+        for i, env in enumerate(study.envs):
+            style = {"marker": markers[i % 4], "color": f"C{i}", "label": f"env {env.env_idx}"}
+            times = [1e3 * np.asarray(t) for t in env.time_s_repeats]
+            med = 1e3 * np.asarray(env.time_s)
+            bars = np.array([med - [t.min() for t in times], [t.max() for t in times] - med])
+            t_ax.errorbar(env.factor, med, yerr=bars, capsize=3, **style)
+            free = max(study.n_samples - int(env.in_collision[0]), 1)
+            fp_ax.plot(env.factor, 100 * env.false_positives / free, **style)
+            fn_ax.plot(env.factor, env.false_negatives, **style)
+        t_ax.set_ylabel(f"time to check {study.n_samples:,} samples (ms)", fontsize=10)
+        t_ax.set_title("checking time (median, min-max)", fontsize=11)
+        t_ax.set_ylim(bottom=0)
+        fp_ax.set_ylabel("% of the samples free at factor 1.0", fontsize=10)
+        fp_ax.set_title("false positives", fontsize=11)
+        fp_ax.set_ylim(0, 105)
+        fn_ax.set_ylabel("samples", fontsize=10)
+        fn_ax.set_title("false negatives (none if shaded)", fontsize=11)
+        top = max(1, max(int(e.false_negatives.max()) for e in study.envs))
+        fn_ax.set_ylim(-0.05 * top, 1.15 * top)
+        fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+        fmax = max(float(e.factor.max()) for e in study.envs)
+        fn_ax.axvspan(F_MIN, fmax + 0.05, color="0.9", zorder=0)
+        for ax in axes:
+            ax.set_xlabel("inflation factor f", fontsize=10)
+            ax.tick_params(labelsize=9)
             ax.grid(alpha=0.3)
+            ax.legend(fontsize=9)
         fig.tight_layout()
     return [path]
 
 
+def trend(env: EnvStudy) -> dict:
+    """How the checking time changes from the first factor to the last: the medians [s], their
+    ratio minus 1, whether the two factors' ranges of repeats are apart (the change exceeds
+    the spread), how many steps between neighbouring factors fall, and Kendall's tau of the
+    medians against the factor with its two-sided p-value (no trend: tau near 0, p large;
+    None with fewer than three factors) and whether that p is below 5 %."""
+    from scipy.stats import kendalltau
+
+    med = np.asarray(env.time_s, dtype=float)
+    tau, p_value = kendalltau(env.factor, med) if len(med) >= 3 else (None, None)
+    first, last = env.time_s_repeats[0], env.time_s_repeats[-1]
+    apart = max(first) < min(last) or max(last) < min(first)
+    return {
+        "time_first_s": float(med[0]),
+        "time_last_s": float(med[-1]),
+        "time_change": float(med[-1] / med[0] - 1),
+        "time_falls": bool(med[-1] < med[0]),
+        "time_ranges_apart": bool(apart),
+        "falling_steps": int(np.sum(np.diff(med) < 0)),
+        "steps": len(med) - 1,
+        "kendall_tau": None if tau is None else float(tau),
+        "kendall_p": None if p_value is None else float(p_value),
+        "trend_at_5pct": bool(p_value is not None and p_value < 0.05),
+    }
+
+
+def obstacle_stage(env: EnvStudy, study: InflationStudy) -> dict | None:
+    """What the obstacles add to the time in ``env`` over the empty environment 0 (None when
+    ``env`` is 0 or the study lacks environment 0): per factor the samples that reach the
+    obstacle check (those free of the floor and of self-collision: free in environment 0), the
+    extra median time [s], and the least-squares line extra = fixed + per_sample * reaching over
+    the factors (seconds; None when fewer than two factors differ in reaching samples)."""
+    empty = next((e for e in study.envs if e.env_idx == 0), None)
+    if env.env_idx == 0 or empty is None:
+        return None
+    reach = study.n_samples - np.asarray(empty.in_collision, dtype=float)
+    extra = np.asarray(env.time_s) - np.asarray(empty.time_s)
+    fit = len(np.unique(reach)) > 1
+    per_sample, fixed = np.polyfit(reach, extra, 1) if fit else (None, None)
+    return {
+        "reaching_obstacle_check": reach.astype(int).tolist(),
+        "reaching_fraction": (reach / study.n_samples).tolist(),
+        "extra_time_s": extra.tolist(),
+        "extra_time_per_reaching_sample_s": None if per_sample is None else float(per_sample),
+        "extra_time_fixed_s": None if fixed is None else float(fixed),
+    }
+
+
 def analyse(env: EnvStudy, study: InflationStudy) -> dict:
     """What the writeup states of one environment: totals and extremes of the counts, the time's
-    range, collision and false-positive shares, the first factor at which every sample collides
-    (None if none), the spheres of the model per factor, and the false negatives of all
-    environments together.
+    range and trend (``trend``), what the obstacles add (``obstacle_stage``), collision and
+    false-positive shares, the first factor at which every sample collides (None if none), the
+    spheres of the model per factor, and the false negatives of all environments together.
 
     Fractions are of the ``n_samples`` samples, except ``false_positives_last_of_free``: the
     false positives at the largest factor over the samples free at factor 1.0.
@@ -360,6 +298,9 @@ def analyse(env: EnvStudy, study: InflationStudy) -> dict:
         "time_min_s": float(np.min(env.time_s)),
         "time_max_s": float(np.max(env.time_s)),
         "time_ratio": float(np.max(env.time_s) / np.min(env.time_s)),
+        **trend(env),
+        "obstacle_stage": obstacle_stage(env, study),
+        "free_first": int(n - hits[0]),
         "in_collision_fraction_first": float(hits[0] / n),
         "in_collision_fraction_last": float(hits[-1] / n),
         "false_positives_fraction_last": float(fp[-1] / n),
@@ -367,17 +308,24 @@ def analyse(env: EnvStudy, study: InflationStudy) -> dict:
         "all_collide_from": round(every[0], 10) if every else None,
         "spheres_total": {f: sum(links.values()) for f, links in study.spheres.items()},
         "false_negatives_all_envs": int(sum(np.sum(e.false_negatives) for e in study.envs)),
+        "false_negatives_guaranteed_zero": [round(float(f), 10) for f in env.factor if f >= F_MIN],
     }
 
 
 def to_json(study: InflationStudy) -> dict:
     """The study as the JSON object the writeup quotes, keyed by environment index; each entry's
-    ``analysis`` is :func:`analyse`."""
+    ``analysis`` is :func:`analyse`, its ``cover`` ``inflation_bound.cover_analysis`` (the same
+    in every entry: it concerns the model, not the environment)."""
+    factors = sorted({round(float(f), 10) for e in study.envs for f in e.factor})
+    cover = cover_analysis(factors, TOOL_LENGTH)
     out = {}
     for env in study.envs:
         out[str(env.env_idx)] = {
             "factor": [round(float(f), 10) for f in env.factor],
-            "time_s": env.time_s.tolist(),
+            "time_s": np.asarray(env.time_s, dtype=float).tolist(),
+            "time_s_repeats": [list(map(float, t)) for t in env.time_s_repeats],
+            "time_min_s": [float(min(t)) for t in env.time_s_repeats],
+            "time_max_s": [float(max(t)) for t in env.time_s_repeats],
             "in_collision": env.in_collision.tolist(),
             "false_negatives": env.false_negatives.tolist(),
             "false_positives": env.false_positives.tolist(),
@@ -385,6 +333,8 @@ def to_json(study: InflationStudy) -> dict:
             "spheres_per_link": study.spheres,
             "total_time_s": study.total_time_s,
             "samples_source": study.samples_source,
+            "timing_rule": study.timing_rule.to_json(),
+            "cover": cover,
             "analysis": analyse(env, study),
         }
     return out

@@ -2,7 +2,8 @@
 
 One ``PRMController.plan`` of n milestones with k neighbours (a number or a rule of
 ``twoD.prm.resolve_k``) on twoD/map_mp.json by default; the cost is the joint-space length of
-the path in radians, the run time in seconds.
+the path in radians, the run time in seconds: the median of the run's repeats (a fresh
+controller with the same seed, ``exercises.timing``), all of which ``runtime_s_repeats`` keeps.
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from exercises import shortcutting
+import numpy as np
+
+from exercises import shortcutting, timing
 from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from twoD.building_blocks import BuildingBlocks2D
@@ -23,7 +26,8 @@ MAP = HERE / "map_mp.json"
 
 @dataclass
 class PlanarPlan:
-    """One PRM run: its settings (n, the k rule and the k it gives, seed) and its result."""
+    """One PRM run: its settings (n, the k rule and the k it gives, seed), its result (of the
+    first repeat) and the seconds of every repeat."""
 
     map_path: Path
     n: int
@@ -33,6 +37,7 @@ class PlanarPlan:
     result: PlanResult
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
     shortcut: shortcutting.ShortcutRun | None = None
+    runtime_s_repeats: list | None = None
 
 
 def compute(
@@ -53,21 +58,28 @@ def compute(
     k = resolve_k(k_rule, n, bb.dof)
     if progress:
         progress(f"n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
-    result = PRMController(env.start, env.goal, bb, seed=seed).plan(n, k)
+    result, times = timing.repeat(
+        lambda: PRMController(env.start, env.goal, bb, seed=seed).plan(n, k),
+        seconds=lambda plan: plan.runtime_s,
+    )
     if progress:
-        progress(f"{result.nodes} nodes, {result.edges} edges, {result.runtime_s:.2f} s")
+        progress(
+            f"{result.nodes} nodes, {result.edges} edges, {float(np.median(times)):.2f} s "
+            f"(median of {len(times)})"
+        )
     short = None
     if shortcut and result.success:
         short = shortcutting.run(result.path, bb, seed)
         if progress:
             progress(shortcutting.summary_line(short))
-    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb, short)
+    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb, short, list(times))
 
 
 def to_json(plan: PlanarPlan) -> dict:
     """Content of ``prm.json``: the settings, the outcome, the path (radians) and the k rule's
     label in the writeup (``k_rule_tex``)."""
     result = plan.result
+    times = plan.runtime_s_repeats or [result.runtime_s]
     return {
         "map": str(plan.map_path),
         "n": plan.n,
@@ -78,7 +90,10 @@ def to_json(plan: PlanarPlan) -> dict:
         "cost": result.cost,
         "nodes": result.nodes,
         "edges": result.edges,
-        "runtime_s": result.runtime_s,
+        "runtime_s": float(np.median(times)),
+        "runtime_s_repeats": times,
+        "runtime_min_s": float(min(times)),
+        "runtime_max_s": float(max(times)),
         "path": None if result.path is None else result.path.tolist(),
         "k_rule_tex": rule_labels(plan.k_rule)["tex"],
         **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),

@@ -3,7 +3,8 @@ the cost-runtime front of P2.
 
 Every function takes the study's runs (``prm_study.PRMStudy.runs``: one dict per (k rule, seed,
 n) with n, k_rule, k, seed, cost (None without a path), runtime_s, success) and returns plain
-JSON data: costs in radians (joint-space length), times in seconds (means over the seeds).
+JSON data: costs in radians (joint-space length, means over the seeds with a path), times in
+seconds (medians over the seeds of the runs' ``runtime_s``, itself the median of a run's repeats).
 ``analyse`` gathers them into the ``analysis`` object of prm_study.json.
 """
 
@@ -218,9 +219,10 @@ def _point(rule: str, n: int, cost: float, runtime_s: float) -> dict:
 
 
 def at_largest_n(g: Grid) -> dict | None:
-    """The best, worst, fastest and slowest rule at the largest n (means over the seeds with a
-    path; ties: the first rule), their ratios, and the fewest milestones with which the best rule
-    (every seed with a path) beats the worst rule's cost there (``beat``, None if never).
+    """The best, worst, fastest and slowest rule at the largest n (mean costs over the seeds with
+    a path, median times over all seeds; ties: the first rule), their ratios, and the fewest
+    milestones with which the best rule (every seed with a path) beats the worst rule's cost
+    there (``beat``, None if never).
 
     None when no rule found a path at the largest n.
     """
@@ -230,7 +232,7 @@ def at_largest_n(g: Grid) -> dict | None:
         group = g.group(rule, n)
         costs = [float(r["cost"]) for r in group if r["success"]]
         if costs:
-            done[rule] = (float(np.mean(costs)), float(np.mean([r["runtime_s"] for r in group])))
+            done[rule] = (float(np.mean(costs)), _median_time(group))
     if not done:
         return None
     best = min(done, key=lambda r: done[r][0])
@@ -254,21 +256,26 @@ def at_largest_n(g: Grid) -> dict | None:
         if all(r["success"] for r in group):
             cost = float(np.mean([r["cost"] for r in group]))
             if cost < done[worst][0]:
-                runtime = float(np.mean([r["runtime_s"] for r in group]))
-                out["beat"] = _point(best, m, cost, runtime)
+                out["beat"] = _point(best, m, cost, _median_time(group))
                 break
     return out
 
 
+def _median_time(group: list[dict]) -> float:
+    """The median over a group of runs (one per seed) of their ``runtime_s``, seconds."""
+    return float(np.median([r["runtime_s"] for r in group]))
+
+
 def points(g: Grid) -> list[tuple[float, float, str, int]]:
-    """(mean runtime, mean cost, rule, n) of every (rule, n) at which every seed found a path."""
+    """(median runtime, mean cost, rule, n) of every (rule, n) at which every seed found a path:
+    a mean over fewer seeds (some without a path) would not compare with the others."""
     out = []
     for rule in g.rules:
         for n in g.ns:
             group = g.group(rule, n)
             if all(r["success"] for r in group):
-                t = float(np.mean([r["runtime_s"] for r in group]))
-                out.append((t, float(np.mean([r["cost"] for r in group])), rule, n))
+                cost = float(np.mean([r["cost"] for r in group]))
+                out.append((_median_time(group), cost, rule, n))
     return out
 
 
@@ -294,8 +301,45 @@ def near_best(pts: list[tuple[float, float, str, int]]) -> dict | None:
     return {**_point(rule, n, c, t), "best_cost": best, "speedup": t_best / t}
 
 
-def analyse(runs: list[dict]) -> dict:
-    """The ``analysis`` object of prm_study.json: every derived number the writeup states."""
+def coinciding(g: Grid) -> list[dict]:
+    """The (n, k) at which several rules give the same k: the same roadmaps, the same runs up to
+    their timing. One entry per n and k, rules in run order."""
+    out = []
+    for n in g.ns:
+        by_k: dict[int, list[str]] = {}
+        for rule in g.rules:
+            by_k.setdefault(int(g.group(rule, n)[0]["k"]), []).append(rule)
+        out += [{"n": n, "k": k, "rules": rules} for k, rules in by_k.items() if len(rules) > 1]
+    return out
+
+
+def kprm_constant(dof: int) -> float:
+    """e (1 + 1/d), the k-PRM* constant: k_n = k log n is asymptotically optimal for k above it
+    (Karaman and Frazzoli 2011)."""
+    return math.e * (1 + 1 / dof)
+
+
+def repeat_spread(runs: list[dict]) -> dict | None:
+    """How the repeats of the runs (``runtime_s_repeats``) agree: the fewest and most repeats of
+    a run, and the median and largest (max - min) / median over the runs; None without repeats."""
+    repeats = [r["runtime_s_repeats"] for r in runs if r.get("runtime_s_repeats")]
+    if not repeats:
+        return None
+    spread = []
+    for t in repeats:
+        t = np.asarray(t, dtype=float)
+        spread.append(float((t.max() - t.min()) / np.median(t)) if np.median(t) > 0 else 0.0)
+    return {
+        "repeats_min": min(len(t) for t in repeats),
+        "repeats_max": max(len(t) for t in repeats),
+        "relative_range_median": float(np.median(spread)),
+        "relative_range_max": float(np.max(spread)),
+    }
+
+
+def analyse(runs: list[dict], dof: int = 4) -> dict:
+    """The ``analysis`` object of prm_study.json: every derived number the writeup states
+    (``dof``: the C-space dimension d of the k-PRM* constant)."""
     g = Grid(runs)
     pts = points(g)
     return {
@@ -310,5 +354,10 @@ def analyse(runs: list[dict]) -> dict:
         "mean_rises": mean_rises(g),
         "at_largest_n": at_largest_n(g),
         "front": front(pts),
+        "front_points": len(pts),
+        "points": len(g.rules) * len(g.ns),
         "near_best": near_best(pts),
+        "coinciding": coinciding(g),
+        "kprm_constant": kprm_constant(dof),
+        "repeats": repeat_spread(runs),
     }

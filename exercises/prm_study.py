@@ -11,9 +11,12 @@ milestones (not in their edges: k changes with n for most rules, and every run c
 scratch).
 
 Timing (``runtime_s``) is the full cost of that one run: the time to sample its n milestones (the
-sum of the timed chunks it uses, so every rule pays for the sampling, although the samples are
-drawn once per seed), plus the time to reset the roadmap and connect the n milestones, plus its
-query.
+sum of the timed chunks of 100 it uses, so every rule pays for the sampling, although the
+study's runs share the samples of their seed), plus the time to reset the roadmap and connect
+the n milestones, plus its query. Each run is a timed unit of ``exercises.timing``: repeated
+(a fresh controller with the same seed draws the same milestones, and the same roadmap and path
+follow), the runs of one seed in rounds; ``runtime_s`` is the median of the repeats, which
+``runtime_s_repeats`` keeps.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from exercises import timing  # noqa: E402
 from exercises.prm_analysis import analyse, rule_labels  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
@@ -39,7 +43,8 @@ TIMING_DOC = (
     "runtime_s of (n, k_rule, seed) = time to sample its n milestones (sum of the timed chunks of "
     "100 it uses) + time to reset the roadmap and connect those n milestones in one add_to_graph "
     "call (the symmetric k(n)-nearest-neighbour graph run_PRM builds) + time of its query; every "
-    "point is a fresh run on the first n milestones of its seed"
+    "point is a fresh run on the first n milestones of its seed; runtime_s is the median of the "
+    "run's repeats (runtime_s_repeats, by the timing rule)"
 )
 
 
@@ -54,14 +59,15 @@ class PRMStudy:
     dof : int
         Dimension of the configuration space (for the k rules).
     runs : list of dict
-        One per (seed, k rule, n): n, k_rule, k, seed, cost (None when no path), runtime_s,
-        success, edges.
+        One per (seed, k rule, n): n, k_rule, k, seed, cost (None when no path), runtime_s (the
+        median of runtime_s_repeats, seconds), success, edges, runtime_s_repeats.
     """
 
     start: np.ndarray
     goal: np.ndarray
     dof: int
     runs: list[dict]
+    timing_rule: timing.Rule = timing.RULE
 
     @property
     def summary(self) -> list[dict]:
@@ -77,11 +83,14 @@ def compute(
     rules: Sequence[str] = RULES,
     seeds: Sequence[int] = range(5),
     progress: Callable[[str], None] | None = None,
+    timing_rule: timing.Rule = timing.RULE,
 ) -> PRMStudy:
     """Run the PRM for every seed, k rule and n; see the module docstring for the timing.
 
-    Each seed is one ``PRMController.sweep`` (the runs behind the course's ``create_graph``) on
-    a controller seeded with it.
+    Each seed's runs are those of one ``PRMController.sweep`` (the runs behind the course's
+    ``create_graph``), each repeated by the timing rule (``exercises.timing``): a repeat is a
+    controller seeded with the seed that samples the first n milestones in chunks of 100 and
+    runs ``plan(n, k, milestones)``.
 
     Parameters
     ----------
@@ -93,6 +102,7 @@ def compute(
     rules : k rules understood by ``twoD.prm.resolve_k``
     seeds : seeds of the milestone samples, one independent repetition each
     progress : called with one line of text before the work and one per (seed, rule)
+    timing_rule : the rule of the repeats (``exercises.timing``)
     """
     if start is None or goal is None:
         env = bb.env
@@ -101,8 +111,8 @@ def compute(
         start = env.start if start is None else start
         goal = env.goal if goal is None else goal
     ns = check_ns(ns)
-    for rule in rules:
-        resolve_k(rule, ns[0], bb.dof)  # reject an unknown rule before any work
+    for r in rules:
+        resolve_k(r, ns[0], bb.dof)  # reject an unknown rule before any work
     seeds = list(seeds)
     if progress and seeds:
         progress(
@@ -111,20 +121,45 @@ def compute(
         )
     runs = []
     for seed in seeds:
+        if progress:
+            progress(f"seed {seed}: {len(rules) * len(ns)} runs, each timed by the timing rule ...")
+        units = [(str(r), n, resolve_k(r, n, bb.dof)) for r in rules for n in ns]
 
-        def report(rule: str, rows: list[dict], seed=seed) -> None:
-            if progress:
-                found = sum(r["success"] for r in rows)
+        def one_run(n: int, k: int, seed=seed):
+            prm = PRMController(start, goal, bb, seed=seed)
+            milestones, sample_s = prm.sample_milestones([m for m in ns if m <= n])
+            result = prm.plan(n, k, milestones)
+            return result, float(sample_s[:, 1].sum()) + result.runtime_s
+
+        timed = timing.repeat_each(
+            [lambda n=n, k=k: one_run(n, k) for _, n, k in units],
+            seconds=lambda out: out[1],
+            rule=timing_rule,
+        )
+        for (r, n, k), ((result, _), times) in zip(units, timed, strict=True):
+            runs.append(
+                {
+                    "n": int(n),
+                    "k_rule": r,
+                    "k": k,
+                    "seed": int(seed),
+                    "cost": result.cost,
+                    "runtime_s": float(np.median(times)),
+                    "success": result.success,
+                    "edges": result.edges,
+                    "runtime_s_repeats": times,
+                }
+            )
+        if progress:
+            for r in dict.fromkeys(u[0] for u in units):
+                rows = [x for x in runs if x["seed"] == seed and x["k_rule"] == r]
+                found, last = sum(x["success"] for x in rows), rows[-1]
                 progress(
-                    f"seed {seed} k {rule:>6}: {found}/{len(rows)} paths, "
-                    f"n = {rows[-1]['n']} run {rows[-1]['runtime_s']:.2f} s"
+                    f"seed {seed} k {r:>6}: {found}/{len(rows)} paths, n = {last['n']} run "
+                    f"{last['runtime_s']:.2f} s (median of {len(last['runtime_s_repeats'])})"
                 )
-
-        prm = PRMController(start, goal, bb, seed=seed)
-        for run in prm.sweep(ns, rules, report):
-            runs.append({"n": run["n"], "k_rule": run["k_rule"], "k": run["k"], "seed": int(seed)})
-            runs[-1].update(run)
-    return PRMStudy(np.asarray(start, dtype=float), np.asarray(goal, dtype=float), bb.dof, runs)
+    start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+    return PRMStudy(start, goal, bb.dof, runs, timing_rule)
 
 
 def summarise(runs: list[dict]) -> list[dict]:
@@ -177,15 +212,16 @@ def to_json(study: PRMStudy) -> dict:
         "runs": runs,
         "summary": study.summary,
         "k_rule_labels": {rule: rule_labels(rule) for rule in rules},
-        "analysis": analyse(runs) if runs else None,
+        "analysis": analyse(runs, study.dof) if runs else None,
+        "timing_rule": study.timing_rule.to_json(),
     }
 
 
 def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Path) -> Path:
     fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(8, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+        2, 1, figsize=(6.6, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
-    with figure_saved(fig, out_png, dpi=130):
+    with figure_saved(fig, out_png, dpi=150):
         rules = list(dict.fromkeys(row["k_rule"] for row in summary))
         for i, rule in enumerate(rules):
             rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
@@ -207,28 +243,29 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
                 "capsize": 3,
                 "label": K_RULE_BY_NAME[rule].label if rule in K_RULE_BY_NAME else rule,
             }
-            if x_key == "runtime_mean":
-                kwargs["xerr"] = np.array([r["runtime_std"] for r in ok])
+            if x_key == "runtime_median":
+                # The spread over the seeds of the runs' median times, as asymmetric bars.
+                kwargs["xerr"] = np.array(
+                    [[r["runtime_median"] - r["runtime_min"] for r in ok],
+                     [r["runtime_max"] - r["runtime_median"] for r in ok]]
+                )  # fmt: skip
             top.errorbar(xo, mean, yerr=yerr.T if len(ok) else None, **kwargs)
             bottom.plot(x, [100 * r["success_rate"] for r in rows], "o-", color=colour, ms=4)
         runs = max((r["runs"] for r in summary), default=0)
-        top.set_ylabel("path cost (joint-space length, rad)")
-        top.set_title(title)
+        top.set_ylabel("path cost (joint-space length, rad)", fontsize=10)
+        fig.suptitle(title, fontsize=11)
         top.grid(alpha=0.3)
-        top.legend(fontsize=8)
-        top.text(
-            0.01,
-            0.01,
-            f"mean over the seeds that found a path (of {runs}); bars: min-max over those seeds"
-            + ("; rules shifted sideways by a few n to stay visible" if x_key == "n" else ""),
-            transform=top.transAxes,
-            fontsize=7,
+        top.legend(fontsize=8.5)
+        top.set_title(
+            f"mean cost over the seeds that found a path (of {runs}), y bars: min-max of their "
+            "costs" + ("; rules shifted sideways by a few n" if x_key == "n" else ""),
+            fontsize=8,
         )
-        bottom.set_ylabel("success (%)")
+        bottom.set_ylabel("success (%)", fontsize=10)
         bottom.set_ylim(-5, 105)
-        bottom.set_xlabel(xlabel)
+        bottom.set_xlabel(xlabel, fontsize=9.5)
         bottom.grid(alpha=0.3)
-        if x_key == "runtime_mean":
+        if x_key == "runtime_median":
             bottom.set_xscale("log")
         fig.tight_layout()
     return Path(out_png)
@@ -243,8 +280,9 @@ def draw(study: PRMStudy, out_dir: str | Path) -> list[Path]:
     )
     p2 = _draw(
         summary,
-        "runtime_mean",
-        "runtime of the run (s, mean over seeds, bars: std; log scale)",
+        "runtime_median",
+        "runtime of a run (s, log scale): median over the seeds of each run's median of repeats;"
+        "\nx bars: min-max over the seeds",
         "P2: PRM path cost vs runtime",
         out_dir / "prm_p2.png",
     )

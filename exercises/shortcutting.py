@@ -1,20 +1,19 @@
 """Certified shortcutting of a planned path, as the planning studies report it.
 
 ``run`` shortens a path with ``twoD.shortcut.shortcut`` (seeded, so every repeat gives the same
-path), times it ``REPEATS`` times (median and spread, the writeup's rule for every time), and
-re-checks the result densely (``twoD.shortcut.densely_valid`` at ``DENSE_STEP`` radians).
+path), times it by the timing rule of ``exercises.timing`` (median and spread), and re-checks the
+result densely (``twoD.shortcut.densely_valid`` at ``DENSE_STEP`` radians).
 """
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from exercises import timing
 from twoD.shortcut import densely_valid, shortcut
 
-REPEATS = 5
 DENSE_STEP = 0.002  # radians: far below the local planner's 0.1 and the arms' sphere radii
 
 
@@ -34,13 +33,9 @@ class ShortcutRun:
     dense_valid_after: bool
 
 
-def run(path, bb, seed: int = 0, repeats: int = REPEATS) -> ShortcutRun:
-    """Shorten ``path`` (m, dof) for ``bb`` with ``seed``; time it ``repeats`` times."""
-    times, shortened, result = [], None, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        shortened, result = shortcut(path, bb, seed=seed)
-        times.append(time.perf_counter() - t0)
+def run(path, bb, seed: int = 0, rule: timing.Rule = timing.RULE) -> ShortcutRun:
+    """Shorten ``path`` (m, dof) for ``bb`` with ``seed``; time it by ``rule``."""
+    (shortened, result), times = timing.repeat(lambda: shortcut(path, bb, seed=seed), rule=rule)
     return ShortcutRun(
         path=shortened,
         cost_before=result.cost_before,

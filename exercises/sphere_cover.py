@@ -32,13 +32,20 @@ so the cover above is the unique optimum, and with it its false-positive (excess
 The argument fails for many spheres (at k = 20 an off-axis sphere covers 23 % more surface than an
 on-axis one): once R_k approaches r, small spheres that cover each cross-section together can win.
 
-Trade-off (5.2.2 b). More spheres mean a smaller radius and much less excess volume (about 17
-cylinder volumes for k = 1, a quarter of one for k = 10, see the JSON), hence fewer false positives,
+Trade-off (5.2.2 b). More spheres mean a smaller radius and much less excess volume (16.677
+cylinder volumes for k = 1, 0.2363 for k = 10, see the JSON), hence fewer false positives,
 but the cost of a sphere-sphere collision test grows with the number of spheres (pairs grow with
 the product of the counts). Checked numerically: uniform random points of Z are all covered, and
 with the radius shrunk by 1 % the rim point at a sub-cylinder boundary (or at an end face) is not.
-The excess volume is estimated by Monte Carlo and checked against the exact volume of the union,
-a solid of revolution: k pieces pi (R^2 s - s^3 / 12) plus two end caps.
+Excess volume (the union of the spheres minus the cylinder, in cylinder volumes), exactly. The
+union is a solid of revolution about the x axis; at each x its cross-section is the disk of the
+nearest centre, so the union is k slabs of length s, one per sphere (the lenses where neighbours
+overlap counted once), plus the two caps beyond the end faces:
+
+    V = k pi (R^2 s - s^3 / 12) + 2 pi (R^2 (R - s/2) - (R^3 - (s/2)^3) / 3),
+
+and the excess is V / (10 pi r^3) - 1: 16.677, 4.186, 0.7105 and 0.2363 for k = 1, 2, 5, 10.
+A Monte-Carlo estimate (uniform points in the union's bounding box) checks it.
 """
 
 from __future__ import annotations
@@ -162,7 +169,8 @@ def max_lateral_area_ratio(k: int, grid: int = 501) -> float:
 
 
 def union_volume_exact(k: int) -> float:
-    """Exact volume of the union of the optimal k spheres, in units of r^3 (solid of revolution)."""
+    """Exact volume of the union of the optimal k spheres, in units of r^3 (solid of revolution:
+    k slabs pi (R^2 s - s^3 / 12), lenses counted once, plus two end caps; module docstring)."""
     _, radius = cover(k)
     s = LENGTH / _check_count(k)
     h = s / 2
@@ -279,7 +287,8 @@ def _draw_covers(fig, axes, results: list[CoverResult]) -> None:
         ax.set_ylim(-res.radius - 0.3, res.radius + 0.3)
         ax.set_aspect("equal")
         ax.set_title(
-            f"k = {res.k}: R = {res.radius:.4f} r, excess = {res.excess_volume_ratio:.3f} V_cyl",
+            f"k = {res.k}: R = {res.radius:.4f} r, excess volume = "
+            f"{res.excess_volume_ratio_exact:.4g} cylinder volumes",
             fontsize=9,
         )
         ax.set_xlabel("x / r")

@@ -2,9 +2,12 @@
 
 The example map (twoD/map_tether.json) is solved at its own cable length L or a given one; the
 second map (twoD/map_tether_many.json, 12 obstacles) gives the graph sizes and times of a
-larger scene, and its G_h is rebuilt for L = 0.75, 0.875 and 1 times its L (``SWEEP``) to show
-how the graph grows with the cable. ``twoD.tether.solve_map`` does the solving and holds what the
-JSON quotes of each map; lengths are in map units, times in seconds.
+larger scene, and its G_h is rebuilt for L = 0.5, 0.625, ..., 1.125 times its L (``SWEEP``) to
+show how the graph grows with the cable: by a nearly constant factor per step of L, i.e.
+exponentially (``growth``). ``twoD.tether.solve_map`` does the solving and holds what the JSON
+quotes of each map. Every time is a timed unit of ``exercises.timing`` (the visibility graph and
+G_h built again, the query asked again): the summary's ``*_time_s`` are medians, ``timing``
+holds the statistics and all repeats. Lengths are in map units, times in seconds.
 """
 
 from __future__ import annotations
@@ -13,13 +16,17 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from exercises import timing
 from outputs import write_json
 from twoD import tether
+from twoD.tether_map import planner_for
 from twoD.tether_planner import GH_MAX_NODES
 
 EXAMPLE_MAP = tether.HERE / "map_tether.json"
 MANY_MAP = tether.HERE / "map_tether_many.json"
-SWEEP = (0.75, 0.875, 1.0)  # cable lengths of the growth sweep, in units of the map's L
+SWEEP = (0.5, 0.625, 0.75, 0.875, 1.0, 1.125)  # cable lengths of the growth sweep, units of L
 
 
 @dataclass
@@ -54,6 +61,7 @@ def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODE
     say = progress or (lambda line: None)
     say(f"{name}: building G_h, L = {L or tmap.L:g} ...")
     planner, result, summary = tether.solve_map(tmap, L, max_nodes)
+    summary = {**summary, **_timed(tmap, planner, L, max_nodes)}
     say(
         f"{name}: visibility graph {planner.n_visibility_vertices} vertices, "
         f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
@@ -71,6 +79,78 @@ def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODE
     return SolvedMap(tmap, planner, result, summary)
 
 
+def _timed(tmap, planner, L, max_nodes) -> dict:
+    """The repeated times of one map: the visibility graph, the visibility graph with G_h, the
+    query. Returns the summary's three median times and ``timing`` (statistics and repeats)."""
+    visibility = []
+
+    def build():
+        built = planner_for(tmap, L, max_nodes)
+        visibility.append(built.visibility_seconds)
+        return built
+
+    _, builds = timing.repeat(build, seconds=lambda built: built.build_seconds)
+    _, query = timing.repeat(
+        lambda: planner.query(tmap.p_s, tmap.p_t, tmap.w_s), seconds=lambda r: r.seconds
+    )
+    stats = {
+        name: {**timing.stats(t), "repeats_s": t}
+        for name, t in (("visibility", visibility), ("build", builds), ("query", query))
+    }
+    return {
+        "visibility_time_s": stats["visibility"]["median_s"],
+        "build_time_s": stats["build"]["median_s"],
+        "query_time_s": stats["query"]["median_s"],
+        "timing": stats,
+    }
+
+
+def growth(tmap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
+    """G_h of ``tmap`` at each cable length of ``lengths``: nodes and the repeated build time
+    (the visibility graph with G_h; median, range and all repeats, seconds), builds in rounds."""
+    timed = timing.repeat_each(
+        [lambda L=L: planner_for(tmap, L, max_nodes) for L in lengths],
+        seconds=lambda p: p.build_seconds,
+    )
+    return [
+        {
+            "L": planner.L,
+            "gh_nodes": planner.n_gh_nodes,
+            "build_time_s": float(np.median(times)),
+            "build_time_min_s": float(min(times)),
+            "build_time_max_s": float(max(times)),
+            "build_time_s_repeats": times,
+        }
+        for planner, times in timed
+    ]
+
+
+def growth_summary(rows: list[dict]) -> dict:
+    """How G_h grows along the sweep: the ratio of node counts between successive cable lengths,
+    their geometric mean per step, the step of L, and the least-squares slope of ln(nodes)
+    against L with its coefficient of determination (a constant ratio, R^2 near 1: exponential
+    growth) and the increase of L that doubles G_h at that slope (``doubling_L``)."""
+    L = np.array([r["L"] for r in rows], dtype=float)
+    nodes = np.array([r["gh_nodes"] for r in rows], dtype=float)
+    if len(rows) < 2:
+        return {"ratios": [], "ratio_geomean": None, "step_L": None, "log_slope": None, "r2": None}
+    ratios = nodes[1:] / nodes[:-1]
+    slope, intercept = np.polyfit(L, np.log(nodes), 1)
+    fit = intercept + slope * L
+    ss = float(np.sum((np.log(nodes) - np.log(nodes).mean()) ** 2))
+    r2 = 1.0 - float(np.sum((np.log(nodes) - fit) ** 2)) / ss if ss > 0 else 1.0
+    return {
+        "doubling_L": float(np.log(2) / slope) if slope > 0 else None,
+        "ratios": ratios.tolist(),
+        "ratio_min": float(ratios.min()),
+        "ratio_max": float(ratios.max()),
+        "ratio_geomean": float(np.exp(np.mean(np.log(ratios)))),
+        "step_L": float(np.mean(np.diff(L))),
+        "log_slope": float(slope),
+        "r2": r2,
+    }
+
+
 def compute(
     map_path=EXAMPLE_MAP,
     L: float | None = None,
@@ -86,14 +166,20 @@ def compute(
     lengths = [f * many.tmap.L for f in SWEEP]
     if progress:
         progress(f"{many.tmap.path.name}: G_h for L = {lengths} ...")
-    return TetherStudy(example, many, tether.gh_growth(many.tmap, lengths, max_nodes))
+    return TetherStudy(example, many, growth(many.tmap, lengths, max_nodes))
 
 
 def to_json(study: TetherStudy) -> dict:
-    """Content of ``tether.json``: the summary of each map, the second with the growth rows."""
+    """Content of ``tether.json``: the summary of each map, the second with the growth rows and
+    their ``growth_summary`` (``gh_growth``), and the timing rule."""
     return {
         "example": study.example.summary,
-        "many": {**study.many.summary, "gh_nodes_by_L": study.gh_nodes_by_L},
+        "many": {
+            **study.many.summary,
+            "gh_growth": growth_summary(study.gh_nodes_by_L),
+            "gh_nodes_by_L": study.gh_nodes_by_L,
+        },
+        "timing_rule": timing.RULE.to_json(),
     }
 
 

@@ -4,7 +4,9 @@ The query is the example of the environment (``threeD.environment.query``: conf1
 section 5.2.4 in environments 0 and 1) unless a start or goal is given in degrees. Edges are
 checked as ``BuildingBlocks3D`` is told: "certified" (whole edges proven collision free) or
 "local-planner" (configurations ``resolution`` radians apart, section 5.2.4). Costs are in the
-weighted joint-space metric of ``BuildingBlocks3D.compute_distance``, times in seconds.
+weighted joint-space metric of ``BuildingBlocks3D.compute_distance``, times in seconds. A
+planning run is a timed unit of ``exercises.timing``: a fresh planner with the same seed plans
+the same path again; ``runtime_s`` is the median of the repeats, ``runtime_s_repeats`` keeps all.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exercises import shortcutting
+from exercises import shortcutting, timing
 from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
@@ -96,13 +98,16 @@ class UR5ePlan:
     path : ndarray (m, 6) or None
         Configurations from start to goal, radians; None when no path was found.
     cost, runtime_s, nodes, edges : float or None, float, int, int
-        Path cost (None without a path), wall-clock seconds, size of the roadmap or tree.
+        Path cost (None without a path), wall-clock seconds (the median of the repeats), size of
+        the roadmap or tree.
     iterations : int or None
         Samples the RRT drew (None for the PRM).
     bb : BuildingBlocks3D
         The building blocks planned with (for the pictures).
     shortcut : ShortcutRun or None
         The path shortened by ``exercises.shortcutting`` when asked for.
+    runtime_s_repeats : list of float or None
+        The seconds of every repeat of the run (None: the one ``runtime_s``).
     """
 
     command: str
@@ -118,6 +123,7 @@ class UR5ePlan:
     iterations: int | None = None
     bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
     shortcut: shortcutting.ShortcutRun | None = None
+    runtime_s_repeats: list | None = None
 
     def shortened(self, progress: Callable[[str], None] | None = None) -> UR5ePlan:
         """This plan with its path shortened (``exercises.shortcutting``), if it has one."""
@@ -136,8 +142,10 @@ class UR5ePlan:
         return self.command.replace("-", "_")
 
 
-def _plan(command: str, query: Query, bb, settings: dict, result, edges, iterations=None):
-    """The UR5ePlan of a planner's ``result`` (path, cost, runtime_s, nodes)."""
+def _plan(command: str, query: Query, bb, settings: dict, timed, edges, iterations=None):
+    """The UR5ePlan of a planner's repeated run ``timed`` (``timing.repeat``: the first result,
+    with path, cost, runtime_s, nodes, and the seconds of every repeat)."""
+    result, times = timed
     start, goal = query.configurations()
     return UR5ePlan(
         command=command,
@@ -147,11 +155,12 @@ def _plan(command: str, query: Query, bb, settings: dict, result, edges, iterati
         settings=settings,
         path=result.path,
         cost=result.cost,
-        runtime_s=result.runtime_s,
+        runtime_s=float(np.median(times)),
         nodes=result.nodes,
         edges=edges,
         iterations=iterations,
         bb=bb,
+        runtime_s_repeats=list(times),
     )
 
 
@@ -170,9 +179,12 @@ def compute_prm(
     k = resolve_k(k_rule, n, bb.dof)
     if progress:
         progress(f"env {query.env}, n = {n}, k = {k} (rule {k_rule}), seed {query.seed} ...")
-    plan = PRMController(start, goal, bb, seed=query.seed).plan(n, k)
+    timed = timing.repeat(
+        lambda: PRMController(start, goal, bb, seed=query.seed).plan(n, k),
+        seconds=lambda plan: plan.runtime_s,
+    )
     settings = {"n": n, "k_rule": str(k_rule), "k": k}
-    result = _plan("ur5e-prm", query, bb, settings, plan, edges=plan.edges)
+    result = _plan("ur5e-prm", query, bb, settings, timed, edges=timed[0].edges)
     return result.shortened(progress) if shortcut else result
 
 
@@ -194,15 +206,23 @@ def compute_rrt(
         progress(
             f"env {query.env}, p_bias {p_bias:g}, max step {max_step:g}, seed {query.seed} ..."
         )
-    # The RRT owns its goal bias and generator (the same draws as BuildingBlocks3D.sample).
-    planner = RRTPlanner(
-        bb, start, goal, max_step, p_bias=p_bias, seed=query.seed, max_iterations=max_iterations
-    )
     grown = (lambda it, nodes: progress(f"{it} samples, {nodes} nodes")) if progress else None
-    res = planner.plan(grown)
+    runs = []
+
+    def plan_once():
+        # The RRT owns its goal bias and generator (the same draws as BuildingBlocks3D.sample);
+        # only the first run reports its growth.
+        planner = RRTPlanner(
+            bb, start, goal, max_step, p_bias=p_bias, seed=query.seed, max_iterations=max_iterations
+        )
+        runs.append(None)
+        return planner.plan(grown if len(runs) == 1 else None)
+
+    timed = timing.repeat(plan_once, seconds=lambda res: res.runtime_s)
+    res = timed[0]
     settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
     # A tree has one edge fewer than nodes.
-    result = _plan("ur5e-rrt", query, bb, settings, res, res.nodes - 1, res.iterations)
+    result = _plan("ur5e-rrt", query, bb, settings, timed, res.nodes - 1, res.iterations)
     return result.shortened(progress) if shortcut else result
 
 
@@ -226,6 +246,10 @@ def to_json(plan: UR5ePlan) -> dict:
         "cost": plan.cost,
         "runtime_s": plan.runtime_s,
     }
+    if plan.runtime_s_repeats is not None:
+        data["runtime_s_repeats"] = plan.runtime_s_repeats
+        data["runtime_min_s"] = float(min(plan.runtime_s_repeats))
+        data["runtime_max_s"] = float(max(plan.runtime_s_repeats))
     if plan.iterations is not None:
         data["iterations"] = plan.iterations
     data["nodes"], data["edges"] = plan.nodes, plan.edges
@@ -244,7 +268,8 @@ def summary_line(plan: UR5ePlan) -> str:
     """One line on the path found: cost, length, roadmap or tree size, time."""
     return (
         f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, "
-        f"{plan.nodes} nodes, {plan.edges} edges, {plan.runtime_s:.2f} s"
+        f"{plan.nodes} nodes, {plan.edges} edges, {plan.runtime_s:.2f} s (median of "
+        f"{len(plan.runtime_s_repeats or [plan.runtime_s])})"
     )
 
 

@@ -72,6 +72,8 @@ def _ball_volume(data, src: Source, v: Values) -> None:
     v["ball.mc.samples"] = integer(need(mc, "n_samples_per_d", src))
     v["ball.mc.maxz"] = fixed(need(mc, "max_abs_z", src), 1)
     v["ball.mc.count"] = integer(need(mc, "comparisons", src))
+    v["ball.mc.groups"] = integer(need(mc, "independent_groups", src))
+    v["ball.mc.bound"] = percent(need(mc, "max_abs_z_chance_bound", src), 0)
     _connection(need(data, "connection", src), d, src, v)
     v["ball.dmin"], v["ball.dmax"] = str(d.min()), str(d.max())
     v["ball.eps.list"] = ", ".join(f"{e:g}" for e in eps_list)
@@ -101,9 +103,14 @@ def _connection(c: dict, d: np.ndarray, src: Source, v: Values) -> None:
         "shell90": need(c, "shell_thickness_90", src),
     }
     nshell = need(c, "n_for_radius_below_shell_50", src)
+    rdisc = need(c, "neighbours_per_log_n_rdisc", src)
+    knn, ratio = need(c, "neighbours_per_log_n_knn", src), need(c, "rdisc_over_knn", src)
     for i, dim in enumerate(int(x) for x in d):
         for name, values in per_d.items():
             v[f"ball.conn.{name}.d{dim}"] = fixed(values[i], 3)
+        v[f"ball.conn.rdisc.d{dim}"] = integer(rdisc[i]) if rdisc[i] >= 100 else sig(rdisc[i], 3)
+        v[f"ball.conn.knn.d{dim}"] = fixed(knn[i], 2)
+        v[f"ball.conn.ratio.d{dim}"] = integer(ratio[i])
         v[f"ball.conn.nshell.d{dim}"] = sci(nshell[i])
         for n in counts:
             radius = need(need(c, "prm_star_radius", src), str(n), src)[i]
@@ -136,6 +143,11 @@ def _tether(data, src: Source, v: Values) -> None:
         v[f"{p}.L"] = sig(need(run, "L", src), 3)
         for key in ("visibility_time_s", "build_time_s", "query_time_s"):
             v[f"{p}.{key.split('_')[0]}time"] = seconds(need(run, key, src))
+        for name, stats in need(run, "timing", src).items():
+            q = f"{p}.{name}time"
+            v[f"{q}.min"] = seconds(need(stats, "min_s", src))
+            v[f"{q}.max"] = seconds(need(stats, "max_s", src))
+            v[f"{q}.repeats"] = str(need(stats, "repeats", src))
         query = need(run, "query", src)
         v[f"{p}.ps"] = point(need(query, "p_s", src))
         v[f"{p}.pt"] = point(need(query, "p_t", src))
@@ -155,7 +167,33 @@ def _tether(data, src: Source, v: Values) -> None:
         v[f"{p}.wtplain"] = plain_word(need(run, "target_word", src))
         v[f"{p}.targetcable"] = fixed(need(run, "target_cable_length", src), 1)
         v[f"{p}.retract"] = integer(need(run, "retract_vertices", src))
+    _tether_growth(need(data, "many", src), src, v)
     figure(v, "tether", "tether.png", src)
+
+
+def _tether_growth(many: dict, src: Source, v: Values) -> None:
+    """G_h's growth with L on the second map: the table rows and the fit (``tether.growth.``)."""
+    rows = need(many, "gh_nodes_by_L", src)
+    v["tether.growth.body"] = " ".join(
+        f"{float(need(r, 'L', src)):g} & {integer(need(r, 'gh_nodes', src))} & "
+        f"{seconds(need(r, 'build_time_s', src))} & "
+        f"{seconds(need(r, 'build_time_min_s', src))}--{seconds(need(r, 'build_time_max_s', src))}"
+        r" \\"
+        for r in rows
+    )
+    g = need(many, "gh_growth", src)
+    v["tether.growth.count"] = str(len(rows))
+    v["tether.growth.Lmin"] = f"{float(rows[0]['L']):g}"
+    v["tether.growth.Lmax"] = f"{float(rows[-1]['L']):g}"
+    v["tether.growth.first"] = integer(rows[0]["gh_nodes"])
+    v["tether.growth.last"] = integer(rows[-1]["gh_nodes"])
+    v["tether.growth.step"] = f"{float(need(g, 'step_L', src)):g}"
+    v["tether.growth.ratio"] = fixed(need(g, "ratio_geomean", src), 2)
+    v["tether.growth.ratiomin"] = fixed(need(g, "ratio_min", src), 2)
+    v["tether.growth.ratiomax"] = fixed(need(g, "ratio_max", src), 2)
+    v["tether.growth.slope"] = fixed(need(g, "log_slope", src), 4)
+    v["tether.growth.r2"] = fixed(need(g, "r2", src), 5)
+    v["tether.growth.doubling"] = sig(need(g, "doubling_L", src), 2)
 
 
 # --- section 4 -----------------------------------------------------------------------------------
@@ -182,6 +220,9 @@ def _prm_path(data, src: Source, v: Values) -> None:
     v["path.seed"] = str(need(data, "seed", src))
     v["path.cost"] = fixed(need(data, "cost", src), 2)
     v["path.time"] = seconds(need(data, "runtime_s", src))
+    v["path.tmin"] = seconds(need(data, "runtime_min_s", src))
+    v["path.tmax"] = seconds(need(data, "runtime_max_s", src))
+    v["path.repeats"] = str(len(need(data, "runtime_s_repeats", src)))
     path = np.asarray(need(data, "path", src), dtype=float)
     v["path.waypoints"] = str(len(path))
     v["path.start"], v["path.goal"] = vector(path[0], 2), vector(path[-1], 2)

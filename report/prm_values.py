@@ -45,6 +45,20 @@ def prm_values(data, src: Source, v: Values) -> None:
     _mean_rises(need(a, "mean_rises", src), tex, src, v)
     _largest_n(need(a, "at_largest_n", src), tex, src, v)
     _front(need(a, "front", src), need(a, "near_best", src), tex, src, v)
+    v["prm.front.points"] = str(need(a, "front_points", src))
+    v["prm.points"] = str(need(a, "points", src))
+    v["prm.front.all"] = flag(need(a, "front_points", src) == need(a, "points", src))
+    v["prm.kprm.constant"] = fixed(need(a, "kprm_constant", src), 2)
+    _coinciding(need(a, "coinciding", src), tex, src, v)
+    rep = need(a, "repeats", src)
+    v["prm.repeats.min"] = str(need(rep, "repeats_min", src))
+    v["prm.repeats.max"] = str(need(rep, "repeats_max", src))
+    v["prm.repeats.spread"] = percent(need(rep, "relative_range_median", src), 0)
+    v["prm.repeats.spreadmax"] = percent(need(rep, "relative_range_max", src), 0)
+    rule = need(data, "timing_rule", src)
+    v["prm.timing.min"] = str(need(rule, "min_repeats", src))
+    v["prm.timing.max"] = str(need(rule, "max_repeats", src))
+    v["prm.timing.budget"] = f"{float(need(rule, 'budget_s', src)):g}"
 
 
 def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> None:
@@ -53,14 +67,16 @@ def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> N
     rows = {(r["k_rule"], int(r["n"])): r for r in need(data, "summary", src)}
     cost_rows, time_rows = [], []
     for rule in rules:
-        cells, tcells = [], []
+        cells, tcells, rcells = [], [], []
         for n in ns:
             row = need(rows, (rule, n), src)
             p = f"prm.{key[rule]}.n{n}"
             ok, runs = int(need(row, "successes", src)), int(need(row, "runs", src))
             v[f"{p}.k"] = str(int(need(row, "k", src)))
             v[f"{p}.succ"] = f"{ok}/{runs}"
-            v[f"{p}.time"] = seconds(need(row, "runtime_mean", src))
+            v[f"{p}.time"] = seconds(need(row, "runtime_median", src))
+            v[f"{p}.tmin"] = seconds(need(row, "runtime_min", src))
+            v[f"{p}.tmax"] = seconds(need(row, "runtime_max", src))
             if row.get("edges_mean") is not None:
                 v[f"{p}.edges"] = integer(row["edges_mean"])
             if ok:
@@ -70,14 +86,34 @@ def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> N
                     )
             mark = "" if ok == runs else f"$^{{{ok}/{runs}}}$"
             cells.append((v.text[f"{p}.cost"] if ok else "--") + mark)
-            tcells.append(sig(row["runtime_mean"], 2))
+            tcells.append(sig(row["runtime_median"], 2))
+            rcells.append(
+                rf"{{\scriptsize {sig(row['runtime_min'], 2)}--{sig(row['runtime_max'], 2)}}}"
+            )
         v[f"prm.{key[rule]}.label"] = tex[rule]
         cost_rows.append(f"{tex[rule]} & " + " & ".join(cells) + r" \\")
         time_rows.append(f"{tex[rule]} & " + " & ".join(tcells) + r" \\")
+        time_rows.append(" & " + " & ".join(rcells) + r" \\[2pt]")
     v["prm.table.cols"] = "r" * len(ns)
     v["prm.table.head"] = " & ".join(f"$n={n}$" for n in ns)
     v["prm.table.cost.body"] = " ".join(cost_rows)
     v["prm.table.time.body"] = " ".join(time_rows)
+
+
+def _coinciding(rows: list, tex: dict, src: Source, v: Values) -> None:
+    """The (n, k) at which rules give the same k: ``prm.coincide`` lists them, "k = 5 and
+    k = ceil(ln n) (k = 5)"; ``prm.coincide.n`` the n values, ``prm.coincide.count`` how many."""
+    v["prm.coincide.count"] = count(len(rows))
+    v["prm.coincide"] = (
+        "; ".join(
+            " and ".join(tex[r] for r in need(row, "rules", src)) + f" ($k={need(row, 'k', src)}$)"
+            for row in rows
+        )
+        or "--"
+    )
+    ns = sorted({int(need(row, "n", src)) for row in rows})
+    v["prm.coincide.n"] = ", ".join(str(n) for n in ns) or "--"
+    v["prm.coincide.ns"] = count(len(ns))
 
 
 def _ns(ns) -> str:

@@ -24,6 +24,7 @@ from report.values import (
     need,
     or_dash,
     percent,
+    sci,
     seconds,
     shortcut_values,
     sig,
@@ -47,8 +48,10 @@ def sphere_cover(data, src: Source, v: Values) -> None:
         xs = ", ".join(times_r(x) for x in centres[:, 0])
         v[f"cover.{k}.radius"] = sig(radius, 4)
         v[f"cover.{k}.centres"] = f"\\ensuremath{{x \\in \\{{{xs}\\}}}}"
-        v[f"cover.{k}.excess"] = sig(excess, 3)
-        v[f"cover.{k}.excess.exact"] = sig(need(cover, "excess_volume_ratio_exact", src), 3)
+        exact = float(need(cover, "excess_volume_ratio_exact", src))
+        v[f"cover.{k}.excess.mc"] = sig(excess, 3)
+        v[f"cover.{k}.excess.se"] = sig(need(cover, "excess_volume_ratio_stderr", src), 1)
+        v[f"cover.{k}.excess"] = v[f"cover.{k}.excess.exact"] = sig(exact, 5 if exact >= 10 else 4)
         v[f"cover.{k}.piece"] = sig(need(cover, "sub_cylinder_length", src), 3)
         v[f"cover.{k}.points"] = integer(need(cover, "n_points_checked", src))
         v[f"cover.{k}.covered"] = flag(need(cover, "all_covered", src) is True)
@@ -60,7 +63,7 @@ def sphere_cover(data, src: Source, v: Values) -> None:
         short = f"\\ensuremath{{x \\in \\{{{', '.join(xs_short)}\\}}}}"
         rows.append(
             rf"{k} & {short} & ${sig(radius, 4)}\,r$ & "
-            rf"{sig(excess, 3)} & {v.text[f'cover.{k}.lateral']} & "
+            rf"{v.text[f'cover.{k}.excess']} & {sig(excess, 3)} & {v.text[f'cover.{k}.lateral']} & "
             rf"{v.text[f'cover.{k}.shrunk']} \\"
         )
     v["cover.table.body"] = " ".join(rows)
@@ -84,8 +87,37 @@ def _link(name: str) -> str:
     return LINK_NAMES.get(name, str(name).replace("_", r"\_"))
 
 
+def _key(link: str) -> str:
+    """A link's name as a macro key: ``wrist2`` for wrist_2_link."""
+    return link.removesuffix("_link").replace("_", "")
+
+
+def _pairs(pairs: dict, src: Source, v: Values) -> None:
+    """The link pairs of the self-collision check (``link_pairs`` of collision_demo.json)."""
+    v["demo.pairs.nonadjacent"] = str(len(need(pairs, "non_adjacent", src)))
+    v["demo.pairs.checked"] = str(len(need(pairs, "checked", src)))
+    left = need(pairs, "left_out", src)
+    v["demo.pairs.leftout.count"] = count(len(left))
+    v["demo.pairs.leftout"] = ", ".join(f"{_link(a)}--{_link(b)}" for a, b in left) or "--"
+    v["demo.pairs.poses"] = integer(need(pairs, "grid_poses", src))
+    v["demo.pairs.fmax"] = f"{float(need(pairs, 'f_max', src)):g}"
+    for row in need(pairs, "one_link_apart", src):
+        a, b = need(row, "pair", src)
+        p = f"demo.apart.{_key(a)}-{_key(b)}"
+        lo, hi = float(need(row, "gap_min_m", src)), float(need(row, "gap_max_m", src))
+        v[f"{p}.gapmin"], v[f"{p}.gapmax"] = fixed(lo, 3), fixed(hi, 3)
+        v[f"{p}.checked"] = flag(need(row, "checked", src))
+        v[f"{p}.constant"] = flag(abs(hi - lo) < 1e-6)
+        f = need(row, "always_overlap_from", src)
+        v[f"{p}.from"] = or_dash(f, lambda x: f"{x:.2f}")
+        v[f"{p}.overlaps"] = flag(f is not None)
+        v[f"{p}.label"] = f"{_link(a)}--{_link(b)}"
+
+
 def collision_demo(data, src: Source, v: Values) -> None:
-    """collision_demo.json: per snapshot its configuration, verdict and collisions (``demo.``)."""
+    """collision_demo.json: per snapshot its configuration, verdict and collisions (``demo.``),
+    and the link pairs of the self-collision check (``demo.pairs.``, ``demo.apart.``)."""
+    _pairs(need(data, "link_pairs", src), src, v)
     for snap in need(data, "snapshots", src):
         name = str(need(snap, "name", src)).replace("_", "-")
         p = f"demo.{name}"
@@ -151,6 +183,18 @@ def local_planner(data, src: Source, v: Values) -> None:
             cells += [v.text.get(f"{q}.count", "--"), v.text.get(f"{q}.valid", "--")]
         body.append(" & ".join(cells) + r" \\")
     v["lp.table.body"] = " ".join(body)
+    c = need(data, "colliding", src)
+    v["lp.stretch.count"] = count(need(c, "count", src))
+    if need(c, "count", src):
+        v["lp.stretch.start"] = fixed(need(c, "longest_start", src), 3)
+        v["lp.stretch.end"] = fixed(need(c, "longest_end", src), 3)
+        v["lp.stretch.frac"] = percent(need(c, "longest_fraction", src), 0)
+        v["lp.stretch.rad"] = fixed(need(c, "longest_rad", src), 3)
+    v["lp.stretch.half"] = flag(need(c, "longer_than_half", src))
+    v["lp.stretch.scan"] = integer(need(c, "scan_points", src))
+    evens = need(c, "even_counts_min3", src)
+    v["lp.m3.even.count"] = count(len(evens))
+    v["lp.m3.even"] = ", ".join(str(m) for m in evens) or "--"
 
 
 # --- beyond the spec: planning for the UR5e ------------------------------------------------------
@@ -166,6 +210,10 @@ def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     v[f"{p}.straight"] = fixed(need(data, "straight_cost", src), 3)
     v[f"{p}.detour"] = sig(need(data, "detour_ratio", src), 2)
     v[f"{p}.time"] = seconds(need(data, "runtime_s", src))
+    repeats = need(data, "runtime_s_repeats", src)
+    v[f"{p}.tmin"] = seconds(need(data, "runtime_min_s", src))
+    v[f"{p}.tmax"] = seconds(need(data, "runtime_max_s", src))
+    v[f"{p}.repeats"] = str(len(repeats))
     v.raw[f"{p}.cost"] = float(need(data, "cost", src))
     v.raw[f"{p}.time"] = float(need(data, "runtime_s", src))
     v[f"{p}.nodes"] = integer(need(data, "nodes", src))
@@ -198,9 +246,15 @@ def ur5e_rrt(data, src: Source, v: Values) -> None:
 # --- section 5.2.5 -------------------------------------------------------------------------------
 
 
+def _ms(t: float) -> str:
+    """A time in milliseconds without its unit, three significant figures (table cells)."""
+    return sig(1e3 * float(t), 3)
+
+
 def inflation(data, src: Source, v: Values) -> None:
-    """inflation_study.json: per environment and factor the time and counts, the totals and
-    extremes the study derived, the spheres per link (``inflation.``)."""
+    """inflation_study.json: per environment and factor the time (median and range of the
+    repeats) and counts, the totals, extremes and trends the study derived, what the obstacles
+    add, the no-false-negative bound and the spheres per link (``inflation.``)."""
     envs = sorted(data, key=int)
     factors = [f"{f:.1f}" for f in floats(need(data, envs[0], src), "factor", src)]
     columns = ("time_s", "in_collision", "false_negatives", "false_positives")
@@ -211,23 +265,42 @@ def inflation(data, src: Source, v: Values) -> None:
         n = int(need(study, "n_samples", src))
         p = f"inflation.env{env}"
         cols = [floats(study, c, src) for c in columns]
+        tmin, tmax = floats(study, "time_min_s", src), floats(study, "time_max_s", src)
+        repeats = need(study, "time_s_repeats", src)
         if [f"{f:.1f}" for f in floats(study, "factor", src)] != factors:
             raise Malformed(f"{src.file}: env {env} lacks an inflation factor of {factors}")
         for i, f in enumerate(factors):
             cells = [seconds(cols[0][i]), *(integer(c[i]) for c in cols[1:])]
             for name, cell in zip(("time", "hits", "fn", "fp"), cells, strict=True):
                 v[f"{p}.f{f}.{name}"] = cell
+            v[f"{p}.f{f}.tmin"], v[f"{p}.f{f}.tmax"] = seconds(tmin[i]), seconds(tmax[i])
             v[f"{p}.f{f}.spheres"] = integer(need(need(a, "spheres_total", src), f, src))
-            rows[f] += cells
+            timed = rf"{_ms(cols[0][i])} {{\scriptsize({_ms(tmin[i])}--{_ms(tmax[i])})}}"
+            rows[f] += [timed, *cells[1:]]
         v[f"{p}.table.body"] = " ".join(" & ".join(r[:1] + r[-4:]) + r" \\" for r in rows.values())
+        v[f"{p}.repeats.min"] = str(min(len(t) for t in repeats))
+        v[f"{p}.repeats.max"] = str(max(len(t) for t in repeats))
         v[f"{p}.fn.total"] = integer(need(a, "false_negatives_total", src))
         v[f"{p}.fn.max"] = integer(need(a, "false_negatives_max", src))
         v[f"{p}.fp.max"] = integer(need(a, "false_positives_max", src))
         v[f"{p}.time.min"] = seconds(need(a, "time_min_s", src))
         v[f"{p}.time.max"] = seconds(need(a, "time_max_s", src))
         v[f"{p}.time.ratio"] = sig(need(a, "time_ratio", src), 2)
+        v[f"{p}.time.first"] = seconds(need(a, "time_first_s", src))
+        v[f"{p}.time.last"] = seconds(need(a, "time_last_s", src))
+        v[f"{p}.time.change"] = percent(abs(need(a, "time_change", src)), 0)
+        v[f"{p}.time.falls"] = flag(need(a, "time_falls", src))
+        v[f"{p}.time.apart"] = flag(need(a, "time_ranges_apart", src))
+        v[f"{p}.time.fallsteps"] = count(need(a, "falling_steps", src))
+        v[f"{p}.time.steps"] = count(need(a, "steps", src))
+        tau, pv = need(a, "kendall_tau", src), need(a, "kendall_p", src)
+        v[f"{p}.time.tau"] = or_dash(tau, lambda x: fixed(x, 2))
+        v[f"{p}.time.p"] = or_dash(pv, lambda x: sci(x, 1) if x < 1e-3 else sig(x, 1))
+        v[f"{p}.time.trend"] = flag(need(a, "trend_at_5pct", src))
+        _obstacle_stage(need(a, "obstacle_stage", src), factors, p, src, v)
         v["inflation.samples"] = integer(n)
         v[f"{p}.hits.base"] = integer(cols[1][0])
+        v[f"{p}.free.base"] = integer(need(a, "free_first", src))
         v[f"{p}.hits.base.pct"] = percent(need(a, "in_collision_fraction_first", src), 1)
         v[f"{p}.hits.last.pct"] = percent(need(a, "in_collision_fraction_last", src), 1)
         v[f"{p}.fp.last.pct"] = percent(need(a, "false_positives_fraction_last", src), 1)
@@ -247,6 +320,7 @@ def inflation(data, src: Source, v: Values) -> None:
         )
         v["inflation.fn.all"] = count(need(a, "false_negatives_all_envs", src))
         v["inflation.fn.sum"] = integer(need(a, "false_negatives_all_envs", src))
+        _cover(need(study, "cover", src), need(a, "false_negatives_guaranteed_zero", src), src, v)
     # Result files from before the course's samples could be used hold no source: the stand-in.
     source = str(need(data, envs[0], src).get("samples_source", "stand-in"))
     v["inflation.course"] = flag(source.startswith("file "))
@@ -255,3 +329,53 @@ def inflation(data, src: Source, v: Values) -> None:
     v["inflation.table.both"] = " ".join(" & ".join(r) + r" \\" for r in rows.values())
     v["inflation.table.cols"] = "r" + "rrrr" * len(envs)
     figure(v, "inflation", "inflation_study.png", src)
+
+
+def _obstacle_stage(stage, factors: list, p: str, src: Source, v: Values) -> None:
+    """What the obstacles add to the time of one environment over environment 0 (``p.obst.``);
+    ``p.obst`` is 1 when the study measured it (not for environment 0 itself)."""
+    v[f"{p}.obst"] = flag(stage is not None)
+    if stage is None:
+        return
+    reach = need(stage, "reaching_obstacle_check", src)
+    extra = floats(stage, "extra_time_s", src)
+    v[f"{p}.obst.reach.first"] = integer(reach[0])
+    v[f"{p}.obst.reach.last"] = integer(reach[-1])
+    v[f"{p}.obst.reach.first.pct"] = percent(need(stage, "reaching_fraction", src)[0], 0)
+    v[f"{p}.obst.extra.first"] = seconds(abs(extra[0]))
+    v[f"{p}.obst.extra.last"] = seconds(abs(extra[-1]))
+    v[f"{p}.obst.extra.first.neg"] = flag(extra[0] < 0)
+    v[f"{p}.obst.extra.last.neg"] = flag(extra[-1] < 0)
+    slope = need(stage, "extra_time_per_reaching_sample_s", src)
+    v[f"{p}.obst.persample"] = or_dash(slope, lambda x: seconds(abs(x)))
+    v[f"{p}.obst.persample.pos"] = flag(slope is not None and slope > 0)
+    fixed_s = need(stage, "extra_time_fixed_s", src)
+    v[f"{p}.obst.fixed"] = or_dash(fixed_s, lambda x: seconds(abs(x)))
+    v[f"{p}.obst.fixed.neg"] = flag(fixed_s is not None and fixed_s < 0)
+    v[f"{p}.obst.fmin"], v[f"{p}.obst.fmax"] = factors[0], factors[-1]
+
+
+def _cover(cover: dict, guaranteed: list, src: Source, v: Values) -> None:
+    """The no-false-negative bound (``exercises.inflation_bound``), ``inflation.cover.``."""
+    v["inflation.cover.fmin"] = fixed(need(cover, "f_min", src), 4)
+    v["inflation.cover.guaranteed"] = ", ".join(f"{f:.1f}" for f in guaranteed) or "--"
+    v["inflation.cover.guaranteed.first"] = f"{guaranteed[0]:.1f}" if guaranteed else "--"
+    missing = need(cover, "not_contained", src)
+    v["inflation.cover.fails.count"] = count(len(missing))
+    v["inflation.cover.fails"] = ", ".join(f"{f:.1f}" for f in missing) or "--"
+    per = need(cover, "per_factor", src)
+    for f, row in per.items():
+        q = f"inflation.cover.f{f}"
+        v[f"{q}.contained"] = flag(need(row, "contained", src))
+        v[f"{q}.theorem"] = flag(need(row, "theorem", src))
+        v[f"{q}.ratio"] = fixed(need(row, "capsule_ratio_min", src), 3)
+        v[f"{q}.escape"] = fixed(1e3 * max(float(need(row, "escape_m", src)), 0.0), 1)
+        v[f"{q}.link"] = _link(need(row, "worst_link", src))
+        v[f"{q}.length"] = fixed(need(row, "worst_length_m", src), 3)
+        v[f"{q}.spheres"] = str(need(row, "worst_spheres", src))
+        v[f"{q}.spacing"] = fixed(1e3 * float(need(row, "worst_spacing_m", src)), 1)
+    if missing:
+        q = f"inflation.cover.f{missing[0]:.1f}"
+        for name in ("escape", "link", "length", "spheres", "spacing", "ratio"):
+            v[f"inflation.cover.fail.{name}"] = v.text[f"{q}.{name}"]
+        v["inflation.cover.fail.f"] = f"{missing[0]:.1f}"

@@ -3,7 +3,9 @@
 A picture is a ``Scene`` (spheres and polylines) drawn by ``render``, the one renderer behind our
 snapshots and GIFs and the course's ``Visualize_UR``. All spheres (arm, obstacles) and the floor
 tiles go into one polygon collection, so matplotlib's depth sorting orders them against each
-other; faces are shaded by a fixed light for depth cues.
+other; faces are shaded by a fixed light for depth cues. The PNG snapshots are drawn for print:
+a legend maps each colour to its link (and the obstacles), ticks and labels stay readable when
+the figure is scaled to the text width.
 """
 
 from __future__ import annotations
@@ -20,8 +22,10 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import to_rgb  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from outputs import figure_saved, save_gif, timestamped_path  # noqa: E402
@@ -35,6 +39,14 @@ LIGHT = np.array([0.4, -0.5, 0.8]) / np.linalg.norm([0.4, -0.5, 0.8])
 VIEW = {"elev": 20.0, "azim": -35.0}
 TOP_VIEW = {"elev": 89.0, "azim": -90.0}
 LIMITS = ((-0.75, 0.75), (-0.75, 0.75), (0.0, 1.0))
+TICKS = (-0.5, 0.0, 0.5)  # metres, on the x and y axes
+TICK_SIZE, LABEL_SIZE, TITLE_SIZE = 9, 10, 11  # points, for figures about 8 inches wide
+SNAPSHOT_DPI = 150
+
+
+def link_label(link: str) -> str:
+    """A link's name as the pictures print it: "upper arm" for upper_arm_link."""
+    return link.removesuffix("_link").replace("_", " ")
 
 
 def _unit_sphere_quads(n_lon: int = 10, n_lat: int = 6) -> np.ndarray:
@@ -64,9 +76,9 @@ def _sphere_faces(centres: np.ndarray, radii: np.ndarray, colours: list) -> tupl
     return faces.reshape(-1, 4, 3), face_rgb.reshape(-1, 3)
 
 
-def _floor_faces(n: int = 6) -> tuple:
-    """Tiles of the floor z = 0 within the drawing limits."""
-    (x0, x1), (y0, y1), _ = LIMITS
+def _floor_faces(n: int = 6, limits=LIMITS) -> tuple:
+    """Tiles of the floor z = 0 within the drawing ``limits`` ((x0, x1), (y0, y1), (z0, z1))."""
+    (x0, x1), (y0, y1), _ = limits
     xs, ys = np.linspace(x0, x1, n + 1), np.linspace(y0, y1, n + 1)
     tiles = [
         [[xs[i], ys[j], 0], [xs[i + 1], ys[j], 0], [xs[i + 1], ys[j + 1], 0], [xs[i], ys[j + 1], 0]]
@@ -91,28 +103,34 @@ class Scene:
         Their matplotlib colours.
     lines : list of ndarray (k, 3)
         Polylines through points, metres.
+    legend : dict str -> colour
+        What each colour shows (link names, "obstacle"), in the order added.
     """
 
     def __init__(self):
         self.centres, self.radii, self.colours, self.lines = [], [], [], []
+        self.legend: dict[str, object] = {}
 
-    def add_spheres(self, centres, radii, colour) -> None:
-        """Spheres at ``centres`` (k, 3) [m] with radii (k,) or one radius [m], one colour."""
+    def add_spheres(self, centres, radii, colour, label: str | None = None) -> None:
+        """Spheres at ``centres`` (k, 3) [m] with radii (k,) or one radius [m], one colour;
+        ``label`` names them in the legend."""
         centres = np.asarray(centres, dtype=float).reshape(-1, 3)
         self.centres.append(centres)
         self.radii.append(np.broadcast_to(np.asarray(radii, dtype=float), len(centres)))
         self.colours.append([colour] * len(centres))
+        if label is not None and len(centres):
+            self.legend.setdefault(label, colour)
 
     def add_link_spheres(self, params, link_centres: dict) -> None:
         """Each link's spheres (dict link -> (k, 3) centres [m]) in the link's colour and radius
         (``params.ur_links_color``, ``params.sphere_radius``)."""
         for link, centres in link_centres.items():
             colour = params.ur_links_color.get(link, "gray")
-            self.add_spheres(centres, params.sphere_radius[link], colour)
+            self.add_spheres(centres, params.sphere_radius[link], colour, link_label(link))
 
     def add_obstacles(self, env) -> None:
         """The obstacle spheres of ``env`` (``obstacles`` (M, 3), ``radius``, metres)."""
-        self.add_spheres(env.obstacles, env.radius, OBSTACLE_COLOUR)
+        self.add_spheres(env.obstacles, env.radius, OBSTACLE_COLOUR, "obstacle")
 
     def add_line(self, points) -> None:
         """A polyline through ``points`` (k, 3), metres."""
@@ -134,16 +152,35 @@ def arm_scene(transform, env, conf) -> Scene:
     return scene
 
 
-def render(ax, scene: Scene, title: str | None = None, view=None) -> None:
+def scene_limits(scene: Scene, margin: float = 0.06, least: float = 0.5) -> tuple:
+    """Drawing limits [m] that hold every sphere of ``scene`` and the floor: a square in x, y
+    (so the top view keeps its scale) at least ``least`` wide, z from the floor, with
+    ``margin`` around; never beyond ``LIMITS``."""
+    centres = np.concatenate([np.zeros((0, 3)), *scene.centres])
+    if not len(centres):
+        return LIMITS
+    radii = np.concatenate([np.zeros(0), *scene.radii])[:, None]
+    lo, hi = (centres - radii).min(axis=0) - margin, (centres + radii).max(axis=0) + margin
+    half = max(least, hi[0] - lo[0], hi[1] - lo[1]) / 2
+    out = []
+    for k in (0, 1):
+        mid = (lo[k] + hi[k]) / 2
+        out.append((max(mid - half, LIMITS[k][0]), min(mid + half, LIMITS[k][1])))
+    out.append((0.0, float(min(max(hi[2], least), LIMITS[2][1]))))
+    return tuple(out)
+
+
+def render(ax, scene: Scene, title: str | None = None, view=None, limits=LIMITS) -> None:
     """Draw the floor and ``scene`` on the 3-D axes ``ax``: the one renderer of this module.
 
-    ``view`` is a dict of ``elev``/``azim`` in degrees (default: a perspective from +x, -y).
+    ``view`` is a dict of ``elev``/``azim`` in degrees (default: a perspective from +x, -y);
+    ``limits`` the drawn box ((x0, x1), (y0, y1), (z0, z1)) in metres, at equal scale.
     """
     centres = np.concatenate([np.zeros((0, 3)), *scene.centres])
     radii = np.concatenate([np.zeros(0), *scene.radii])
     colours = [c for group in scene.colours for c in group]
     sphere_faces, sphere_rgb = _sphere_faces(centres, radii, colours)
-    floor_faces, floor_rgb = _floor_faces()
+    floor_faces, floor_rgb = _floor_faces(limits=limits)
     faces = np.concatenate([floor_faces, sphere_faces])
     rgb = np.concatenate([floor_rgb, sphere_rgb])
     ax.add_collection3d(Poly3DCollection(faces, facecolors=rgb, edgecolors="none"))
@@ -151,17 +188,24 @@ def render(ax, scene: Scene, title: str | None = None, view=None) -> None:
         ax.computed_zorder = False
     for line in scene.lines:
         ax.plot(line[:, 0], line[:, 1], line[:, 2], "-o", color=LINE_COLOUR, lw=2, ms=3, zorder=5)
-    ax.set_xlim(*LIMITS[0])
-    ax.set_ylim(*LIMITS[1])
-    ax.set_zlim(*LIMITS[2])
-    ax.set_box_aspect([hi - lo for lo, hi in LIMITS], zoom=1.1)
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
+    ax.set_zlim(*limits[2])
+    ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.1)
     ax.view_init(**(view or VIEW))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    ax.tick_params(labelsize=7)
+    if limits == LIMITS:
+        ax.set_xticks(TICKS)
+        ax.set_yticks(TICKS)
+        ax.set_zticks((0.0, 0.5, 1.0))
+    else:
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
+    ax.set_xlabel("x [m]", fontsize=LABEL_SIZE, labelpad=2)
+    ax.set_ylabel("y [m]", fontsize=LABEL_SIZE, labelpad=2)
+    ax.set_zlabel("z [m]", fontsize=LABEL_SIZE, labelpad=2)
+    ax.tick_params(labelsize=TICK_SIZE, pad=0)
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=TITLE_SIZE)
 
 
 def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) -> None:
@@ -169,19 +213,38 @@ def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) ->
     render(ax, arm_scene(transform, env, conf), title, view)
 
 
-def save_views(path, scene: Scene, title: str | None = None, dpi: int = 80):
-    """Write a PNG of ``scene``: perspective and top views, side by side. Returns the path."""
-    fig = plt.figure(figsize=(10, 5))
+def add_legend(fig, legend: dict, rows: int = 1) -> None:
+    """A legend of colour patches (``Scene.legend``: label -> colour) along the figure's foot."""
+    if not legend:
+        return
+    handles = [Patch(facecolor=c, edgecolor="0.3", label=name) for name, c in legend.items()]
+    fig.legend(
+        handles=handles,
+        loc="lower center",
+        ncol=-(-len(handles) // rows),
+        fontsize=LABEL_SIZE,
+        frameon=False,
+        handlelength=1.2,
+        columnspacing=1.2,
+    )
+
+
+def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT_DPI):
+    """Write a PNG of ``scene``: perspective and top views side by side, a legend of the colours
+    below. Returns the path."""
+    fig = plt.figure(figsize=(8.2, 4.7))
+    limits = scene_limits(scene)
     with figure_saved(fig, path, dpi=dpi):
         for i, (view, name) in enumerate(((VIEW, "perspective"), (TOP_VIEW, "from above"))):
             ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-            render(ax, scene, name, view)
+            render(ax, scene, name, view, limits)
             if view is TOP_VIEW:
                 ax.set_zticks([])
                 ax.set_zlabel("")
         if title:
-            fig.suptitle(title, fontsize=10)
-        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.9, wspace=0.05)
+            fig.suptitle(title, fontsize=TITLE_SIZE + 1)
+        add_legend(fig, scene.legend)
+        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.12, top=0.9, wspace=0.02)
     return path
 
 
@@ -194,24 +257,35 @@ def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int
 
 
 def save_key_frames(
-    path, transform, env, conf_path, title: str | None = None, frames: int = 6, dpi: int = 70
+    path, transform, env, conf_path, title: str | None = None, frames: int = 6, dpi: int = 120
 ):
     """Write a PNG of the arm at ``frames`` configurations evenly spaced (by joint-space arc
-    length) along ``conf_path`` (m, 6) [rad], three to a row; return the path."""
+    length) along ``conf_path`` (m, 6) [rad], three to a row, with a legend of the colours;
+    return the path."""
     dense = interpolate_path(conf_path, 0.02)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     picks = np.minimum(np.searchsorted(arc, np.linspace(0, arc[-1], frames)), len(dense) - 1)
     cols = 3
     rows = -(-len(picks) // cols)
-    fig = plt.figure(figsize=(4 * cols, 3.8 * rows))
+    scenes = [arm_scene(transform, env, dense[j]) for j in picks]
+    # One zoomed box for every frame: the union of what the frames show.
+    together = Scene()
+    for scene in scenes:
+        for centres, radii in zip(scene.centres, scene.radii, strict=True):
+            together.add_spheres(centres, radii, "gray")
+    limits = scene_limits(together)
+    fig = plt.figure(figsize=(3.4 * cols, 3.5 * rows + 0.9))
     with figure_saved(fig, path, dpi=dpi):
-        for i, j in enumerate(picks):
+        legend = {}
+        for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
             ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
             share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
-            draw_scene(ax, transform, env, dense[j], f"{share:.0%} of the way")
+            render(ax, scene, f"{share:.0%} of the way", limits=limits)
+            legend.update(scene.legend)
         if title:
-            fig.suptitle(title, fontsize=10)
-        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.03, top=0.92, wspace=0.05)
+            fig.suptitle(title, fontsize=TITLE_SIZE + 1)
+        add_legend(fig, legend)
+        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.1, top=0.89, wspace=0.12, hspace=0.28)
     return path
 
 

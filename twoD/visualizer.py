@@ -135,14 +135,29 @@ def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
         draw_arm(ax, bb, dense[idx], color=cmap(frac), alpha=1.0 if ends else 0.45, lw=2.5)
 
 
+def draw_ends(ax, bb, path) -> None:
+    """Mark the end effector at the path's start (circle) and goal (star), with a legend."""
+    ends = bb.compute_forward_kinematics(np.atleast_2d(np.asarray(path, dtype=float))[[0, -1]])
+    for (x, y), marker, colour, name in (
+        (ends[0, -1], "o", "tab:green", "start"),
+        (ends[1, -1], "*", "tab:red", "goal"),
+    ):
+        ax.plot(x, y, marker, ms=15, mfc=colour, mec="black", zorder=9, label=name)
+        ax.annotate(name, (x, y), xytext=(8, 8), textcoords="offset points", fontsize=11,
+                    fontweight="bold", zorder=9)  # fmt: skip
+    ax.legend(loc="upper right", fontsize=10)
+
+
 def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> Path:
     """Save a PNG of a (m, 4) path: the map, arm snapshots along the path (light to dark, the
-    start and goal drawn fully) and the end effector's trace; return its path."""
+    start and goal drawn fully), the end effector's trace and its start and goal marked;
+    return its path."""
     path = np.atleast_2d(np.asarray(path, dtype=float))
     fig, ax = plt.subplots(figsize=(6, 6))
-    with figure_saved(fig, out_png, dpi=100, bbox_inches="tight"):
+    with figure_saved(fig, out_png, dpi=130, bbox_inches="tight"):
         draw_map(ax, env)
         draw_path(ax, bb, path, snapshots)
+        draw_ends(ax, bb, path)
         ax.set_title(f"path of {len(path)} configurations, cost {bb.compute_path_cost(path):.3f}")
     return Path(out_png)
 
