@@ -157,13 +157,14 @@ def compute(
     many_path=MANY_MAP,
     progress: Callable[[str], None] | None = None,
     max_nodes=GH_MAX_NODES,
+    sweep=SWEEP,
 ) -> TetherStudy:
     """Solve the example map at ``L`` and the second map at its own L, then sweep the second
-    map's G_h over ``SWEEP``; ``progress`` is called with a line per step. ``max_nodes`` bounds
-    every G_h (``TetherPlanner``; None: no bound)."""
+    map's G_h over ``sweep`` (fractions of its L); ``progress`` is called with a line per step.
+    ``max_nodes`` bounds every G_h (``TetherPlanner``; None: no bound)."""
     example = solve(map_path, L, progress, max_nodes)
     many = solve(many_path, None, progress, max_nodes)
-    lengths = [f * many.tmap.L for f in SWEEP]
+    lengths = [f * many.tmap.L for f in sweep]
     if progress:
         progress(f"{many.tmap.path.name}: G_h for L = {lengths} ...")
     return TetherStudy(example, many, growth(many.tmap, lengths, max_nodes))

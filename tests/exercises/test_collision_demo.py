@@ -28,7 +28,11 @@ def test_verdict_text_title_and_file():
     assert verdict.title == "env 0, inflation 1: " + verdict.text
     assert verdict.file == "ur5e.png"
     named = cd.check(FREE, 0, 3.0, name="free")
-    assert named.title == f"free: env 0, inflation 3, {named.text}"
+    # The title names what collides: at factor 3 the forearm's spheres reach wrist 2 and 3.
+    pairs = [f"{a} - {b}" for a, b in named.collisions["self"]]
+    assert pairs and all(p.endswith("_link") for p in pairs)
+    assert named.title == f"env 0, inflation 3: {named.text} ({'; '.join(named.what())})"
+    assert named.what()[0] == "forearm - wrist 2"
     assert named.file == "collision_free.png"
 
 
@@ -55,6 +59,16 @@ def test_contacts_one_line_per_kind():
         "obstacles: forearm_link - spheres [4, 9]",
         "obstacles: wrist_1_link - spheres [2]",
     ]
+    # The snapshot's title says the same shortly, links by their printed names.
+    assert verdict.what() == [
+        "shoulder - forearm",
+        "wrist 3 - floor",
+        "obstacle - forearm, wrist 1",
+    ]
+    assert verdict.title == (
+        "env 1, inflation 1: in collision (shoulder - forearm; wrist 3 - floor; obstacle - "
+        "forearm, wrist 1)"
+    )
 
 
 def test_demo_json_rows_and_snapshots(tmp_path):
@@ -62,12 +76,17 @@ def test_demo_json_rows_and_snapshots(tmp_path):
     demo = cd.compute(cd.CASES[2:4], progress=lines.append)
     assert lines[0] == "self_free: env 0, inflation 1: collision free"
     assert lines[1] == "self_collision: env 0, inflation 1: in collision"
-    assert all(line.startswith("  self: ") for line in lines[2:]) and len(lines) > 2
+    contacts = [line for line in lines[2:] if line.startswith("  ")]
+    assert all(line.startswith("  self: ") for line in contacts) and contacts
+    # Then one line per pair of links one link apart (exercises.link_pairs).
+    assert len(lines) == 2 + len(contacts) + 4
+    assert lines[-1].startswith("wrist_1_link - wrist_3_link (not checked): gap 0.0201 to 0.0201")
     written = cd.save(demo, tmp_path)
     names = ["collision_self_free.png", "collision_self_collision.png", "collision_demo.json"]
     assert [p.name for p in written] == names
     data = json.loads(written[-1].read_text())
     assert data == cd.to_json(demo)
+    assert data["link_pairs"]["left_out"] == [["wrist_1_link", "wrist_3_link"]]
     row = data["snapshots"][1]
     keys = ["name", "configuration_rad", "env", "inflation", "in_collision", "collisions", "file"]
     assert list(row) == keys

@@ -5,6 +5,7 @@ import math
 
 import imageio.v3 as iio
 import numpy as np
+import pytest
 
 from exercises import local_planner_study as lps
 from threeD.building_blocks import BuildingBlocks3D
@@ -44,7 +45,8 @@ def test_json_and_gif(tmp_path):
     only_json = lps.save(study, tmp_path / "a")
     assert [p.name for p in only_json] == ["local_planner.json"]
     data = json.loads(only_json[0].read_text())
-    assert list(data) == ["conf1_deg", "conf2_deg", "env", "joint_distance_rad", "rule", "rows"]
+    keys = ["conf1_deg", "conf2_deg", "env", "joint_distance_rad", "rule", "rows", "colliding"]
+    assert list(data) == keys
     assert data["conf1_deg"] == [80, -72, 101, -120, -90, -10] and data == lps.to_json(study)
     assert data["rows"][0] == {
         "min_configs": 2,
@@ -52,8 +54,43 @@ def test_json_and_gif(tmp_path):
         "configs_checked": 2,
         "valid": True,
         "colliding_indices": [],
+        "midpoint_checked": False,
+        "spacing_fraction": 1.0,
     }
     written = lps.save(study, tmp_path / "b", gif=True)
     assert [p.name for p in written] == ["local_planner.gif", "local_planner.json"]
     frames = iio.imread(written[0], index=None)
     assert len(frames) == math.ceil(study.joint_distance_rad / lps.GIF_STEP) + 1
+
+
+def test_midpoint_is_checked_only_for_odd_counts():
+    # m configurations at the fractions i / (m - 1): the midpoint 1/2 is one of them iff m is odd
+    # (the writeup: with m = 4 or 14 no checked configuration is the midpoint).
+    conf1, conf2 = np.zeros(6), np.ones(6)
+    bb = BuildingBlocks3D.for_env(0, resolution=1.0, min_configs=3)
+    for m in (3, 4, 5, 14, 26):
+        configs = bb.local_planner_configs(conf1, conf2 * (m - 1) / np.sqrt(6))
+        fractions = configs[:, 0] / configs[-1, 0]
+        has_midpoint = bool(np.any(np.isclose(fractions, 0.5)))
+        row = lps.Row(3, 1.0, len(configs), False, [])
+        assert len(configs) == m and row.midpoint_checked is has_midpoint is (m % 2 == 1)
+        assert row.spacing == pytest.approx(np.diff(fractions).max())
+
+
+def test_the_colliding_stretch_is_longer_than_half_so_minimum_3_never_accepts():
+    study = lps.compute(resolutions=(0.1, 2.0), min_configs=(3,))
+    ((a, b),) = study.stretches  # one colliding interval of the motion
+    conf1, conf2 = study.conf1, study.conf2
+    hit = BuildingBlocks3D.for_env(1).is_in_collision
+    # Its ends are borders: free just outside, colliding just inside (bisection to 1e-9).
+    for t, colliding in ((a - 1e-6, False), (a + 1e-6, True), (b - 1e-6, True), (b + 1e-6, False)):
+        assert hit(conf1 + t * (conf2 - conf1)) is colliding
+    c = lps.to_json(study)["colliding"]
+    assert c["longer_than_half"] and b - a > 0.5
+    assert c["longest_rad"] == pytest.approx((b - a) * study.joint_distance_rad)
+    # Spacing at most half the motion: every m >= 3 puts a configuration in the stretch.
+    for m in range(3, 40):
+        t = np.linspace(0, 1, m)
+        assert np.any((t > a) & (t < b))
+    assert not any(r.valid for r in study.rows)
+    assert c["even_counts_min3"] == [14]  # resolution 0.1: 14 configurations, no midpoint

@@ -6,7 +6,7 @@ import time
 import numpy as np
 import pytest
 
-from exercises import prm_study
+from exercises import prm_study, timing
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
 from twoD.prm import SPEC_K_RULES, PRMController, resolve_k
@@ -62,8 +62,12 @@ def test_points_are_fresh_run_prm_builds(arm):
     runs = study.runs
     assert len(runs) == len(ns) * len(rules) * len(seeds)
     assert {tuple(sorted(r)) for r in runs} == {
-        ("cost", "edges", "k", "k_rule", "n", "runtime_s", "seed", "success")
+        ("cost", "edges", "k", "k_rule", "n", "runtime_s", "runtime_s_repeats", "seed", "success")
     }
+    # Each run is timed by the rule; its runtime is the median of its repeats.
+    for r in runs:
+        assert not timing.RULE.wants_more(r["runtime_s_repeats"])
+        assert r["runtime_s"] == pytest.approx(np.median(r["runtime_s_repeats"]))
     differs = 0
     for seed in seeds:
         # The seed's milestones drawn by hand, 100 at a time.
@@ -101,8 +105,15 @@ def test_a_run_needs_enough_milestones(arm):
 def test_runtime_counts_sampling_connecting_and_query():
     bb = SlowSquare()
     ns = (100, 200, 300)
+    once = timing.Rule(min_repeats=1, max_repeats=1)  # the sleeps make every run slow
     runs = prm_study.compute(
-        bb, start=[0.05, 0.05], goal=[0.95, 0.95], ns=ns, rules=("5", "10"), seeds=[0]
+        bb,
+        start=[0.05, 0.05],
+        goal=[0.95, 0.95],
+        ns=ns,
+        rules=("5", "10"),
+        seeds=[0],
+        timing_rule=once,
     ).runs
     for rule in ("5", "10"):
         times = [r["runtime_s"] for r in runs if r["k_rule"] == rule]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from exercises import planar_prm, shortcutting
+from exercises import planar_prm, shortcutting, timing
 from twoD.shortcut import densely_valid
 
 
@@ -18,7 +18,8 @@ def test_the_planar_plan_is_shortened_and_rechecked(plan):
     assert run.cost_after < run.cost_before
     assert run.cost_after == pytest.approx(plan.bb.compute_path_cost(run.path))
     np.testing.assert_array_equal(run.path[[0, -1]], result.path[[0, -1]])
-    assert len(run.seconds) == shortcutting.REPEATS and min(run.seconds) > 0
+    assert timing.RULE.min_repeats <= len(run.seconds) <= timing.RULE.max_repeats
+    assert min(run.seconds) > 0 and not timing.RULE.wants_more(run.seconds)
     assert run.dense_valid_before and run.dense_valid_after
     data = planar_prm.to_json(plan)["shortcut"]
     assert data["time_median_s"] == pytest.approx(np.median(run.seconds))
@@ -27,7 +28,9 @@ def test_the_planar_plan_is_shortened_and_rechecked(plan):
 
 
 def test_repeats_give_the_same_path_and_the_dense_check_sees_a_collision(plan):
-    again = shortcutting.run(plan.result.path, plan.bb, seed=plan.seed, repeats=2)
+    rule = timing.Rule(min_repeats=2, max_repeats=2)
+    again = shortcutting.run(plan.result.path, plan.bb, seed=plan.seed, rule=rule)
+    assert len(again.seconds) == 2
     np.testing.assert_array_equal(again.path, plan.shortcut.path)
     # A straight start -> goal motion crosses the ring: the dense re-check must say so.
     straight = plan.result.path[[0, -1]]

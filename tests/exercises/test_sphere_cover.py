@@ -69,6 +69,28 @@ def test_union_volume_exact_and_monte_carlo():
         assert abs(ratio - exact) < 4 * stderr
 
 
+def test_exact_excess_volumes_are_the_known_values():
+    # The union of the spheres minus the cylinder, lenses counted once, in cylinder volumes.
+    known = {1: 16.677, 2: 4.186, 5: 0.7105, 10: 0.2363}
+    for k, value in known.items():
+        excess = sc.union_volume_exact(k) / sc.CYLINDER_VOLUME - 1
+        assert excess == pytest.approx(value, abs=6e-4 if k < 5 else 6e-5)
+    # Two spheres by hand: two balls of radius R with centres s = 5 apart minus their lens
+    # (two caps of height R - s/2), against the cylinder's 10 pi.
+    radius, s = math.sqrt(29) / 2, 5.0
+    h = radius - s / 2
+    lens = 2 * math.pi * h**2 * (3 * radius - h) / 3
+    union = 2 * 4 / 3 * math.pi * radius**3 - lens
+    assert sc.union_volume_exact(2) == pytest.approx(union)
+    # The study prints them, with the Monte-Carlo estimate beside them.
+    study = sc.compute(n_points=500, n_volume=200_000, seed=2)
+    for res in study.covers:
+        assert res.excess_volume_ratio_exact == pytest.approx(known[res.k], rel=2e-4)
+        assert abs(res.excess_volume_ratio - res.excess_volume_ratio_exact) < 4 * (
+            res.excess_volume_ratio_stderr
+        )
+
+
 def test_lateral_area_against_surface_sampling():
     assert sc.lateral_area(0.0, math.sqrt(2)) == pytest.approx(4 * math.pi)
     rng = np.random.default_rng(8)

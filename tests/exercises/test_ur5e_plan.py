@@ -10,13 +10,14 @@ from threeD.environment import QUERIES_DEG, query
 
 PRM_KEYS = [
     "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
-    "success", "path", "cost", "runtime_s", "nodes", "edges", "k_rule_tex", "straight_cost",
-    "detour_ratio",
+    "success", "path", "cost", "runtime_s", "runtime_s_repeats", "runtime_min_s", "runtime_max_s",
+    "nodes", "edges", "k_rule_tex", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 RRT_KEYS = [
     "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
-    "edge_check", "resolution", "success", "path", "cost", "runtime_s", "iterations", "nodes",
-    "edges", "straight_cost", "detour_ratio",
+    "edge_check", "resolution", "success", "path", "cost", "runtime_s", "runtime_s_repeats",
+    "runtime_min_s", "runtime_max_s", "iterations", "nodes", "edges", "straight_cost",
+    "detour_ratio",
 ]  # fmt: skip
 
 
@@ -26,6 +27,9 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
     data = up.to_json(prm)
     assert list(data) == PRM_KEYS
     assert (data["n"], data["k_rule"], data["k"], data["cost"]) == (1, "1", 1, None)
+    # Repeated by the timing rule; the reported time is the median of the repeats.
+    assert data["runtime_s"] == pytest.approx(np.median(data["runtime_s_repeats"]))
+    assert 2 <= len(data["runtime_s_repeats"]) <= 5
     rrt = up.compute_rrt(up.Query(env=1), max_iterations=1)
     assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == rrt.nodes - 1
     assert up.draw(rrt, tmp_path) == []
@@ -51,6 +55,9 @@ def test_progress_and_summary_line():
     plan = up.compute_prm(up.Query(env=0, seed=1), 60, "10", progress=lines.append)
     assert lines == ["env 0, n = 60, k = 10 (rule 10), seed 1 ..."]
     assert plan.success  # env 0 has no obstacles
+    # Every repeat rebuilds the same roadmap from the same seed: the first run's path is kept.
+    again = up.compute_prm(up.Query(env=0, seed=1), 60, "10")
+    np.testing.assert_array_equal(again.path, plan.path)
     assert up.summary_line(plan).startswith(
         f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, {plan.nodes} nodes"
     )

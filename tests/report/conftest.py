@@ -21,7 +21,7 @@ import pytest
 
 import run
 from exercises import inflation_study as inf
-from exercises import prm_study, shortcutting, ur5e_planning
+from exercises import prm_study, shortcutting, tether_study, ur5e_planning
 from exercises.prm_analysis import rule_labels
 
 K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm": None}
@@ -48,7 +48,8 @@ def standin_runs(
     seeds=(0, 1), missing=(("5", 1, 100),), cost=lambda n, k, seed: 20 - n / 100 - k / 100 + seed
 ) -> list[dict]:
     """Runs of every rule at n = 100, ..., 700 for ``seeds``; no path at the (rule, seed, n) of
-    ``missing``; ``cost(n, k, seed)`` elsewhere, runtime n k 10^-5 s, n k / 2 edges."""
+    ``missing``; ``cost(n, k, seed)`` elsewhere, runtime n k 10^-5 s (the median of the repeats
+    0.9, 1 and 1.2 times that), n k / 2 edges."""
     runs = []
     for seed in seeds:
         for rule in K_RULES:
@@ -65,6 +66,7 @@ def standin_runs(
                         "runtime_s": n * k * 1e-5,
                         "success": success,
                         "edges": n * k // 2,
+                        "runtime_s_repeats": [x * n * k * 1e-5 for x in (0.9, 1.0, 1.2)],
                     }
                 )
     return runs
@@ -137,6 +139,9 @@ def prm_standin() -> dict:
         "nodes": 702,
         "edges": 12345,
         "runtime_s": 0.8,
+        "runtime_s_repeats": [0.8, 0.85],
+        "runtime_min_s": 0.8,
+        "runtime_max_s": 0.85,
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
         "k_rule_tex": rule_labels("10logn")["tex"],
         "shortcut": shortcut_standin(7.25, 6.5, [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]]),
@@ -158,6 +163,7 @@ def ur5e_prm_standin() -> dict:
         runtime_s=2.0,
         nodes=302,
         edges=3000,
+        runtime_s_repeats=[2.0, 2.2],
     )
     data = ur5e_planning.to_json(plan)
     data["shortcut"] = shortcut_standin(1.5, 1.0, [conf1, conf2])
@@ -178,13 +184,10 @@ def write_small_run(out: Path) -> None:
     for step in steps:
         assert run.main([*step, "--out", str(out)]) == 0, step
 
-    from twoD import tether
-
-    summaries = {}
-    for name, file in (("example", "map_tether.json"), ("many", "map_tether_many.json")):
-        tmap = tether.load_tether_map(Path(run.ROOT) / "twoD" / file)
-        summaries[name] = tether.solve_map(tmap)[2]
-    (out / "tether.json").write_text(json.dumps(summaries))
+    # The tether study with a short sweep of G_h (two cable lengths).
+    (out / "tether.json").write_text(
+        json.dumps(tether_study.to_json(tether_study.compute(sweep=(0.75, 1.0))))
+    )
 
     (out / "prm_study.json").write_text(json.dumps(prm_study_standin()))
     (out / "inflation_study.json").write_text(json.dumps(inflation_standin()))

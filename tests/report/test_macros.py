@@ -98,7 +98,9 @@ def test_local_planner_rows(macros, results):
 def test_sphere_covers(macros, results):
     for k, cover in results["sphere_cover.json"].items():
         assert_shows(macros, f"cover.{k}.radius", cover["radius"])
-        assert_shows(macros, f"cover.{k}.excess", cover["excess_volume_ratio"])
+        # The text and table print the exact excess volume, the Monte-Carlo estimate beside it.
+        assert_shows(macros, f"cover.{k}.excess", cover["excess_volume_ratio_exact"])
+        assert_shows(macros, f"cover.{k}.excess.mc", cover["excess_volume_ratio"])
     # Known answer: one sphere around a cylinder of radius r and length 10 r has radius
     # sqrt(r^2 + (5 r)^2) = sqrt(26) r.
     assert_shows(macros, "cover.1.radius", math.sqrt(26))

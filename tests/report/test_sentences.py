@@ -82,7 +82,7 @@ def test_one_later_failure_a_joining_seed_and_no_false_negatives(out):
     # (pdftotext puts a space after the emphasised head.)
     assert "No false negatives were found" in text and "False negatives were rare" not in text
     assert "0 in environment 0 and 0 in environment 1, summed over the factors" in text
-    assert "not one of the 100,000 samples did, at any factor" in text
+    assert "not one of the 100,000 samples put one there" in text
 
 
 @NEEDS_PDF
