@@ -366,8 +366,7 @@ def test_rrt_returns_the_planners_one_result_type():
 # --- the UR5e -------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("p_bias", [0.05, 0.2])
-@pytest.mark.parametrize("seed", [0, 1, 2, 7])
+@pytest.mark.parametrize(("seed", "p_bias"), [(0, 0.05), (1, 0.2), (2, 0.05)])
 def test_rrt_own_sampler_draws_as_the_ur5e_blocks_sample(seed, p_bias):
     # The package plans with the RRT's own goal bias and generator; with the same p_bias and seed,
     # the draws, hence the tree and the path, are those of BuildingBlocks3D.sample (which

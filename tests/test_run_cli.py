@@ -398,7 +398,10 @@ def test_subcommand_plans_conf1_to_conf2_and_writes_its_json(tmp_path, capsys, c
     assert sorted(p.name for p in tmp_path.iterdir()) == [f"{name}.json"]
 
 
-def test_rrt_subcommand_writes_key_frames_and_gif(tmp_path):
+def test_rrt_subcommand_writes_key_frames_and_gif(tmp_path, monkeypatch):
+    # Fewer frames than the writeup's (rendering dominates): the same code writes them.
+    monkeypatch.setattr(ur5e_planning, "GIF_FRAMES", 8)
+    monkeypatch.setattr(ur5e_planning, "KEY_FRAMES", 3)
     assert cli(["ur5e-rrt", "--seed", "2", "--out", str(tmp_path)]) == 0
     png = iio.imread(tmp_path / "ur5e_rrt.png")
     assert png.ndim == 3 and png.shape[0] > 200 and png.shape[1] > 200

@@ -1467,6 +1467,7 @@ def test_course_run_py_driver_end_to_end(tmp_path, monkeypatch):
     # The course's drivers seed numpy's global state: the same seed, the same plan.
     np.random.seed(0)
     run_2d()
-    again, again_cost, _ = run_prm()
+    again = PRMController(START, GOAL, bb).run_PRM(num_coords=300, k=10 * np.log(300))
+    again_cost = bb.compute_path_cost(again)
     assert again_cost == cost and len(again) == len(plan)
     assert all(np.array_equal(a, b) for a, b in zip(plan, again, strict=True))
