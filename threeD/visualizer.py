@@ -248,7 +248,7 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT
     return path
 
 
-def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int = 80):
+def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int = SNAPSHOT_DPI):
     """Write a PNG of the arm at ``conf`` (6,) [rad] in ``env``: perspective and top views.
 
     Returns the path.

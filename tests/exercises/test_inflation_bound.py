@@ -21,7 +21,7 @@ def coarse_axis(length: float, radius: float) -> np.ndarray:
 
 
 def test_the_bound_is_two_over_root_three():
-    assert ib.F_MIN == pytest.approx(1.1547005, abs=1e-7)
+    assert abs(ib.F_MIN - 2 / math.sqrt(3)) < 1e-15
     # With the spacing h = R (the largest the rule allows) the capsule radius is (sqrt 3 / 2) R,
     # exactly the fine radius rho at f = 2 / sqrt(3).
     assert ib.capsule_radius(ib.F_MIN, ib.F_MIN) == pytest.approx(1.0)

@@ -1,4 +1,4 @@
-"""The link pairs of the self-collision check: ten non-adjacent pairs, wrist 1 - wrist 3 left out."""
+"""The self-collision check's link pairs: ten non-adjacent pairs, wrist 1 - wrist 3 left out."""
 
 import numpy as np
 import pytest
