@@ -209,7 +209,8 @@ def test_tether_subcommand_writes_figure_gif_and_numbers(tmp_path, capsys):
     example, many = data["example"], data["many"]
     assert many["obstacles"] >= 10 and many["gh_nodes"] > example["gh_nodes"]
     growth = [row["gh_nodes"] for row in many["gh_nodes_by_L"]]
-    assert growth == sorted(growth) and growth[-1] == many["gh_nodes"]
+    at_L = [row["gh_nodes"] for row in many["gh_nodes_by_L"] if row["L"] == many["L"]]
+    assert growth == sorted(growth) and at_L == [many["gh_nodes"]]
     assert example["reachable"] and example["retract_vertices"] > 0
     assert example["answer_length"] > math.dist(example["query"]["p_s"], example["query"]["p_t"])
     assert cli(["tether", "--L", "-1", "--out", str(tmp_path)]) == 2
