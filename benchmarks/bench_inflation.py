@@ -16,15 +16,18 @@ def main() -> None:
     cpu = time.process_time()
     study = inflation_study.compute(samples)
     cpu = time.process_time() - cpu
-    checking = sum(float(env.time_s.sum()) for env in study.envs)
+    once = sum(float(env.time_s.sum()) for env in study.envs)
+    runs = sum(len(t) for env in study.envs for t in env.time_s_repeats)
+    checking = sum(float(sum(t)) for env in study.envs for t in env.time_s_repeats)
     print(
         f"whole study, {len(study.envs)} envs x {len(inflation_study.FACTORS)} factors x "
-        f"{len(samples)} samples: {study.total_time_s:.2f} s wall, {cpu:.2f} s CPU "
-        f"({checking:.2f} s wall in is_in_collision, the rest building models)"
+        f"{len(samples)} samples: {study.total_time_s:.2f} s wall, {cpu:.2f} s CPU; "
+        f"one check of every (env, factor) {once:.2f} s (sum of medians); the timing rule's "
+        f"{runs} checks {checking:.2f} s"
     )
     for env in study.envs:
-        per = ", ".join(f"{f:.1f}: {t:.2f}" for f, t in zip(env.factor, env.time_s, strict=True))
-        print(f"env {env.env_idx} check time per factor (s): {per}")
+        per = ", ".join(f"{f:.1f}: {t:.3f}" for f, t in zip(env.factor, env.time_s, strict=True))
+        print(f"env {env.env_idx} check time per factor (s, median of its repeats): {per}")
     n_loop = 2000
     checker = inflation_study.make_checker(1, 1.0)
     start = time.perf_counter()

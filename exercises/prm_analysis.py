@@ -222,7 +222,9 @@ def at_largest_n(g: Grid) -> dict | None:
     """The best, worst, fastest and slowest rule at the largest n (mean costs over the seeds with
     a path, median times over all seeds; ties: the first rule), their ratios, and the fewest
     milestones with which the best rule (every seed with a path) beats the worst rule's cost
-    there (``beat``, None if never).
+    there (``beat``, None if never), the other rules with the best mean cost (``best_ties``),
+    and the pairs of rules whose every seed has the same success and cost there
+    (``same_costs``).
 
     None when no rule found a path at the largest n.
     """
@@ -248,6 +250,16 @@ def at_largest_n(g: Grid) -> dict | None:
             ("slowest", slowest),
         )
     }
+    out["best_ties"] = [r for r in done if r != best and abs(done[r][0] - done[best][0]) < 1e-9]
+    per_seed = {
+        rule: [(bool(r["success"]), r["cost"]) for r in g.group(rule, n)] for rule in g.rules
+    }
+    out["same_costs"] = [
+        [a, b]
+        for i, a in enumerate(g.rules)
+        for b in g.rules[i + 1 :]
+        if per_seed[a] == per_seed[b]
+    ]
     out["time_ratio"] = done[slowest][1] / done[fastest][1]
     out["cost_gain"] = 1 - done[best][0] / done[worst][0]
     out["beat"] = None

@@ -107,9 +107,17 @@ def _timed(tmap, planner, L, max_nodes) -> dict:
 
 def growth(tmap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
     """G_h of ``tmap`` at each cable length of ``lengths``: nodes and the repeated build time
-    (the visibility graph with G_h; median, range and all repeats, seconds), builds in rounds."""
+    (the visibility graph with G_h; median, range and all repeats, seconds), builds in rounds;
+    ``gh_time_s`` is the median time of G_h alone (the visibility graph's time taken off)."""
+    gh_only: list[list[float]] = [[] for _ in lengths]
+
+    def build(i: int, L: float):
+        planner = planner_for(tmap, L, max_nodes)
+        gh_only[i].append(planner.build_seconds - planner.visibility_seconds)
+        return planner
+
     timed = timing.repeat_each(
-        [lambda L=L: planner_for(tmap, L, max_nodes) for L in lengths],
+        [lambda i=i, L=L: build(i, L) for i, L in enumerate(lengths)],
         seconds=lambda p: p.build_seconds,
     )
     return [
@@ -120,8 +128,9 @@ def growth(tmap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
             "build_time_min_s": float(min(times)),
             "build_time_max_s": float(max(times)),
             "build_time_s_repeats": times,
+            "gh_time_s": float(np.median(gh)),
         }
-        for planner, times in timed
+        for (planner, times), gh in zip(timed, gh_only, strict=True)
     ]
 
 
@@ -129,7 +138,8 @@ def growth_summary(rows: list[dict]) -> dict:
     """How G_h grows along the sweep: the ratio of node counts between successive cable lengths,
     their geometric mean per step, the step of L, and the least-squares slope of ln(nodes)
     against L with its coefficient of determination (a constant ratio, R^2 near 1: exponential
-    growth) and the increase of L that doubles G_h at that slope (``doubling_L``)."""
+    growth) and the increase of L that doubles G_h at that slope (``doubling_L``); with the rows'
+    ``gh_time_s``, the time of G_h alone per node [s] at the first and the last L."""
     L = np.array([r["L"] for r in rows], dtype=float)
     nodes = np.array([r["gh_nodes"] for r in rows], dtype=float)
     if len(rows) < 2:
@@ -139,7 +149,10 @@ def growth_summary(rows: list[dict]) -> dict:
     fit = intercept + slope * L
     ss = float(np.sum((np.log(nodes) - np.log(nodes).mean()) ** 2))
     r2 = 1.0 - float(np.sum((np.log(nodes) - fit) ** 2)) / ss if ss > 0 else 1.0
+    per_node = [r["gh_time_s"] / r["gh_nodes"] for r in rows if "gh_time_s" in r]
     return {
+        "gh_time_per_node_first_s": per_node[0] if per_node else None,
+        "gh_time_per_node_last_s": per_node[-1] if per_node else None,
         "doubling_L": float(np.log(2) / slope) if slope > 0 else None,
         "ratios": ratios.tolist(),
         "ratio_min": float(ratios.min()),

@@ -194,6 +194,8 @@ def _tether_growth(many: dict, src: Source, v: Values) -> None:
     v["tether.growth.slope"] = fixed(need(g, "log_slope", src), 4)
     v["tether.growth.r2"] = fixed(need(g, "r2", src), 5)
     v["tether.growth.doubling"] = sig(need(g, "doubling_L", src), 2)
+    v["tether.growth.pernode.first"] = seconds(need(g, "gh_time_per_node_first_s", src))
+    v["tether.growth.pernode.last"] = seconds(need(g, "gh_time_per_node_last_s", src))
 
 
 # --- section 4 -----------------------------------------------------------------------------------
@@ -295,7 +297,7 @@ def _combine(v: Values) -> None:
     and times, the one comparison of two result files, which no single study can write."""
     if {"urprm.cost", "urrrt.cost"} <= v.raw.keys():
         v["plan.costratio"] = sig(v.raw["urrrt.cost"] / v.raw["urprm.cost"], 2)
-        v["plan.timeratio"] = integer(v.raw["urprm.time"] / v.raw["urrrt.time"])
+        v["plan.timeratio"] = sig(v.raw["urprm.time"] / v.raw["urrrt.time"], 2)
 
 
 def render(values: Values) -> str:

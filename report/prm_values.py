@@ -204,6 +204,11 @@ def _largest_n(at: dict | None, tex: dict, src: Source, v: Values) -> None:
         v[f"prm.{name}.label"] = tex[need(point, "rule", src)]
         v[f"prm.{name}.cost"] = fixed(need(point, "cost", src), 2)
         v[f"prm.{name}.time"] = seconds(need(point, "runtime_s", src))
+    ties = need(at, "best_ties", src)
+    v["prm.best.ties"] = str(len(ties))
+    v["prm.best.tied"] = " and ".join(tex[r] for r in ties) or "--"
+    same = need(at, "same_costs", src)
+    v["prm.tenlogn.ntenth.same"] = flag(["10logn", "n/10"] in same)
     v["prm.timeratio"] = sig(need(at, "time_ratio", src), 2)
     v["prm.costratio"] = percent(need(at, "cost_gain", src), 0)
     beat = need(at, "beat", src)

@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.colors import to_rgb  # noqa: E402
+from matplotlib.colors import to_rgba  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
@@ -33,6 +33,7 @@ from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch  # noqa: E402
 
 OBSTACLE_COLOUR = "tab:red"
+OBSTACLE_ALPHA = 0.45  # translucent, so that links inside or behind a wall of spheres show
 LINE_COLOUR = "tab:orange"
 FLOOR_COLOUR = "0.85"
 LIGHT = np.array([0.4, -0.5, 0.8]) / np.linalg.norm([0.4, -0.5, 0.8])
@@ -42,6 +43,7 @@ LIMITS = ((-0.75, 0.75), (-0.75, 0.75), (0.0, 1.0))
 TICKS = (-0.5, 0.0, 0.5)  # metres, on the x and y axes
 TICK_SIZE, LABEL_SIZE, TITLE_SIZE = 9, 10, 11  # points, for figures about 8 inches wide
 SNAPSHOT_DPI = 150
+KEY_FRAME_FONT = 1.2  # key frames print at a page's width, four panels in a row
 
 
 def link_label(link: str) -> str:
@@ -64,16 +66,18 @@ _NORMALS = _QUADS.mean(axis=1) / np.linalg.norm(_QUADS.mean(axis=1), axis=1, kee
 
 
 def _sphere_faces(centres: np.ndarray, radii: np.ndarray, colours: list) -> tuple:
-    """Faces (K, 4, 3) and shaded RGB colours (K, 3) of spheres (M, 3) with radii (M,)."""
+    """Faces (K, 4, 3) and shaded RGBA colours (K, 4) of spheres (M, 3) with radii (M,)."""
     if not len(centres):
-        return np.zeros((0, 4, 3)), np.zeros((0, 3))
+        return np.zeros((0, 4, 3)), np.zeros((0, 4))
     faces = centres[:, None, None, :] + radii[:, None, None, None] * _QUADS[None]
     shade = 0.55 + 0.45 * np.clip(_NORMALS @ LIGHT, 0, 1)  # (F,)
-    rgb = np.array([to_rgb(c) for c in colours])  # (M, 3)
+    rgba = np.array([to_rgba(c) for c in colours])  # (M, 4)
     # Black stays readable: lift dark colours a little before shading.
-    rgb = 0.15 + 0.85 * rgb
+    rgb = 0.15 + 0.85 * rgba[:, :3]
     face_rgb = rgb[:, None, :] * shade[None, :, None]
-    return faces.reshape(-1, 4, 3), face_rgb.reshape(-1, 3)
+    alpha = np.broadcast_to(rgba[:, None, 3:], (len(rgba), len(shade), 1))
+    face_rgba = np.concatenate([face_rgb, alpha], axis=2)
+    return faces.reshape(-1, 4, 3), face_rgba.reshape(-1, 4)
 
 
 def _floor_faces(n: int = 6, limits=LIMITS) -> tuple:
@@ -85,8 +89,8 @@ def _floor_faces(n: int = 6, limits=LIMITS) -> tuple:
         for i in range(n)
         for j in range(n)
     ]
-    colour = np.tile(to_rgb(FLOOR_COLOUR), (len(tiles), 1))
-    colour[[(i + j) % 2 == 0 for i in range(n) for j in range(n)]] *= 0.93
+    colour = np.tile(to_rgba(FLOOR_COLOUR), (len(tiles), 1))
+    colour[[(i + j) % 2 == 0 for i in range(n) for j in range(n)], :3] *= 0.93
     return np.array(tiles, dtype=float), colour
 
 
@@ -129,8 +133,11 @@ class Scene:
             self.add_spheres(centres, params.sphere_radius[link], colour, link_label(link))
 
     def add_obstacles(self, env) -> None:
-        """The obstacle spheres of ``env`` (``obstacles`` (M, 3), ``radius``, metres)."""
-        self.add_spheres(env.obstacles, env.radius, OBSTACLE_COLOUR, "obstacle")
+        """The obstacle spheres of ``env`` (``obstacles`` (M, 3), ``radius``, metres),
+        translucent (``OBSTACLE_ALPHA``)."""
+        self.add_spheres(
+            env.obstacles, env.radius, to_rgba(OBSTACLE_COLOUR, OBSTACLE_ALPHA), "obstacle"
+        )
 
     def add_line(self, points) -> None:
         """A polyline through ``points`` (k, 3), metres."""
@@ -170,12 +177,16 @@ def scene_limits(scene: Scene, margin: float = 0.06, least: float = 0.5) -> tupl
     return tuple(out)
 
 
-def render(ax, scene: Scene, title: str | None = None, view=None, limits=LIMITS) -> None:
+def render(
+    ax, scene: Scene, title: str | None = None, view=None, limits=LIMITS, font_scale: float = 1.0
+) -> None:
     """Draw the floor and ``scene`` on the 3-D axes ``ax``: the one renderer of this module.
 
     ``view`` is a dict of ``elev``/``azim`` in degrees (default: a perspective from +x, -y);
-    ``limits`` the drawn box ((x0, x1), (y0, y1), (z0, z1)) in metres, at equal scale.
+    ``limits`` the drawn box ((x0, x1), (y0, y1), (z0, z1)) in metres, at equal scale;
+    ``font_scale`` multiplies the sizes of ticks, labels and title (for figures printed smaller).
     """
+    tick, label, title_size = (font_scale * s for s in (TICK_SIZE, LABEL_SIZE, TITLE_SIZE))
     centres = np.concatenate([np.zeros((0, 3)), *scene.centres])
     radii = np.concatenate([np.zeros(0), *scene.radii])
     colours = [c for group in scene.colours for c in group]
@@ -200,12 +211,12 @@ def render(ax, scene: Scene, title: str | None = None, view=None, limits=LIMITS)
     else:
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
-    ax.set_xlabel("x [m]", fontsize=LABEL_SIZE, labelpad=2)
-    ax.set_ylabel("y [m]", fontsize=LABEL_SIZE, labelpad=2)
-    ax.set_zlabel("z [m]", fontsize=LABEL_SIZE, labelpad=2)
-    ax.tick_params(labelsize=TICK_SIZE, pad=0)
+    ax.set_xlabel("x [m]", fontsize=label, labelpad=2)
+    ax.set_ylabel("y [m]", fontsize=label, labelpad=2)
+    ax.set_zlabel("z [m]", fontsize=label, labelpad=2)
+    ax.tick_params(labelsize=tick, pad=2)  # pad: tick marks clear of the minus signs
     if title:
-        ax.set_title(title, fontsize=TITLE_SIZE)
+        ax.set_title(title, fontsize=title_size)
 
 
 def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) -> None:
@@ -213,8 +224,9 @@ def draw_scene(ax, transform, env, conf, title: str | None = None, view=None) ->
     render(ax, arm_scene(transform, env, conf), title, view)
 
 
-def add_legend(fig, legend: dict, rows: int = 1) -> None:
-    """A legend of colour patches (``Scene.legend``: label -> colour) along the figure's foot."""
+def add_legend(fig, legend: dict, rows: int = 1, fontsize: float = LABEL_SIZE) -> None:
+    """A legend of colour patches (``Scene.legend``: label -> colour) along the figure's foot,
+    in ``fontsize`` points."""
     if not legend:
         return
     handles = [Patch(facecolor=c, edgecolor="0.3", label=name) for name, c in legend.items()]
@@ -222,7 +234,7 @@ def add_legend(fig, legend: dict, rows: int = 1) -> None:
         handles=handles,
         loc="lower center",
         ncol=-(-len(handles) // rows),
-        fontsize=LABEL_SIZE,
+        fontsize=fontsize,
         frameon=False,
         handlelength=1.2,
         columnspacing=1.2,
@@ -238,13 +250,15 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT
         for i, (view, name) in enumerate(((VIEW, "perspective"), (TOP_VIEW, "from above"))):
             ax = fig.add_subplot(1, 2, i + 1, projection="3d")
             render(ax, scene, name, view, limits)
+            ax.patch.set_alpha(0.0)  # neither view's background hides the other's labels
             if view is TOP_VIEW:
                 ax.set_zticks([])
                 ax.set_zlabel("")
+                ax.yaxis.labelpad = 10  # clear of the tick labels
         if title:
             fig.suptitle(title, fontsize=TITLE_SIZE + 1)
         add_legend(fig, scene.legend)
-        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.12, top=0.9, wspace=0.02)
+        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.12, top=0.9, wspace=0.12)
     return path
 
 
@@ -257,16 +271,16 @@ def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int
 
 
 def save_key_frames(
-    path, transform, env, conf_path, title: str | None = None, frames: int = 6, dpi: int = 120
+    path, transform, env, conf_path, title: str | None = None, frames: int = 4, dpi: int = 150
 ):
     """Write a PNG of the arm at ``frames`` configurations evenly spaced (by joint-space arc
-    length) along ``conf_path`` (m, 6) [rad], three to a row, with a legend of the colours;
-    return the path."""
+    length) along ``conf_path`` (m, 6) [rad], in one row with a legend of the colours below,
+    lettered for a page-wide print; return the path."""
     dense = interpolate_path(conf_path, 0.02)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     picks = np.minimum(np.searchsorted(arc, np.linspace(0, arc[-1], frames)), len(dense) - 1)
-    cols = 3
-    rows = -(-len(picks) // cols)
+    cols = len(picks)
+    rows = 1
     scenes = [arm_scene(transform, env, dense[j]) for j in picks]
     # One zoomed box for every frame: the union of what the frames show.
     together = Scene()
@@ -274,18 +288,21 @@ def save_key_frames(
         for centres, radii in zip(scene.centres, scene.radii, strict=True):
             together.add_spheres(centres, radii, "gray")
     limits = scene_limits(together)
-    fig = plt.figure(figsize=(3.4 * cols, 3.5 * rows + 0.9))
+    fig = plt.figure(figsize=(3.5 * cols, 4.3))
     with figure_saved(fig, path, dpi=dpi):
         legend = {}
         for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
             ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
             share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
-            render(ax, scene, f"{share:.0%} of the way", limits=limits)
+            render(ax, scene, f"{share:.0%} of the way", limits=limits, font_scale=KEY_FRAME_FONT)
+            ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.0)  # room for the labels
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+                axis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
             legend.update(scene.legend)
         if title:
-            fig.suptitle(title, fontsize=TITLE_SIZE + 1)
-        add_legend(fig, legend)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.1, top=0.89, wspace=0.12, hspace=0.28)
+            fig.suptitle(title, fontsize=KEY_FRAME_FONT * (TITLE_SIZE + 1))
+        add_legend(fig, legend, fontsize=KEY_FRAME_FONT * LABEL_SIZE)
+        fig.subplots_adjust(left=0.01, right=0.96, bottom=0.17, top=0.85, wspace=0.2)
     return path
 
 

@@ -124,6 +124,24 @@ def test_best_worst_and_the_beat_point():
     assert at["beat"] == {"rule": "a", "n": 200, "cost": 8.0, "runtime_s": 2.0}
 
 
+def test_ties_of_the_best_and_rules_with_the_same_costs_in_every_seed():
+    # At n = 200: "a" and "b" cost 7 and 9 in seeds 0 and 1 (mean 8, the same in each seed);
+    # "c" costs 9 and 7 (mean 8 too, a tie of the best mean, not the same per seed); "d" 10.
+    runs = grid(
+        {
+            ("a", 0): [9.0, 7.0], ("a", 1): [9.0, 9.0],
+            ("b", 0): [8.0, 7.0], ("b", 1): [9.5, 9.0],
+            ("c", 0): [8.0, 9.0], ("c", 1): [9.5, 7.0],
+            ("d", 0): [None, 10.0], ("d", 1): [11.0, 10.0],
+        },
+        ns=(100, 200),
+    )  # fmt: skip
+    at = pa.at_largest_n(pa.Grid(runs))
+    assert at["best"]["rule"] == "a" and at["best"]["cost"] == 8.0
+    assert at["best_ties"] == ["b", "c"]
+    assert at["same_costs"] == [["a", "b"]]
+
+
 def test_nothing_at_the_largest_n_and_an_incomplete_grid():
     runs = grid({("a", 0): [1.0, None]}, ns=(100, 200))
     assert pa.at_largest_n(pa.Grid(runs)) is None

@@ -44,6 +44,12 @@ def test_growth_summary_by_hand():
     assert g["log_slope"] == pytest.approx(math.log(3) / 5) and g["r2"] == pytest.approx(1.0)
     assert g["doubling_L"] == pytest.approx(5 * math.log(2) / math.log(3))
     assert g["step_L"] == 5.0
+    assert g["gh_time_per_node_first_s"] is None  # rows without G_h's own time
+    # G_h's own time per node: 2 ms over 10 nodes at L = 0, 18 ms over 90 nodes at L = 10.
+    timed = [{**r, "gh_time_s": t} for r, t in zip(rows, (0.002, 0.006, 0.018), strict=True)]
+    g = ts.growth_summary(timed)
+    assert g["gh_time_per_node_first_s"] == pytest.approx(2e-4)
+    assert g["gh_time_per_node_last_s"] == pytest.approx(2e-4)
     # Linear growth is not a constant factor: the ratios fall.
     linear = ts.growth_summary([{"L": float(i), "gh_nodes": 10 + 10 * i} for i in range(4)])
     assert linear["ratio_max"] == 2.0 and linear["ratio_min"] == pytest.approx(4 / 3)
@@ -56,6 +62,7 @@ def test_json_keys_and_files(study, tmp_path):
     assert list(data["example"]) == list(study.example.summary)
     for row in data["many"]["gh_nodes_by_L"]:
         assert row["build_time_min_s"] <= row["build_time_s"] <= row["build_time_max_s"]
+        assert 0 < row["gh_time_s"] < row["build_time_max_s"]  # the visibility graph taken off
     lines = []
     written = ts.save(study, tmp_path, progress=lines.append)
     assert [p.name for p in written] == [
