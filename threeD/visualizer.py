@@ -39,6 +39,7 @@ FLOOR_COLOUR = "0.85"
 LIGHT = np.array([0.4, -0.5, 0.8]) / np.linalg.norm([0.4, -0.5, 0.8])
 VIEW = {"elev": 20.0, "azim": -35.0}
 TOP_VIEW = {"elev": 89.0, "azim": -90.0}
+BEHIND_VIEW = {"elev": 20.0, "azim": 145.0}  # the perspective's opposite side
 LIMITS = ((-0.75, 0.75), (-0.75, 0.75), (0.0, 1.0))
 TICKS = (-0.5, 0.0, 0.5)  # metres, on the x and y axes
 TICK_SIZE, LABEL_SIZE, TITLE_SIZE = 9, 10, 11  # points, for figures about 8 inches wide
@@ -242,12 +243,14 @@ def add_legend(fig, legend: dict, rows: int = 1, fontsize: float = LABEL_SIZE) -
 
 
 def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT_DPI):
-    """Write a PNG of ``scene``: perspective and top views side by side, a legend of the colours
-    below. Returns the path."""
+    """Write a PNG of ``scene``: two views side by side, a legend of the colours below: a
+    perspective and, among obstacles (which may hide links behind them), the perspective from
+    the opposite side, else the view from above. Returns the path."""
     fig = plt.figure(figsize=(8.2, 4.7))
     limits = scene_limits(scene)
+    other = (BEHIND_VIEW, "from behind") if "obstacle" in scene.legend else (TOP_VIEW, "from above")
     with figure_saved(fig, path, dpi=dpi):
-        for i, (view, name) in enumerate(((VIEW, "perspective"), (TOP_VIEW, "from above"))):
+        for i, (view, name) in enumerate(((VIEW, "perspective"), other)):
             ax = fig.add_subplot(1, 2, i + 1, projection="3d")
             render(ax, scene, name, view, limits)
             ax.patch.set_alpha(0.0)  # neither view's background hides the other's labels
