@@ -89,6 +89,8 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     was; stale temporary files of dead processes in that folder are removed first.
     """
     path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"cannot write {path}: a folder of that name is in the way")
     path.parent.mkdir(parents=True, exist_ok=True)
     clear_stale(path.parent)
     partial = path.parent / PARTIAL
@@ -140,6 +142,8 @@ def check_out_dir(out: str | os.PathLike, option: str = "--out") -> Path:
         resolved = path.resolve()
         if any(resolved == root or root in resolved.parents for root in SPECIAL_ROOTS):
             raise ValueError(f"{option} {path} is in a special file system; choose a normal folder")
+        if path.is_symlink() and not path.exists():
+            raise ValueError(f"{option} {path} is a broken symbolic link, not a folder")
         if path.exists():
             if not path.is_dir():
                 raise ValueError(f"{option} {path} is a file, not a folder")
@@ -154,6 +158,9 @@ def check_out_dir(out: str | os.PathLike, option: str = "--out") -> Path:
     except OSError as exc:  # a name too long, a loop of links, ...
         shown = text if len(text) <= 80 else text[:77] + "..."
         raise ValueError(f"{option} {shown}: {exc.strerror or exc}") from None
+    except RuntimeError:  # Path.resolve on a loop of symbolic links
+        shown = text if len(text) <= 80 else text[:77] + "..."
+        raise ValueError(f"{option} {shown}: a loop of symbolic links; choose a folder") from None
     return path
 
 

@@ -88,7 +88,8 @@ def cmd_prm(args) -> int:
     from exercises import planar_prm
 
     say = _progress("prm")
-    plan = planar_prm.compute(args.map, args.n, args.k, args.seed, say, args.shortcut)
+    reference = planar_prm.REFERENCE_N if args.shortcut else None
+    plan = planar_prm.compute(args.map, args.n, args.k, args.seed, say, args.shortcut, reference)
     result = plan.result
     if result.success:
         say(f"path cost {result.cost:.4f} rad through {len(result.path)} configurations")
@@ -178,8 +179,15 @@ def _ur5e_query(args):
 
     if args.env not in QUERIES_DEG:
         raise ValueError(f"--env must be one of {sorted(QUERIES_DEG)}, got {args.env}")
-    options = ("env", "seed", "edge_check", "resolution")
-    return Query(start_deg=args.start, goal_deg=args.goal, **{o: getattr(args, o) for o in options})
+    if args.resolution is not None and args.edge_check != "local-planner":
+        raise ValueError(
+            f"--resolution {args.resolution:g} sets the local planner's step: it applies only "
+            "with --edge-check local-planner (certified edges check every configuration)"
+        )
+    options = {o: getattr(args, o) for o in ("env", "seed", "edge_check", "resolution")}
+    if options["resolution"] is None:
+        del options["resolution"]  # the Query's default
+    return Query(start_deg=args.start, goal_deg=args.goal, **options)
 
 
 def _ur5e_plan_done(args, plan) -> int:
@@ -192,6 +200,14 @@ def _ur5e_plan_done(args, plan) -> int:
     _done(*ur5e_planning.save(plan, args.out, figures=not args.no_gif, progress=say))
     if not plan.success:
         print(f"{plan.command}: no path found", file=sys.stderr)
+        return 1
+    if not plan.path_certified:
+        print(
+            f"{plan.command}: the path is not certified collision free (a local-planner edge "
+            f"is blind between configurations {plan.query.resolution:g} rad apart); "
+            "plan with --edge-check certified",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
@@ -300,9 +316,9 @@ def build_parser() -> OneLineParser:
     def add_map(p, name: str, text: str = "map JSON") -> None:
         opt(p, "--map", Path, ROOT / "twoD" / name, text)
 
-    def add_shortcut(p) -> None:
+    def add_shortcut(p, more: str = "") -> None:
         text = "also shorten the path by certified shortcuts (cost, time, dense re-check in JSON)"
-        p.add_argument("--shortcut", action="store_true", help=text)
+        p.add_argument("--shortcut", action="store_true", help=text + more)
 
     def add_k(p, default: str) -> None:
         text = f"neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default {default}; "
@@ -328,7 +344,7 @@ def build_parser() -> OneLineParser:
     opt(p, "--n", int, 700, "number of milestones (default 700)")
     add_k(p, "10logn")
     opt(p, "--seed", int, 0, "seed of the milestones (default 0)")
-    add_shortcut(p)
+    add_shortcut(p, "; and plan a reference roadmap of 5600 milestones to compare with")
     add_map(p, "map_mp.json")
 
     p = command("prm-study", cmd_prm_study, "P1/P2: PRM cost vs n and vs runtime (section 4.3)")
@@ -373,7 +389,8 @@ def build_parser() -> OneLineParser:
         text = "certified: whole edges proven collision free (default); local-planner: "
         text += "configurations --resolution apart (section 5.2.4)"
         opt(p, "--edge-check", str, "certified", text, choices=("certified", "local-planner"))
-        opt(p, "--resolution", float, 0.1, "local planner step, radians (default 0.1)")
+        text = "local planner step, radians (default 0.1; with --edge-check local-planner)"
+        opt(p, "--resolution", float, None, text)
         p.add_argument("--no-gif", action="store_true", help="skip the PNG and the GIF")
         add_shortcut(p)
         if name == "ur5e-prm":

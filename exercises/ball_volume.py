@@ -53,6 +53,7 @@ from scipy.special import gamma as gamma_function  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
 from outputs import figure_saved, write_json  # noqa: E402
+from twoD import checks  # noqa: E402
 
 DIMENSIONS = tuple(range(2, 11))
 EPSILONS = (0.2, 0.1, 0.01)
@@ -253,7 +254,7 @@ def compute(
     """
     d = _check_dimension(np.asarray(dims))
     eps = _check_eps(np.asarray(eps, dtype=float))
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(checks.integer(seed, "seed", minimum=0))
     eta = shell_fraction(d[None, :], eps[:, None])
     mc = [monte_carlo_shell_fraction(int(k), eps, n_samples, rng) for k in d]
     return BallVolumeStudy(

@@ -45,9 +45,13 @@ UR5E_LONGEST_EDGE = 2 * math.pi * math.sqrt(6)
 
 
 def _edge_configs(args) -> float:
-    if args.edge_check != "local-planner" or not args.resolution > 0:
+    if args.edge_check != "local-planner":
         return 0.0
-    return UR5E_LONGEST_EDGE / args.resolution
+    if args.resolution is None:  # the Query's default step
+        from exercises.ur5e_planning import Query
+
+        return UR5E_LONGEST_EDGE / Query.resolution
+    return UR5E_LONGEST_EDGE / args.resolution if args.resolution > 0 else 0.0
 
 
 BOUNDS: dict[str, tuple[Bound, ...]] = {

@@ -91,6 +91,8 @@ def load_samples(path) -> np.ndarray:
         array (pickled objects are never loaded), or its dtype, shape or values are wrong.
     """
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise ValueError(f"samples file {path} is not a regular file; {_EXPECTED}")
     if not path.is_file():
         raise FileNotFoundError(f"samples file {path} not found ({_EXPECTED})")
     with path.open("rb") as handle:

@@ -22,6 +22,9 @@ from twoD.environment import HERE, MapEnvironment
 from twoD.prm import PlanResult, PRMController, resolve_k
 
 MAP = HERE / "map_mp.json"
+# The milestones of the reference roadmap that ``--shortcut`` compares with: eight times the
+# example's 700, the same k rule and seed; how close a shortened sparse path comes to a dense one.
+REFERENCE_N = 5600
 
 
 @dataclass
@@ -38,6 +41,23 @@ class PlanarPlan:
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
     shortcut: shortcutting.ShortcutRun | None = None
     runtime_s_repeats: list | None = None
+    reference: dict | None = None
+
+
+def reference_plan(bb: BuildingBlocks2D, n: int, k_rule, seed: int) -> dict:
+    """A denser roadmap for the same query (one run, not timed): its n, k and cost, and the
+    cost of its path shortened (``exercises.shortcutting``); costs None without a path."""
+    env = bb.env
+    k = resolve_k(k_rule, n, bb.dof)
+    result = PRMController(env.start, env.goal, bb, seed=seed).plan(n, k)
+    short = shortcutting.run(result.path, bb, seed) if result.success else None
+    return {
+        "n": n,
+        "k": k,
+        "cost": result.cost,
+        "shortcut_cost": None if short is None else short.cost_after,
+        "shortcut_dense_valid": None if short is None else short.dense_valid_after,
+    }
 
 
 def compute(
@@ -47,10 +67,12 @@ def compute(
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
     shortcut: bool = False,
+    reference_n: int | None = None,
 ) -> PlanarPlan:
     """A fresh PRM of ``n`` milestones from the map's START to its GOAL, its path shortened too
-    when ``shortcut`` (``exercises.shortcutting``); ``progress`` is called with a line before
-    the work and one after."""
+    when ``shortcut`` (``exercises.shortcutting``), and with ``reference_n`` a denser roadmap's
+    path to compare with (``reference_plan``); ``progress`` is called with a line before the
+    work and one after each step."""
     env = MapEnvironment(map_path)
     if env.start is None or env.goal is None:
         raise ValueError(f"{map_path}: the map needs START and GOAL for the PRM")
@@ -72,12 +94,24 @@ def compute(
         short = shortcutting.run(result.path, bb, seed)
         if progress:
             progress(shortcutting.summary_line(short))
-    return PlanarPlan(Path(map_path), n, str(k_rule), k, seed, result, bb, short, list(times))
+    reference = None
+    if reference_n is not None:
+        if progress:
+            progress(f"reference: n = {reference_n}, the same rule and seed ...")
+        reference = reference_plan(bb, reference_n, k_rule, seed)
+        if progress:
+            progress(
+                f"reference: k = {reference['k']}, cost {reference['cost']}, shortened "
+                f"{reference['shortcut_cost']}"
+            )
+    return PlanarPlan(
+        Path(map_path), n, str(k_rule), k, seed, result, bb, short, list(times), reference
+    )
 
 
 def to_json(plan: PlanarPlan) -> dict:
-    """Content of ``prm.json``: the settings, the outcome, the path (radians) and the k rule's
-    label in the writeup (``k_rule_tex``)."""
+    """Content of ``prm.json``: the settings, the outcome, the path (radians), the k rule's
+    label in the writeup (``k_rule_tex``), and when computed the shortcut and the reference."""
     result = plan.result
     times = plan.runtime_s_repeats or [result.runtime_s]
     return {
@@ -97,6 +131,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "path": None if result.path is None else result.path.tolist(),
         "k_rule_tex": rule_labels(plan.k_rule)["tex"],
         **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),
+        **({} if plan.reference is None else {"reference": plan.reference}),
     }
 
 

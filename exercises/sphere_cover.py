@@ -62,6 +62,7 @@ from scipy.integrate import quad  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
 from outputs import figure_saved, write_json  # noqa: E402
+from twoD import checks  # noqa: E402
 
 LENGTH = 10.0  # cylinder length in units of its radius r
 SPHERE_COUNTS = (1, 2, 5, 10)
@@ -238,8 +239,9 @@ def compute(
     seed : int
         Seed of the generator shared by all checks.
     """
-    if n_points < 1 or n_volume < 1:
-        raise ValueError(f"sample counts must be >= 1, got {n_points} and {n_volume}")
+    n_points = checks.positive_int(n_points, "n_points")
+    n_volume = checks.positive_int(n_volume, "n_volume")
+    seed = checks.integer(seed, "seed", minimum=0)
     rng = np.random.default_rng(seed)
     results = []
     for k in counts:

@@ -12,7 +12,7 @@ the same path again; ``runtime_s`` is the median of the repeats, ``runtime_s_rep
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +47,7 @@ class Query:
     edge_check : str
         One of ``EDGE_CHECKS``.
     resolution : float
-        Local-planner step, radians.
+        Local-planner step, radians (used by local-planner edges only).
     """
 
     env: int = 1
@@ -108,6 +108,10 @@ class UR5ePlan:
         The path shortened by ``exercises.shortcutting`` when asked for.
     runtime_s_repeats : list of float or None
         The seconds of every repeat of the run (None: the one ``runtime_s``).
+    path_certified : bool or None
+        Whether every edge of the path is certified collision free (``certified_blocks``): True
+        by construction with certified edges; with local-planner edges, checked after planning
+        (a local-planner edge is blind between its configurations). None without a path.
     """
 
     command: str
@@ -124,11 +128,14 @@ class UR5ePlan:
     bb: BuildingBlocks3D | None = field(default=None, repr=False, compare=False)
     shortcut: shortcutting.ShortcutRun | None = None
     runtime_s_repeats: list | None = None
+    path_certified: bool | None = None
 
     def shortened(self, progress: Callable[[str], None] | None = None) -> UR5ePlan:
-        """This plan with its path shortened (``exercises.shortcutting``), if it has one."""
+        """This plan with its path shortened (``exercises.shortcutting``) by certified edges, if
+        it has one."""
         if self.path is not None:
-            self.shortcut = shortcutting.run(self.path, self.bb, self.query.seed)
+            bb = certified_blocks(self.query, self.bb)
+            self.shortcut = shortcutting.run(self.path, bb, self.query.seed)
             if progress:
                 progress(shortcutting.summary_line(self.shortcut))
         return self
@@ -142,11 +149,31 @@ class UR5ePlan:
         return self.command.replace("-", "_")
 
 
+def certified_blocks(query: Query, bb: BuildingBlocks3D | None = None) -> BuildingBlocks3D:
+    """Building blocks of ``query``'s environment whose edge check is certified: ``bb`` itself
+    when its query plans with certified edges, else new ones."""
+    if query.edge_check == "certified" and bb is not None:
+        return bb
+    return replace(query, edge_check="certified").blocks()
+
+
+def path_certified(query: Query, path: np.ndarray | None, bb=None) -> bool | None:
+    """Whether every edge of ``path`` (m, 6) [rad] is certified collision free (None without a
+    path): True by construction when ``query`` plans with certified edges, else checked."""
+    if path is None:
+        return None
+    if query.edge_check == "certified" or len(path) < 2:
+        return True
+    edges = certified_blocks(query, bb).certified_edge_validity_checker(path[:-1], path[1:])
+    return bool(np.all(edges))
+
+
 def _plan(command: str, query: Query, bb, settings: dict, timed, edges, iterations=None):
     """The UR5ePlan of a planner's repeated run ``timed`` (``timing.repeat``: the first result,
     with path, cost, runtime_s, nodes, and the seconds of every repeat)."""
     result, times = timed
     start, goal = query.configurations()
+    path = None if result.path is None else np.asarray(result.path)
     return UR5ePlan(
         command=command,
         query=query,
@@ -161,6 +188,7 @@ def _plan(command: str, query: Query, bb, settings: dict, timed, edges, iteratio
         iterations=iterations,
         bb=bb,
         runtime_s_repeats=list(times),
+        path_certified=path_certified(query, path, bb),
     )
 
 
@@ -227,8 +255,9 @@ def compute_rrt(
 
 
 def to_json(plan: UR5ePlan) -> dict:
-    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query, settings, path and sizes,
-    then what the writeup derives: for the PRM the k rule's TeX label (``k_rule_tex``); the
+    """Content of ``ur5e_prm.json`` / ``ur5e_rrt.json``: the query (``resolution`` None with
+    certified edges, which do not use it), settings, path, ``path_certified`` and sizes, then
+    what the writeup derives: for the PRM the k rule's TeX label (``k_rule_tex``); the
     straight motion's cost start -> goal in the planner's metric (``straight_cost``,
     ``BuildingBlocks3D.compute_distance``) and the path's cost over it (``detour_ratio``, None
     without a path)."""
@@ -240,8 +269,9 @@ def to_json(plan: UR5ePlan) -> dict:
         **plan.settings,
         "seed": plan.query.seed,
         "edge_check": plan.query.edge_check,
-        "resolution": plan.query.resolution,
+        "resolution": plan.query.resolution if plan.query.edge_check == "local-planner" else None,
         "success": plan.success,
+        "path_certified": plan.path_certified,
         "path": None if plan.path is None else plan.path.tolist(),
         "cost": plan.cost,
         "runtime_s": plan.runtime_s,

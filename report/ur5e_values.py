@@ -219,7 +219,12 @@ def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     v[f"{p}.nodes"] = integer(need(data, "nodes", src))
     v[f"{p}.edges"] = integer(need(data, "edges", src))
     v[f"{p}.waypoints"] = str(len(need(data, "path", src)))
-    v[f"{p}.resolution"] = f"{float(need(data, 'resolution', src)):g}"
+    if data.get("path_certified") is False:
+        raise Malformed(
+            f"{src.file}: its path is not certified collision free; rerun python run.py "
+            f"{src.command} with certified edges"
+        )
+    v[f"{p}.resolution"] = or_dash(need(data, "resolution", src), lambda r: f"{float(r):g}")
     check = str(data.get("edge_check", "local-planner"))
     known = check in ("certified", "local-planner")
     v[f"{p}.edgecheck"] = check if known else rf"\texttt{{{check}}}"

@@ -18,7 +18,13 @@ import pytest
 
 import run
 from exercises import ur5e_planning
-from tests.threeD.ur5e_paths import CONF1, CONF2, assert_valid_path, blocks
+from tests.threeD.ur5e_paths import (
+    CONF1,
+    CONF2,
+    assert_valid_path,
+    blocks,
+    first_colliding_segment,
+)
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import QUERIES_DEG, Environment
 from threeD.kinematics import Transform, UR5e_PARAMS
@@ -423,6 +429,29 @@ def test_subcommand_with_own_start_and_goal_in_env_2(tmp_path):
     assert_valid_path(path, 2, np.deg2rad(goal), np.deg2rad(start))
 
 
+def test_a_local_planner_path_through_the_wall_is_not_passed_off_as_valid(tmp_path, capsys):
+    # At a 2 rad resolution a local-planner edge checks only its end points: the RRT's path
+    # crosses the wall, and the run must say so (exit 1), not report a path (exit 0).
+    argv = ["ur5e-rrt", "--p-bias", "0", "--edge-check", "local-planner", "--resolution", "2"]
+    assert cli([*argv, "--no-gif", "--out", str(tmp_path)]) == 1
+    assert "not certified collision free" in capsys.readouterr().err
+    data = read_json(tmp_path / "ur5e_rrt.json")
+    assert data["success"] is True and data["path_certified"] is False
+    # A dense re-check finds the collision.
+    assert first_colliding_segment(np.asarray(data["path"]), 1) is not None
+    # With certified edges (the default) the path is certified and the run succeeds.
+    assert cli(["ur5e-rrt", "--p-bias", "0", "--no-gif", "--out", str(tmp_path)]) == 0
+    data = read_json(tmp_path / "ur5e_rrt.json")
+    assert data["path_certified"] is True and data["resolution"] is None
+
+
+def test_a_folder_in_the_way_of_an_output_file_is_one_line(tmp_path, capsys):
+    (tmp_path / "arm.json").mkdir()
+    assert cli(["arm", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "arm.json: a folder of that name is in the way" in err
+
+
 def test_subcommand_without_a_path_exits_1_and_says_so(tmp_path, capsys):
     assert cli(["ur5e-rrt", "--max-iterations", "1", "--no-gif", "--out", str(tmp_path)]) == 1
     data = read_json(tmp_path / "ur5e_rrt.json")
@@ -482,6 +511,14 @@ HOSTILE = [
     (["arm", "--map", "{tmp}/bool_start.json"], "START must be a list of numbers"),
     (["arm", "0.1", "0.2", "0.3", "1e400"], "joint angles must be finite numbers"),
     (["ur5e", "1e309", "0", "0", "0", "0", "0"], "must be finite joint angles"),
+    (["ur5e", "0", "0", "0", "0", "0", "0", "--inflation", "1e308"], "inflation_factor must be"),
+    (["arm", "--map", "{tmp}/twice.json"], "key 'WIDTH' appears twice"),
+    (["arm", "--map", "{tmp}/huge.json"], "at most 1e\\+09 map units"),
+    (["inflation-study", "--samples-file", "{tmp}"], "is not a regular file"),
+    # Options that would be ignored, and unclear messages.
+    (["ur5e-prm", "--resolution", "0.05", "--no-gif"], "applies only with --edge-check local"),
+    (["ball-volume", "--seed", "-1"], "seed must be an integer >= 0, got -1"),
+    (["sphere-cover", "--samples", "0"], "n_points must be a positive integer, got 0"),
     # Output folders that are not normal writable folders (the case's own folder stays as is).
     (["arm", "--out", ""], "--out must name a folder, got an empty path"),
     (["arm", "--out", "/dev"], "special file system"),
@@ -489,6 +526,8 @@ HOSTILE = [
     (["arm", "--out", "{tmp}/a_file/out"], "which is a file"),
     (["arm", "--out", "{tmp}/a_file"], "is a file, not a folder"),
     (["arm", "--out", "{tmp}/" + LONG_NAME], "File name too long"),
+    (["arm", "--out", "{tmp}/loop_a"], "a loop of symbolic links"),
+    (["arm", "--out", "{tmp}/dangling"], "is a broken symbolic link"),
 ]  # fmt: skip
 
 
@@ -505,6 +544,11 @@ def hostile_runs(tmp_path_factory):
     bad_start = {**good, "OBSTACLES": [], "START": [True, 0, 0, 0]}
     (base / "bool_start.json").write_text(json.dumps(bad_start))
     (base / "a_file").write_text("not a folder")
+    (base / "twice.json").write_text('{"WIDTH": 300, "WIDTH": 200, "HEIGHT": 300, "OBSTACLES": []}')
+    (base / "huge.json").write_text(json.dumps({**good, "WIDTH": 10**26, "OBSTACLES": []}))
+    (base / "loop_a").symlink_to(base / "loop_b")
+    (base / "loop_b").symlink_to(base / "loop_a")
+    (base / "dangling").symlink_to(base / "nowhere")
 
     def one(case):
         i, (argv, _) = case

@@ -124,6 +124,11 @@ class BuildingBlocks3D:
         self.transform = Transform.of(transform)
         self.ur_params = UR5e_PARAMS.from_fields(ur_params)
         _check_same_arm(self.ur_params, self.transform)
+        if not (hasattr(env, "obstacles") and hasattr(env, "radius")):
+            raise ValueError(
+                "env must be an Environment (obstacle spheres: obstacles and radius), got "
+                f"{type(env).__name__}"
+            )
         self.env = env
         self.local_check = LocalPlannerEdges()
         self.resolution = resolution
@@ -252,10 +257,9 @@ class BuildingBlocks3D:
         float or ndarray, shape (N,)
             Distance in weighted radians.
         """
-        a, single_a = as_conf_batch(conf1, name="conf1")
-        b, single_b = as_conf_batch(conf2, name="conf2")
+        a, b, single = checks.configuration_pair(conf1, conf2, 6, ("conf1", "conf2"))
         d = np.sqrt(((a - b) ** 2) @ self.metric_weights)
-        return float(d[0]) if single_a and single_b else d
+        return float(d[0]) if single else d
 
     def edge_cost(self, conf1, conf2):
         """The cost of the edge conf1 -> conf2: ``compute_distance(conf1, conf2)``."""

@@ -25,7 +25,7 @@ PROG = "exercise_5_graph.py"
 
 
 def build_parser() -> OneLineParser:
-    parser = OneLineParser(prog=PROG, description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog=PROG, description=__doc__.split("\n\n")[0])
     parser.add_argument("--samples", type=int, default=None, help="first N samples (default all)")
     parser.add_argument(
         "--samples-file",

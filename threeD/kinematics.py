@@ -14,6 +14,7 @@ if not __package__:  # imported as a plain module from inside threeD/, as the co
     _flat.adopt(__name__)
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -265,9 +266,24 @@ class Transform:
         dict str -> ndarray, shape (n_link, 3)
             Each link's ``local_sphere_coords`` mapped by that link's 4x4, metres.
         """
+        if not isinstance(trans_matrix, Mapping) or set(self.frame_list) - set(trans_matrix):
+            raise ValueError(
+                f"trans_matrix must map every link of {self.frame_list} to its 4x4 pose, got "
+                f"{type(trans_matrix).__name__}"
+                + (
+                    f" keys {sorted(map(str, trans_matrix))}"
+                    if isinstance(trans_matrix, Mapping)
+                    else ""
+                )
+            )
         out = {}
         for link in self.frame_list:
-            pose = np.asarray(trans_matrix[link], dtype=float)
+            try:
+                pose = np.asarray(trans_matrix[link], dtype=float)
+            except (TypeError, ValueError):
+                pose = None
+            if pose is None or pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+                raise ValueError(f"trans_matrix[{link!r}] must be a finite 4x4 pose")
             out[link] = (np.array(self.local_sphere_coords[link]) @ pose.T)[:, :3]
         return out
 

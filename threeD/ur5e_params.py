@@ -73,13 +73,19 @@ def _positive(value, name: str) -> float:
     return checks.positive(value, name, "a positive finite number")
 
 
+# The largest inflation factor: spheres 100 times the links' minimum radii are metres wide, far
+# past any model of the arm (the model collides with itself everywhere from about 1.8 on).
+MAX_INFLATION = 100.0
+
+
 class UR5e_PARAMS:
     """Geometry of the UR5e and its sphere model.
 
     Parameters
     ----------
     inflation_factor : float
-        Sphere radius used = minimum radius x inflation_factor; must be positive (default 1.0).
+        Sphere radius used = minimum radius x inflation_factor; in (0, ``MAX_INFLATION``]
+        (default 1.0).
     tool_lenght, tool_length : float, optional
         Length of the tool along the wrist_3 z axis, metres (default 0.135, a gripper). The
         first spelling is the course's; ``tool_length``, when given, is used instead (giving
@@ -121,7 +127,12 @@ class UR5e_PARAMS:
                 f"(got {tool_lenght!r} and {tool_length!r})"
             )
         tool = tool_lenght if tool_length is None else tool_length
-        self.inflation_factor = _positive(inflation_factor, "inflation_factor")
+        self.inflation_factor = checks.number(
+            inflation_factor,
+            "inflation_factor",
+            f"a number in (0, {MAX_INFLATION:g}]",
+            lambda f: 0 < f <= MAX_INFLATION,
+        )
         self.tool_length = _positive(tool, "tool_length")
         half_pi = np.pi / 2
         self.ur_DH = [

@@ -104,11 +104,12 @@ class BuildingBlocks2D:
     # --- distance ------------------------------------------------------------------------------
 
     def compute_distance(self, prev_config, next_config):
-        """Joint-space Euclidean distance, radians: (4,), (4,) -> float; (N, 4) -> (N,)."""
-        a = np.asarray(prev_config, dtype=float)
-        b = np.asarray(next_config, dtype=float)
+        """Joint-space Euclidean distance, radians: (4,), (4,) -> float; (N, 4) with (N, 4) or
+        (4,) -> (N,)."""
+        names = ("prev_config", "next_config")
+        a, b, single = checks.configuration_pair(prev_config, next_config, self.dof, names)
         d = np.sqrt(np.sum(self.metric_weights * (a - b) ** 2, axis=-1))
-        return float(d) if np.ndim(d) == 0 else d
+        return float(d[0]) if single else d
 
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` (a list of
@@ -139,6 +140,11 @@ class BuildingBlocks2D:
         which for two angles of [-pi, pi] is the course's single +-2 pi correction.
         """
         total = np.asarray(link_angle, dtype=float) + np.asarray(given_angle, dtype=float)
+        if not np.all(np.isfinite(total)):
+            raise ValueError(
+                f"link_angle and given_angle must be finite angles in radians, got {link_angle!r} "
+                f"and {given_angle!r}"
+            )
         turns = np.where(np.abs(total) > np.pi, np.round(total / (2 * np.pi)), 0.0)
         out = total - 2 * np.pi * turns
         return float(out) if out.ndim == 0 else out

@@ -89,13 +89,19 @@ def vector(value, name: str, length: int | None = None) -> np.ndarray:
     return vec
 
 
+# Joint angles beyond this many radians are refused: there a float angle keeps too few digits
+# for its sine and cosine (at 1e17 rad none), so no answer about it would mean anything.
+MAX_ABS_ANGLE = 1e6
+
+
 def configurations(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     """``q`` as a finite float (N, dof) batch of joint angles, and whether it was one
     configuration.
 
     Accepted: one configuration (dof,), a (dof, 1) column (the course's inverse kinematics
     returns its solutions as matrix columns) or a batch (N, dof), N >= 0; of numbers (strings,
-    bools and complex values are refused, not converted) that are finite.
+    bools and complex values are refused, not converted) that are finite and at most
+    ``MAX_ABS_ANGLE`` radians in size.
     """
     try:
         arr = np.asarray(q)
@@ -116,4 +122,20 @@ def configurations(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     if not np.all(np.isfinite(arr)):
         bad = arr[~np.isfinite(arr)][0]
         raise ValueError(f"{name} must be finite joint angles in radians, got {bad}")
+    if np.any(np.abs(arr) > MAX_ABS_ANGLE):
+        bad = arr[np.abs(arr) > MAX_ABS_ANGLE][0]
+        raise ValueError(f"{name} must be joint angles within +-{MAX_ABS_ANGLE:g} rad, got {bad:g}")
     return arr, single
+
+
+def configuration_pair(a, b, dof: int, names=("a", "b")) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Two arguments of ``configurations`` that pair up: batches (N, dof) and (M, dof) with
+    N == M or one of them a single configuration, and whether both were single."""
+    qa, single_a = configurations(a, dof, names[0])
+    qb, single_b = configurations(b, dof, names[1])
+    if len(qa) != len(qb) and 1 not in (len(qa), len(qb)):
+        raise ValueError(
+            f"{names[0]} and {names[1]} must hold as many configurations, or one of them one; "
+            f"got {len(qa)} and {len(qb)}"
+        )
+    return qa, qb, single_a and single_b

@@ -15,6 +15,7 @@ can be checked with the validators below, so every map goes through the same che
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +29,8 @@ HERE = Path(__file__).resolve().parent
 
 # Largest map file read (bytes): a map is a few kilobytes; this refuses a device or a huge file.
 MAX_MAP_BYTES = 10 * 2**20
+# Largest WIDTH and HEIGHT (map units): whole numbers far below float's exact-integer range.
+MAX_MAP_SIZE = 1e9
 
 
 def read_json(path: str | Path) -> dict:
@@ -35,10 +38,13 @@ def read_json(path: str | Path) -> dict:
 
     Raises FileNotFoundError naming the path when it does not exist, and ValueError when it is
     not a regular file (a folder, a device such as /dev/zero), is larger than MAX_MAP_BYTES, is
-    not UTF-8 JSON (with line and column), is nested too deeply, or is not an object.
+    not UTF-8 JSON (with line and column), is nested too deeply, gives a key twice in one object,
+    or is not an object.
     """
     path = Path(path)
     if not path.exists():
+        if path.is_symlink():
+            raise FileNotFoundError(f"map file not found: {path} is a broken link or a link loop")
         raise FileNotFoundError(f"map file not found: {path}")
     if not path.is_file():
         raise ValueError(f"{path} is not a regular file; expected a JSON map")
@@ -46,7 +52,7 @@ def read_json(path: str | Path) -> dict:
     if size > MAX_MAP_BYTES:
         raise ValueError(f"{path} has {size:,} bytes; a map file has at most {MAX_MAP_BYTES:,}")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = json.loads(path.read_text(encoding="utf-8"), object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as exc:
         raise ValueError(
             f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
@@ -55,9 +61,22 @@ def read_json(path: str | Path) -> dict:
         raise ValueError(f"{path}: not UTF-8 text; expected a JSON map") from None
     except RecursionError:
         raise ValueError(f"{path}: JSON nested too deeply to be a map") from None
+    except ValueError as exc:  # a key given twice (_unique_keys)
+        raise ValueError(f"{path}: {exc}") from None
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a JSON object with keys WIDTH, HEIGHT, OBSTACLES")
     return data
+
+
+def _unique_keys(pairs: list) -> dict:
+    """A JSON object's pairs as a dict; ValueError on a key given twice (which would else
+    silently keep the last value)."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"key {key!r} appears twice in one JSON object")
+        out[key] = value
+    return out
 
 
 def as_number(value, name: str, positive: bool = False) -> float:
@@ -134,6 +153,8 @@ class MapEnvironment:
     """
 
     def __init__(self, json_file: str | Path = HERE / "map_mp.json", dof: int = 4):
+        if not isinstance(json_file, (str, os.PathLike)):
+            raise ValueError(f"json_file must be a path to a JSON map, got {json_file!r}")
         self.path = Path(json_file)
         data = read_json(self.path)
         self.data = data
@@ -146,6 +167,11 @@ class MapEnvironment:
         height = as_number(data["HEIGHT"], f"{where}: HEIGHT", positive=True)
         if width <= 1 or height <= 1:
             raise ValueError(f"{where}: WIDTH and HEIGHT must exceed 1, got {width}, {height}")
+        if max(width, height) > MAX_MAP_SIZE:
+            raise ValueError(
+                f"{where}: WIDTH and HEIGHT must be at most {MAX_MAP_SIZE:g} map units, got "
+                f"{width:g}, {height:g}"
+            )
         for key, value in (("WIDTH", width), ("HEIGHT", height)):
             if not value.is_integer():
                 raise ValueError(f"{where}: {key} must be a whole number of map units, got {value}")

@@ -35,6 +35,8 @@ from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule  # noqa: F401
 
 # Edges are validated in batches of this many, to bound the memory of the batch checker.
 EDGE_BATCH = 50_000
+# The most milestones one request samples: 10 million configurations, hundreds of MB.
+MAX_MILESTONES = 10_000_000
 # Largest batch of random configurations drawn at once by gen_coords.
 SAMPLE_BATCH = 200_000
 # Node ids of the query end points; milestones get ids 2, 3, ...
@@ -139,10 +141,12 @@ class PRMController:
         Raises
         ------
         ValueError
-            If n is not a positive integer, or if valid configurations are so rare that fewer than n
-            were found among 1000 n + 10**6 samples.
+            If n is not a positive integer of at most ``MAX_MILESTONES``, or if valid
+            configurations are so rare that fewer than n were found among 1000 n + 10**6 samples.
         """
         n = _positive_int(n, "n")
+        if n > MAX_MILESTONES:
+            raise ValueError(f"n must be at most {MAX_MILESTONES:,} milestones, got {n:,}")
         limits = np.asarray(self.bb.limits, dtype=float)
         if limits.shape != (self.dof, 2) or not np.all(limits[:, 0] <= limits[:, 1]):
             raise ValueError(f"limits must be {self.dof} rows [low, high], got {limits.tolist()}")
@@ -416,6 +420,11 @@ class PRMController:
         base_number = _positive_int(base_number, "base_number")
         how_many_to_add = _positive_int(how_many_to_add, "how_many_to_add")
         num_searches = _positive_int(num_searches, "num_searches")
+        if base_number + (num_searches - 1) * how_many_to_add > MAX_MILESTONES:
+            raise ValueError(
+                f"create_graph({base_number}, {how_many_to_add}, {num_searches}) would need more "
+                f"than {MAX_MILESTONES:,} milestones"
+            )
         ns = [base_number + i * how_many_to_add for i in range(num_searches)]
         out = {rule: {"n": [], "k": [], "cost": [], "runtime_s": []} for rule in SPEC_K_RULES}
         for run in self.sweep(ns, SPEC_K_RULES):

@@ -69,6 +69,9 @@ class RRTPlanner:
         self.max_step = checks.positive(max_step, "max_step")
         self.max_iterations = checks.positive_int(max_iterations, "max_iterations")
         self.sampler = goal_biased_sampler(bb.limits, p_bias, seed) if sampler is None else sampler
+        # With p_bias = 1 every sample is the goal: once an extension towards it is blocked, every
+        # later sample repeats that extension, so the search stops there.
+        self.goal_only = sampler is None and p_bias == 1
 
     def _check_conf(self, conf, name: str) -> np.ndarray:
         q = np.asarray(conf, dtype=float)
@@ -96,7 +99,9 @@ class RRTPlanner:
         return None
 
     def plan(self, progress: Callable[[int, int], None] | None = None) -> PlanResult:
-        """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn.
+        """Grow the tree until the goal joins it or ``max_iterations`` samples are drawn (with
+        ``p_bias`` = 1, until the first blocked extension towards the goal: all later ones repeat
+        it).
 
         ``progress(iterations, nodes)``, when given, is called every ``PROGRESS_EVERY`` samples.
         The result has the tree (``tree``, nodes - 1 edges) and the samples drawn
@@ -117,6 +122,8 @@ class RRTPlanner:
                 continue
             new = self.extend(near, target, dist)
             if not self.bb.edge_validity_checker(near, new):
+                if self.goal_only:
+                    break
                 continue
             new_id = tree.add_vertex(new, near_id, float(self.bb.compute_distance(near, new)))
             goal_id = new_id if np.array_equal(new, goal) else self._join_goal(tree, new_id)

@@ -6,6 +6,7 @@ import pytest
 
 from exercises import arm_check, planar_prm
 from twoD.environment import MapEnvironment
+from twoD.prm import PRMController
 
 
 def test_arm_check_defaults_to_the_maps_start(tmp_path):
@@ -45,3 +46,17 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     assert data["runtime_s"] == sorted(data["runtime_s_repeats"])[2]
     assert data["runtime_min_s"] == min(data["runtime_s_repeats"])
     assert data["k_rule_tex"] == r"\texttt{1}"  # a plain number, not a rule of the table
+
+
+def test_the_reference_is_a_denser_plan_of_the_same_query_and_seed(tmp_path):
+    lines = []
+    plan = planar_prm.compute(n=300, seed=1, progress=lines.append, reference_n=600)
+    ref = plan.reference
+    assert (ref["n"], ref["k"]) == (600, 64)  # k = ceil(10 ln 600)
+    again = PRMController(plan.bb.env.start, plan.bb.env.goal, plan.bb, seed=1)
+    assert ref["cost"] == again.plan(600, 64).cost  # the same run, by its seed
+    assert ref["shortcut_cost"] <= ref["cost"] and ref["shortcut_dense_valid"]
+    assert lines[-2] == "reference: n = 600, the same rule and seed ..."
+    data = planar_prm.to_json(plan)
+    assert data["reference"] == ref and "shortcut" not in data
+    assert "reference" not in planar_prm.to_json(planar_prm.compute(n=300, seed=1))

@@ -10,12 +10,13 @@ from threeD.environment import QUERIES_DEG, query
 
 PRM_KEYS = [
     "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
-    "success", "path", "cost", "runtime_s", "runtime_s_repeats", "runtime_min_s", "runtime_max_s",
-    "nodes", "edges", "k_rule_tex", "straight_cost", "detour_ratio",
+    "success", "path_certified", "path", "cost", "runtime_s", "runtime_s_repeats", "runtime_min_s",
+    "runtime_max_s", "nodes", "edges", "k_rule_tex", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 RRT_KEYS = [
     "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
-    "edge_check", "resolution", "success", "path", "cost", "runtime_s", "runtime_s_repeats",
+    "edge_check", "resolution", "success", "path_certified", "path", "cost", "runtime_s",
+    "runtime_s_repeats",
     "runtime_min_s", "runtime_max_s", "iterations", "nodes", "edges", "straight_cost",
     "detour_ratio",
 ]  # fmt: skip
@@ -27,6 +28,8 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
     data = up.to_json(prm)
     assert list(data) == PRM_KEYS
     assert (data["n"], data["k_rule"], data["k"], data["cost"]) == (1, "1", 1, None)
+    # No path, nothing to certify; certified edges record no resolution (they use none).
+    assert data["path_certified"] is None and data["resolution"] is None
     # Repeated by the timing rule; the reported time is the median of the repeats.
     assert data["runtime_s"] == pytest.approx(np.median(data["runtime_s_repeats"]))
     assert 2 <= len(data["runtime_s_repeats"]) <= 5
