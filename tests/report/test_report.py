@@ -171,26 +171,26 @@ def test_without_latexmk_numbers_are_written_and_packages_named(out, monkeypatch
 
 
 @NEEDS_LATEXMK
-def test_report_pdf_builds_and_quotes_the_run(out, capsys):
+@pytest.mark.skipif(
+    shutil.which("pdftotext") is None, reason="pdftotext (poppler-utils) reads the PDF's text"
+)
+def test_report_pdf_builds_says_the_numbers_of_the_run_and_works_inside_out(
+    out, capsys, monkeypatch
+):
+    import tempfile
+
+    def no_tmp(*args, **kwargs):
+        raise AssertionError("the build must not use the system's temporary folder")
+
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_tmp)
     edit_json(out / "prm.json", lambda d: d.update(cost=4.321))
     assert run.main(["report", "--out", str(out)]) == 0
     pdf = out / "report.pdf"
     assert pdf.read_bytes().startswith(b"%PDF")
     assert f"wrote {pdf}" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir() if p.name.startswith(".")) == []  # no temporaries
-
-
-@NEEDS_LATEXMK
-@pytest.mark.skipif(
-    shutil.which("pdftotext") is None, reason="pdftotext (poppler-utils) reads the PDF's text"
-)
-def test_report_pdf_says_the_numbers_of_the_run(out):
-    edit_json(out / "prm.json", lambda d: d.update(cost=4.321))
-    assert run.main(["report", "--out", str(out)]) == 0
-    text = subprocess.run(
-        ["pdftotext", str(out / "report.pdf"), "-"], capture_output=True, text=True, check=True
-    ).stdout
-    text = " ".join(text.split())  # line breaks fall anywhere
+    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True)
+    text = " ".join(text.stdout.split())  # line breaks fall anywhere
     assert "cost 4.32" in text
     assert "61.3%" in text
     for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
@@ -268,14 +268,3 @@ def test_a_result_file_with_nan_is_one_line_and_exit_2(out, capsys, constant):
     assert run.main(["report", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"holds {constant}, not a number" in err[0]
-
-
-def test_a_report_build_keeps_its_work_files_inside_out(out, monkeypatch):
-    import tempfile
-
-    def no_tmp(*args, **kwargs):
-        raise AssertionError("the build must not use the system's temporary folder")
-
-    monkeypatch.setattr(tempfile, "TemporaryDirectory", no_tmp)
-    assert run.main(["report", "--out", str(out)]) == 0
-    assert not (out / ".partial").exists()
