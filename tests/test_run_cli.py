@@ -532,11 +532,8 @@ HOSTILE = [
 
 
 @pytest.fixture(scope="module")
-def hostile_runs(tmp_path_factory):
-    """Run every HOSTILE case in its own real process, four at a time; return, per case, the
-    process and the listing of its output folder before and after."""
-    from concurrent.futures import ThreadPoolExecutor
-
+def hostile_files(tmp_path_factory) -> Path:
+    """The scratch folder ``{tmp}`` of the HOSTILE cases, with their bad maps and links."""
     base = tmp_path_factory.mktemp("hostile")
     (base / "deep.json").write_text('{"WIDTH": ' + "[" * 100_000 + "]" * 100_000 + "}")
     good = {"WIDTH": 300, "HEIGHT": 300}
@@ -549,32 +546,32 @@ def hostile_runs(tmp_path_factory):
     (base / "loop_a").symlink_to(base / "loop_b")
     (base / "loop_b").symlink_to(base / "loop_a")
     (base / "dangling").symlink_to(base / "nowhere")
-
-    def one(case):
-        i, (argv, _) = case
-        out = base / f"out{i}"
-        out.mkdir()
-        (out / "sentinel.txt").write_text("kept")
-        argv = [a.replace("{tmp}", str(base)) for a in argv]
-        if "--out" not in argv:
-            argv += ["--out", str(out)]
-        before = sorted(p.name for p in out.iterdir())
-        proc = run_process(argv, cwd=out)  # --out "" would write into the working folder
-        after = sorted(p.name for p in out.iterdir())
-        return proc, before, after, (out / "sentinel.txt").read_text()
-
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        return list(pool.map(one, enumerate(HOSTILE)))
+    return base
 
 
 @pytest.mark.parametrize("case", range(len(HOSTILE)), ids=[" ".join(c[0])[:60] for c in HOSTILE])
-def test_hostile_input_is_one_line_exit_2_and_changes_nothing(hostile_runs, case):
-    proc, before, after, sentinel = hostile_runs[case]
-    lines = proc.stderr.strip().splitlines()
-    assert proc.returncode == 2, (proc.returncode, proc.stderr[-800:])
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr[-800:]
-    assert lines[0].startswith("run.py ") and re.search(HOSTILE[case][1], lines[0]), lines[0]
-    assert after == before == ["sentinel.txt"] and sentinel == "kept"
+def test_hostile_input_is_one_line_exit_2_and_changes_nothing(
+    hostile_files, case, tmp_path, monkeypatch, capsys
+):
+    # run.main in this process, as `python run.py` calls it (test_bad_map_in_a_real_process shows
+    # that a real process prints the same one line); --out "" would write into the working
+    # folder, so that is the case's own folder.
+    argv, pattern = HOSTILE[case]
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "sentinel.txt").write_text("kept")
+    argv = [a.replace("{tmp}", str(hostile_files)) for a in argv]
+    if "--out" not in argv:
+        argv += ["--out", str(out)]
+    monkeypatch.chdir(out)
+    status = cli(argv)
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert status == 2, (status, err[-800:])
+    assert len(lines) == 1 and "Traceback" not in err, err[-800:]
+    assert lines[0].startswith("run.py ") and re.search(pattern, lines[0]), lines[0]
+    assert sorted(p.name for p in out.iterdir()) == ["sentinel.txt"]
+    assert (out / "sentinel.txt").read_text() == "kept"
 
 
 # --- interrupts, kills and two runs at once -------------------------------------------------------
