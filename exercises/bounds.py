@@ -86,7 +86,8 @@ BOUNDS: dict[str, tuple[Bound, ...]] = {
         ),
     ),
     "ur5e-rrt": (
-        Bound("samples (--max-iterations)", 2e5, lambda a: a.max_iterations),
+        # Up to about 5 ms a sample with certified edges (p_bias near 1, a blocked goal): 4 min.
+        Bound("samples (--max-iterations)", 5e4, lambda a: a.max_iterations),
         Bound(
             "configurations per local-planner edge (15.4 rad / --resolution)", 1e5, _edge_configs
         ),

@@ -501,6 +501,7 @@ HOSTILE = [
     (["prm-study", "--seeds", "1000"], "seeds \\(about 6 s each\\) = 1,000"),
     (["ur5e-prm", "--n", "100000", "--no-gif"], "milestones n = 100,000"),
     (["ur5e-rrt", "--max-iterations", "1000000000", "--no-gif"], "samples \\(--max-iterations\\)"),
+    (["ur5e-rrt", "--max-iterations", "60000", "--no-gif"], "= 60,000, over the limit 50,000"),
     (["inflation-study", "--samples", "50000000"], "samples = 50,000,000"),
     (["ur5e", "0", "0", "0", "0", "0", "0", "--inflation", "1e-9"], "would need about"),
     # Inputs that gave tracebacks.
