@@ -22,7 +22,7 @@ floor rule are the same. No false negatives are possible at factors 1.2, ..., 1.
 
 Below 2 / sqrt(3) the lemma gives nothing and containment can fail: at factor 1.1 the upper arm's
 x segment (L = 0.425 m) gets 9 spheres 0.0531 m apart instead of 10, and a fine sphere centred
-between two coarse ones pokes out of their union by a fraction of a millimetre.
+between two coarse ones pokes out of their union (by about 1.7 mm, ``cover_analysis``).
 ``containment`` decides containment exactly: coarse and fine spheres of a segment are coaxial
 balls, the union's cross-section at axial position s is the disk of its nearest centre c, and
 rho^2 - (s - s0)^2 <= R^2 - (s - c)^2 is linear in s on each such piece, so checking the ends of

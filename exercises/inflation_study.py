@@ -9,10 +9,10 @@ inflation factor 1.0, 1.1, ..., 1.8 every sample is checked with the batch colli
 negative is a sample that collides at 1.0 but not at the factor, a false positive one that is free
 at 1.0 but collides at the factor. Times cover the checking call only, not building the model.
 
-Times: each check of the samples at one factor is a timed unit of ``exercises.timing``; the
-units of an environment run in rounds over the factors, so a slow spell of a shared machine
-falls on every factor alike. ``time_s`` is the median of a unit's repeats, ``time_s_repeats``
-keeps them all.
+Times: each check of the samples in one environment at one factor is a timed unit of
+``exercises.timing``; all units run together in rounds, so a slow spell of a shared machine falls
+on every factor and both environments alike. ``time_s`` is the median of a unit's repeats,
+``time_s_repeats`` keeps them all.
 
 False negatives. Inflating does not simply grow each sphere of the factor-1.0 model: a segment
 of length L covered by spheres of radius f r gets max(ceil(L / (f r)) + 1, 3) of them, fewer for
@@ -112,19 +112,9 @@ def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
     return int(np.count_nonzero(truth & ~hit)), int(np.count_nonzero(hit & ~truth))
 
 
-def study_env(
-    env_idx: int,
-    samples: np.ndarray,
-    factors=FACTORS,
-    progress: Callable[[str], None] | None = None,
-    timing_rule: timing.Rule = timing.RULE,
-) -> EnvStudy:
-    """Check ``samples`` (N, 6) [rad] at every factor in ``env_idx``; factor 1.0 is the truth.
-
-    Each factor's check of all samples is one timed unit; the units run in rounds (every factor,
-    then again those the timing rule asks for), each after a first call on a few samples that
-    keeps one-time allocations out of the timing.
-    """
+def _checkers(env_idx: int, samples: np.ndarray, factors) -> tuple[np.ndarray, list]:
+    """The checked factors and a warmed-up checker per factor in ``env_idx`` (a first call on a
+    few samples keeps one-time allocations out of the timing)."""
     factors = np.asarray(factors, dtype=float)
     if factors.size == 0 or not np.isclose(factors[0], 1.0):
         raise ValueError(f"factors must start with the ground truth 1.0, got {factors.tolist()}")
@@ -133,9 +123,11 @@ def study_env(
     checkers = [make_checker(env_idx, float(f)) for f in factors]
     for checker in checkers:
         checker.is_in_collision(samples[:8])
-    timed = timing.repeat_each(
-        [lambda c=c: c.is_in_collision(samples) for c in checkers], rule=timing_rule
-    )
+    return factors, checkers
+
+
+def _env_study(env_idx: int, factors: np.ndarray, timed: list, progress=None) -> EnvStudy:
+    """The EnvStudy of ``env_idx`` from its factors' timed checks (``timing.repeat_each``)."""
     truth = timed[0][0]
     counts, fns, fps = [], [], []
     for f, (hit, times) in zip(factors, timed, strict=True):
@@ -160,6 +152,41 @@ def study_env(
     )
 
 
+def study_envs(
+    envs,
+    samples: np.ndarray,
+    factors=FACTORS,
+    progress: Callable[[str], None] | None = None,
+    timing_rule: timing.Rule = timing.RULE,
+) -> list[EnvStudy]:
+    """Check ``samples`` (N, 6) [rad] at every factor in every environment of ``envs``; factor
+    1.0 is each environment's truth.
+
+    Each (environment, factor) check of all samples is one timed unit, and all units run
+    together in rounds (every unit, then again those the timing rule asks for), so that a slow
+    spell of the machine falls on both environments alike and their times compare.
+    """
+    built = [_checkers(e, samples, factors) for e in envs]
+    units = [lambda c=c: c.is_in_collision(samples) for _, checkers in built for c in checkers]
+    timed = timing.repeat_each(units, rule=timing_rule)
+    out, at = [], 0
+    for env_idx, (fs, checkers) in zip(envs, built, strict=True):
+        out.append(_env_study(env_idx, fs, timed[at : at + len(checkers)], progress))
+        at += len(checkers)
+    return out
+
+
+def study_env(
+    env_idx: int,
+    samples: np.ndarray,
+    factors=FACTORS,
+    progress: Callable[[str], None] | None = None,
+    timing_rule: timing.Rule = timing.RULE,
+) -> EnvStudy:
+    """``study_envs`` of the one environment ``env_idx``."""
+    return study_envs([env_idx], samples, factors, progress, timing_rule)[0]
+
+
 def compute(
     samples: np.ndarray,
     envs=ENVS,
@@ -168,7 +195,7 @@ def compute(
     samples_source: str = STAND_IN,
     timing_rule: timing.Rule = timing.RULE,
 ) -> InflationStudy:
-    """Run :func:`study_env` for each environment on the same samples (N, 6), radians.
+    """Run :func:`study_envs` on the environments ``envs`` and the samples (N, 6), radians.
 
     ``samples_source`` says where the samples came from (``study_samples``); it goes into the
     JSON, as does ``timing_rule``.
@@ -179,7 +206,7 @@ def compute(
     if samples.ndim != 2 or samples.shape[1] != 6 or len(samples) == 0:
         raise ValueError(f"samples must have shape (N, 6) with N >= 1, got {samples.shape}")
     start = time.perf_counter()
-    results = [study_env(e, samples, factors, progress, timing_rule) for e in envs]
+    results = study_envs(list(envs), samples, factors, progress, timing_rule)
     return InflationStudy(
         envs=results,
         n_samples=len(samples),

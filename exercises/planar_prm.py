@@ -83,6 +83,7 @@ def compute(
     result, times = timing.repeat(
         lambda: PRMController(env.start, env.goal, bb, seed=seed).plan(n, k),
         seconds=lambda plan: plan.runtime_s,
+        again=lambda plan: plan.path is not None,  # a run without a path is timed once
     )
     if progress:
         progress(

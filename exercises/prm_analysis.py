@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from exercises import timing
 from twoD.k_rules import K_RULE_BY_NAME
 
 # A change of cost smaller than this (radians) is no change: costs are sums of float distances.
@@ -337,10 +338,7 @@ def repeat_spread(runs: list[dict]) -> dict | None:
     repeats = [r["runtime_s_repeats"] for r in runs if r.get("runtime_s_repeats")]
     if not repeats:
         return None
-    spread = []
-    for t in repeats:
-        t = np.asarray(t, dtype=float)
-        spread.append(float((t.max() - t.min()) / np.median(t)) if np.median(t) > 0 else 0.0)
+    spread = [timing.relative_range(t) for t in repeats]
     return {
         "repeats_min": min(len(t) for t in repeats),
         "repeats_max": max(len(t) for t in repeats),

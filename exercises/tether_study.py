@@ -46,7 +46,7 @@ class SolvedMap:
 
 @dataclass
 class TetherStudy:
-    """The example map, the second map and G_h's growth on it (``tether.gh_growth`` rows)."""
+    """The example map, the second map and G_h's growth on it (``growth`` rows)."""
 
     example: SolvedMap
     many: SolvedMap

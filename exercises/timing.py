@@ -64,6 +64,7 @@ def repeat_each(
     calls: Sequence[Callable[[], object]],
     seconds: Callable[[object], float] | None = None,
     rule: Rule = RULE,
+    again: Callable[[object], bool] | None = None,
 ) -> list[tuple[object, list[float]]]:
     """Time every unit of ``calls`` by ``rule``, in rounds.
 
@@ -75,6 +76,9 @@ def repeat_each(
         The time of one run from its answer (for units that time themselves, such as a planner
         reporting its run time); default the wall-clock time of the call.
     rule : Rule
+    again : callable, optional
+        Whether a unit whose first run answered this runs again (default: always); a planner's
+        run that found no path is not a time any result reports, so it runs once.
 
     Returns
     -------
@@ -92,7 +96,9 @@ def repeat_each(
             times[i].append(float(took if seconds is None else seconds(answer)))
             if len(times[i]) == 1:
                 answers[i] = answer
-        pending = [i for i in pending if rule.wants_more(times[i])]
+        pending = [
+            i for i in pending if rule.wants_more(times[i]) and (again is None or again(answers[i]))
+        ]
     return list(zip(answers, times, strict=True))
 
 
@@ -100,9 +106,10 @@ def repeat(
     call: Callable[[], object],
     seconds: Callable[[object], float] | None = None,
     rule: Rule = RULE,
+    again: Callable[[object], bool] | None = None,
 ) -> tuple[object, list[float]]:
     """``repeat_each`` of one unit: (the first run's answer, the seconds of all runs)."""
-    return repeat_each([call], seconds, rule)[0]
+    return repeat_each([call], seconds, rule, again)[0]
 
 
 def stats(times: Sequence[float]) -> dict:

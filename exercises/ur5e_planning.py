@@ -210,6 +210,7 @@ def compute_prm(
     timed = timing.repeat(
         lambda: PRMController(start, goal, bb, seed=query.seed).plan(n, k),
         seconds=lambda plan: plan.runtime_s,
+        again=lambda plan: plan.path is not None,  # a run without a path is timed once
     )
     settings = {"n": n, "k_rule": str(k_rule), "k": k}
     result = _plan("ur5e-prm", query, bb, settings, timed, edges=timed[0].edges)
@@ -246,7 +247,9 @@ def compute_rrt(
         runs.append(None)
         return planner.plan(grown if len(runs) == 1 else None)
 
-    timed = timing.repeat(plan_once, seconds=lambda res: res.runtime_s)
+    timed = timing.repeat(
+        plan_once, seconds=lambda res: res.runtime_s, again=lambda res: res.path is not None
+    )
     res = timed[0]
     settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
     # A tree has one edge fewer than nodes.

@@ -53,6 +53,15 @@ def test_planar_distance_checks_its_arguments_and_pairs_batches(bb2):
         bb2.compute_distance(np.zeros((3, 4)), np.zeros((2, 4)))
 
 
+def test_a_path_cost_of_no_path_says_so(bb2):
+    assert bb2.compute_path_cost([]) == 0.0  # run_PRM's answer without a path
+    assert bb2.compute_path_cost([[0, 0, 0, 0], [3, 4, 0, 0]]) == 5.0
+    bb3 = BuildingBlocks3D.for_env(0)
+    for bb in (bb2, bb3):
+        with pytest.raises(ValueError, match="path must be"):
+            bb.compute_path_cost(None)
+
+
 def test_link_angle_refuses_what_is_not_a_finite_angle(bb2):
     assert bb2.compute_link_angle(3.0, 1.0) == pytest.approx(4.0 - 2 * math.pi)
     for bad in (np.nan, np.inf, -np.inf):
@@ -87,6 +96,7 @@ def test_inflation_factor_out_of_range(factor):
         UR5e_PARAMS(inflation_factor=factor)
 
 
+@pytest.mark.filterwarnings("ignore:the matrix subclass:PendingDeprecationWarning")
 def test_global_sphere_coords_need_every_link_pose():
     t = Transform(UR5e_PARAMS())
     poses = t.get_trans_matrix(np.zeros(6))
@@ -95,6 +105,10 @@ def test_global_sphere_coords_need_every_link_pose():
         np.testing.assert_allclose(coords[link], centres, atol=1e-12)
     missing = {k: v for k, v in poses.items() if k != "wrist_3_link"}
     wrong = {**poses, "forearm_link": np.eye(3)}
+    # The course's own kinematics gives np.matrix poses: the same centres.
+    as_matrices = {k: np.matrix(v) for k, v in poses.items()}
+    for link, centres in t.get_global_sphere_coords(as_matrices).items():
+        np.testing.assert_allclose(centres, coords[link], atol=1e-12)
     for bad, what in (({"x": 1}, "keys"), (None, "NoneType"), (missing, "keys")):
         with pytest.raises(ValueError, match=what):
             t.get_global_sphere_coords(bad)
@@ -108,6 +122,13 @@ def test_building_blocks_need_an_environment(env):
     with pytest.raises(ValueError, match="env must be an Environment"):
         BuildingBlocks3D(Transform(params), params, env)
     BuildingBlocks3D(Transform(params), params, Environment(0))  # the real one is taken
+
+    class CourseEnvironment:  # what the course's environment module provides: spheres
+        obstacles = np.array([[0.5, 0.5, 0.5]])
+        radius = 0.05
+
+    bb = BuildingBlocks3D(Transform(params), params, CourseEnvironment())
+    assert bb.env.radius == 0.05
 
 
 def test_requests_for_absurd_numbers_of_milestones_are_refused_at_once(bb2):

@@ -59,7 +59,7 @@ and the cable may graze them); obstacle interiors are not. All lengths are in ma
 from __future__ import annotations
 
 from twoD.environment import HERE
-from twoD.tether_map import TetherMap, gh_growth, load_tether_map, planner_for, solve_map
+from twoD.tether_map import TetherMap, load_tether_map, planner_for, solve_map
 from twoD.tether_planner import Key, TetherClass, TetherPlanner, TetherQuery
 
 __all__ = [
@@ -69,7 +69,6 @@ __all__ = [
     "TetherMap",
     "TetherPlanner",
     "TetherQuery",
-    "gh_growth",
     "load_tether_map",
     "planner_for",
     "solve_map",

@@ -95,13 +95,3 @@ def solve_map(tmap: TetherMap, L: float | None = None, max_nodes=GH_MAX_NODES):
         "path": None if result.path is None else result.path.tolist(),
     }
     return planner, result, summary
-
-
-def gh_growth(tmap: TetherMap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
-    """G_h node count and build time (seconds) of ``tmap`` for each cable length in ``lengths``."""
-    out = []
-    for L in lengths:
-        planner = planner_for(tmap, L, max_nodes)
-        out.append({"L": planner.L, "gh_nodes": planner.n_gh_nodes,
-                    "build_time_s": planner.build_seconds})  # fmt: skip
-    return out

@@ -136,7 +136,10 @@ def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
 
 
 def draw_ends(ax, bb, path) -> None:
-    """Mark the end effector at the path's start (circle) and goal (star), with a legend."""
+    """Mark the end effector at the path's start (circle) and goal (star), with a legend;
+    nothing for an empty path."""
+    if len(path) == 0:
+        return
     ends = bb.compute_forward_kinematics(np.atleast_2d(np.asarray(path, dtype=float))[[0, -1]])
     for (x, y), marker, colour, name in (
         (ends[0, -1], "o", "tab:green", "start"),

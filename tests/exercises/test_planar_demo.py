@@ -41,10 +41,8 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     keys = ["map", "n", "k_rule", "k", "seed", "success", "cost", "nodes", "edges", "runtime_s"]
     times = ["runtime_s_repeats", "runtime_min_s", "runtime_max_s"]
     assert list(data) == [*keys, *times, "path", "k_rule_tex"] and data["path"] is None
-    # The run is repeated by the timing rule: a short one five times, its time their median.
-    assert len(data["runtime_s_repeats"]) == 5
-    assert data["runtime_s"] == sorted(data["runtime_s_repeats"])[2]
-    assert data["runtime_min_s"] == min(data["runtime_s_repeats"])
+    # A run without a path is timed once: no result reports its time.
+    assert data["runtime_s_repeats"] == [data["runtime_s"]] == [data["runtime_min_s"]]
     assert data["k_rule_tex"] == r"\texttt{1}"  # a plain number, not a rule of the table
 
 

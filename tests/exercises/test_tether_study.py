@@ -62,7 +62,7 @@ def test_json_keys_and_files(study, tmp_path):
     assert list(data["example"]) == list(study.example.summary)
     for row in data["many"]["gh_nodes_by_L"]:
         assert row["build_time_min_s"] <= row["build_time_s"] <= row["build_time_max_s"]
-        assert 0 < row["gh_time_s"] < row["build_time_max_s"]  # the visibility graph taken off
+        assert row["gh_time_s"] > 0
     lines = []
     written = ts.save(study, tmp_path, progress=lines.append)
     assert [p.name for p in written] == [

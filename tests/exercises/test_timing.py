@@ -46,3 +46,20 @@ def test_wall_clock_by_default_and_statistics():
     assert timing.relative_range([1.0, 2.0, 3.0]) == 1.0
     with pytest.raises(ValueError):
         timing.stats([])
+
+
+def test_a_unit_whose_first_answer_says_no_runs_once():
+    calls = []
+
+    def unit(name):
+        def call():
+            calls.append(name)
+            return name
+
+        return call
+
+    out = timing.repeat_each(
+        [unit("path"), unit("none")], seconds=lambda a: 0.01, again=lambda a: a == "path"
+    )
+    assert calls == ["path", "none", "path", "path", "path", "path"]
+    assert [len(t) for _, t in out] == [5, 1]

@@ -30,9 +30,8 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
     assert (data["n"], data["k_rule"], data["k"], data["cost"]) == (1, "1", 1, None)
     # No path, nothing to certify; certified edges record no resolution (they use none).
     assert data["path_certified"] is None and data["resolution"] is None
-    # Repeated by the timing rule; the reported time is the median of the repeats.
-    assert data["runtime_s"] == pytest.approx(np.median(data["runtime_s_repeats"]))
-    assert 2 <= len(data["runtime_s_repeats"]) <= 5
+    # A run without a path is timed once (no result reports its time).
+    assert data["runtime_s_repeats"] == [data["runtime_s"]]
     rrt = up.compute_rrt(up.Query(env=1), max_iterations=1)
     assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == rrt.nodes - 1
     assert up.draw(rrt, tmp_path) == []
@@ -53,14 +52,28 @@ def test_the_query_is_the_environments_unless_given():
     np.testing.assert_array_equal(swapped.goal, start)
 
 
-def test_progress_and_summary_line():
+def test_progress_and_summary_line(monkeypatch):
     lines = []
     plan = up.compute_prm(up.Query(env=0, seed=1), 60, "10", progress=lines.append)
     assert lines == ["env 0, n = 60, k = 10 (rule 10), seed 1 ..."]
     assert plan.success  # env 0 has no obstacles
-    # Every repeat rebuilds the same roadmap from the same seed: the first run's path is kept.
+    # A run with a path is repeated by the timing rule, and every repeat rebuilds the same
+    # roadmap from the same seed (each repeat's path recorded here).
+    assert 2 <= len(plan.runtime_s_repeats) <= 5
+    assert plan.runtime_s == pytest.approx(np.median(plan.runtime_s_repeats))
+    paths = []
+    real_plan = up.PRMController.plan
+
+    def recording(self, *args, **kwargs):
+        result = real_plan(self, *args, **kwargs)
+        paths.append(result.path)
+        return result
+
+    monkeypatch.setattr(up.PRMController, "plan", recording)
     again = up.compute_prm(up.Query(env=0, seed=1), 60, "10")
-    np.testing.assert_array_equal(again.path, plan.path)
+    assert len(paths) == len(again.runtime_s_repeats) >= 2
+    for path in paths:
+        np.testing.assert_array_equal(path, plan.path)
     assert up.summary_line(plan).startswith(
         f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, {plan.nodes} nodes"
     )
