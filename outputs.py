@@ -155,12 +155,10 @@ def check_out_dir(out: str | os.PathLike, option: str = "--out") -> Path:
             raise ValueError(f"{option} {path} lies under {parent}, which is a file")
         if not os.access(parent, os.W_OK | os.X_OK):
             raise ValueError(f"{option} {path} cannot be made: {parent} is not writable")
-    except OSError as exc:  # a name too long, a loop of links, ...
+    except (OSError, RuntimeError) as exc:  # a name too long; Path.resolve on a link loop
         shown = text if len(text) <= 80 else text[:77] + "..."
-        raise ValueError(f"{option} {shown}: {exc.strerror or exc}") from None
-    except RuntimeError:  # Path.resolve on a loop of symbolic links
-        shown = text if len(text) <= 80 else text[:77] + "..."
-        raise ValueError(f"{option} {shown}: a loop of symbolic links; choose a folder") from None
+        why = exc.strerror or exc if isinstance(exc, OSError) else "a loop of symbolic links"
+        raise ValueError(f"{option} {shown}: {why}; choose a folder") from None
     return path
 
 

@@ -344,7 +344,7 @@ def build_parser() -> OneLineParser:
     opt(p, "--n", int, 700, "number of milestones (default 700)")
     add_k(p, "10logn")
     opt(p, "--seed", int, 0, "seed of the milestones (default 0)")
-    add_shortcut(p, "; and plan a reference roadmap of 5600 milestones to compare with")
+    add_shortcut(p, "; and a denser reference roadmap (exercises.planar_prm.REFERENCE_N)")
     add_map(p, "map_mp.json")
 
     p = command("prm-study", cmd_prm_study, "P1/P2: PRM cost vs n and vs runtime (section 4.3)")

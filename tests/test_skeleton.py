@@ -32,6 +32,7 @@ from matplotlib.colors import to_rgba  # noqa: E402
 from shapely.geometry import LineString  # noqa: E402
 
 from RRTTree import RRTTree  # noqa: E402
+from tests.threeD import course_fakes  # noqa: E402
 from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
 from threeD.environment import Environment  # noqa: E402
 from threeD.kinematics import Transform, UR5e_PARAMS  # noqa: E402
@@ -71,48 +72,15 @@ RING = [
 K_RULES = ("5", "10", "logn", "10logn", "n/10")
 
 # --- the UR5e (ur5e.md) -----------------------------------------------------------------------
-UR_LINKS = [
-    "shoulder_link",
-    "upper_arm_link",
-    "forearm_link",
-    "wrist_1_link",
-    "wrist_2_link",
-    "wrist_3_link",
-]
-UR_DH = [
-    [0.0, 0.0, 0.1625, 0.0],
-    [PI / 2, 0.0, 0.0, 0.0],
-    [0.0, -0.425, 0.0, 0.0],
-    [0.0, -0.3922, 0.133, 0.0],
-    [PI / 2, 0.0, 0.0997, 0.0],
-    [-PI / 2, 0.0, 0.0996, 0.0],
-]
+UR_LINKS, UR_DH = course_fakes.LINKS, course_fakes.DH
 
 
 def ur_geometry(tool_length=0.135):
-    return [
-        ("shoulder_link", (0, 0, -0.1625), "z"),
-        ("upper_arm_link", (-0.425, 0, 0.135), "x"),
-        ("upper_arm_link", (0, 0, 0.135), "z"),
-        ("forearm_link", (0, 0, 0.135), "z"),
-        ("forearm_link", (-0.392, 0, 0.015), "x"),
-        ("wrist_1_link", (0, 0, -0.109), "z"),
-        ("wrist_1_link", (0, -0.11, 0), "y"),
-        ("wrist_1_link", (0, 0.05, 0), "y"),
-        ("wrist_2_link", (0, 0.0825, 0), "y"),
-        ("wrist_2_link", (0, -0.05, 0), "y"),
-        ("wrist_3_link", (0, 0, tool_length), "z"),
-    ]
+    """The facts' segment table with the tool (wrist 3's segment) ``tool_length`` metres long."""
+    return [*course_fakes.GEOMETRY[:-1], ("wrist_3_link", (0, 0, tool_length), "z")]
 
 
-MIN_RADIUS = {
-    "shoulder_link": 0.06,
-    "upper_arm_link": 0.05,
-    "forearm_link": 0.05,
-    "wrist_1_link": 0.04,
-    "wrist_2_link": 0.04,
-    "wrist_3_link": 0.04,
-}
+MIN_RADIUS = course_fakes.MIN_RADIUS
 LINK_COLOURS = {
     "shoulder_link": "gray",
     "upper_arm_link": "yellow",
@@ -121,20 +89,7 @@ LINK_COLOURS = {
     "wrist_2_link": "black",
     "wrist_3_link": "blue",
 }
-SELF_PAIRS_3D = {
-    frozenset(p)
-    for p in [
-        ("shoulder_link", "forearm_link"),
-        ("shoulder_link", "wrist_1_link"),
-        ("shoulder_link", "wrist_2_link"),
-        ("shoulder_link", "wrist_3_link"),
-        ("upper_arm_link", "wrist_1_link"),
-        ("upper_arm_link", "wrist_2_link"),
-        ("upper_arm_link", "wrist_3_link"),
-        ("forearm_link", "wrist_2_link"),
-        ("forearm_link", "wrist_3_link"),
-    ]
-}
+SELF_PAIRS_3D = {frozenset(p) for p in course_fakes.SELF_PAIRS}
 WEIGHTS_3D = np.array([0.4, 0.3, 0.2, 0.1, 0.07, 0.05])
 CONF1 = np.deg2rad([80, -72, 101, -120, -90, -10])  # spec 5.2.4
 CONF2 = np.deg2rad([20, -90, 90, -90, -90, -10])
@@ -327,6 +282,16 @@ def env_quiet(idx):
 
 
 # === twoD/environment.py: MapEnvironment ======================================================
+
+
+def run_python(args, cwd, timeout=120) -> subprocess.CompletedProcess:
+    """``python *args`` in a real process in ``cwd`` as the course runs its scripts: headless
+    matplotlib, no PYTHONPATH (so imports resolve as they would for a student)."""
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    env.pop("PYTHONPATH", None)
+    return subprocess.run(
+        [sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout
+    )
 
 
 def test_map_limits_are_python_int_lists():
@@ -1238,16 +1203,7 @@ def test_inverse_kinematics_course_example(tmp_path, monkeypatch):
     ids=["inside-threeD", "from-root"],
 )
 def test_exercise_5_graph_runs_as_a_script(tmp_path, cwd, script):
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    env.pop("PYTHONPATH", None)
-    proc = subprocess.run(
-        [sys.executable, script, "--samples", "2000", "--out", str(tmp_path)],
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    proc = run_python([script, "--samples", "2000", "--out", str(tmp_path)], cwd, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert (tmp_path / "inflation_study.json").is_file()
     json.loads((tmp_path / "inflation_study.json").read_text())
@@ -1277,28 +1233,12 @@ def test_threed_modules_import_without_the_package_prefix(tmp_path):
         "assert Transform is threeD.kinematics.Transform and bb.transform is t\n"
         "print(bb.is_in_collision([0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0]))\n"
     )
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    env.pop("PYTHONPATH", None)
-    run = subprocess.run(
-        [sys.executable, "-c", code],
-        cwd=REPO / "threeD",
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    run = run_python(["-c", code], REPO / "threeD")
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stdout.strip() == "False"
     # The inverse-kinematics module's own example, run as the course runs it: a script in
     # threeD/ (here with the working directory elsewhere, so that its PNG lands in tmp_path).
-    run = subprocess.run(
-        [sys.executable, str(REPO / "threeD" / "inverse_kinematics.py")],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    run = run_python([str(REPO / "threeD" / "inverse_kinematics.py")], tmp_path)
     assert run.returncode == 0, run.stderr[-2000:]
     assert "8 of 8 columns reach the pose without collision" in run.stdout
     assert len(list(tmp_path.glob("ur5e_conf_*.png"))) == 1

@@ -268,9 +268,7 @@ class BuildingBlocks3D:
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` ((m, 6), or a
         list of configurations), radians; 0 for fewer than two."""
-        if path is None:
-            raise ValueError("path must be a list of configurations or an (m, 6) array, got None")
-        if len(path) == 0:
+        if path is not None and len(path) == 0:  # None is refused by the check below
             return 0.0
         q, _ = as_conf_batch(path, name="path")
         if len(q) < 2:

@@ -114,9 +114,7 @@ class BuildingBlocks2D:
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` (a list of
         (4,) configurations or an (m, 4) array), radians; 0 for fewer than two."""
-        if path is None:
-            raise ValueError("path must be a list of configurations or an (m, 4) array, got None")
-        if len(path) == 0:
+        if path is not None and len(path) == 0:  # None is refused by the check below
             return 0.0
         path, _ = _as_batch(path, self.dof, "path")
         if len(path) < 2:

@@ -38,6 +38,18 @@ GEOMETRY = [
     ("wrist_3_link", (0, 0, 0.135), "z"),
 ]
 MIN_RADIUS = dict(zip(LINKS, [0.06, 0.05, 0.05, 0.04, 0.04, 0.04], strict=True))
+# The link pairs the facts' self-collision check tests (adjacent links are left out).
+SELF_PAIRS = [
+    ("shoulder_link", "forearm_link"),
+    ("shoulder_link", "wrist_1_link"),
+    ("shoulder_link", "wrist_2_link"),
+    ("shoulder_link", "wrist_3_link"),
+    ("upper_arm_link", "wrist_1_link"),
+    ("upper_arm_link", "wrist_2_link"),
+    ("upper_arm_link", "wrist_3_link"),
+    ("forearm_link", "wrist_2_link"),
+    ("forearm_link", "wrist_3_link"),
+]
 CONF1 = np.deg2rad([80, -72, 101, -120, -90, -10])
 CONF2 = np.deg2rad([20, -90, 90, -90, -90, -10])
 SELF_COLLIDING = np.array([0.0, -1.5708, 2.9, 0.6, 0.0, 0.0])  # forearm folded onto the shoulder

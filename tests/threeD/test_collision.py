@@ -7,22 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.threeD import course_fakes
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.collision import segment_distance2, spheres_overlap
 from threeD.environment import Environment
 from threeD.kinematics import Transform, UR5e_PARAMS
 
-PAIRS = [
-    ("shoulder_link", "forearm_link"),
-    ("shoulder_link", "wrist_1_link"),
-    ("shoulder_link", "wrist_2_link"),
-    ("shoulder_link", "wrist_3_link"),
-    ("upper_arm_link", "wrist_1_link"),
-    ("upper_arm_link", "wrist_2_link"),
-    ("upper_arm_link", "wrist_3_link"),
-    ("forearm_link", "wrist_2_link"),
-    ("forearm_link", "wrist_3_link"),
-]
+PAIRS = course_fakes.SELF_PAIRS
 
 
 def reference_in_collision(transform, env, q):

@@ -5,16 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from tests.threeD import course_fakes
 from threeD.kinematics import Transform, UR5e_PARAMS
 
-LINKS = [
-    "shoulder_link",
-    "upper_arm_link",
-    "forearm_link",
-    "wrist_1_link",
-    "wrist_2_link",
-    "wrist_3_link",
-]
+LINKS = course_fakes.LINKS
 
 
 def test_sphere_counts_at_inflation_1():
