@@ -384,6 +384,33 @@ class BuildingBlocks3D:
         """
         return self._edges_by(self.certified_check, prev_conf, current_conf, max_configs)
 
+    # --- the planners' records (``twoD.planning.PlanningSpace``) ---------------------------------
+
+    def check_configs(self, configs) -> tuple[np.ndarray, np.ndarray]:
+        """Validity (N,) of configurations (N, 6) [rad] (``config_validity_checker``) and what
+        ``check_edges`` reuses at an edge's ends: with certified edges, the rows of
+        ``edge_checks.CertifiedEdges.evaluate`` (clearances and axis distances, metres; NaN
+        where invalid), otherwise no columns."""
+        q, _ = as_conf_batch(configs, name="configs")
+        if self.edge_check is not self.certified_check:
+            return self.config_validity_checker(q), np.zeros((len(q), 0))
+        free, rows = self.certified_check.evaluate(self.checker, q)
+        valid = self.within_limits(q) & free
+        rows[~valid] = np.nan
+        return valid, rows
+
+    def check_edges(self, q1, q2, records1, records2, max_configs: int = 1 << 18):
+        """``edge_validity_checker`` of the edges q1[e] -> q2[e], (E, 6) each, between valid
+        configurations whose ``check_configs`` rows are records1, records2."""
+        a, _ = as_conf_batch(q1, name="q1")
+        b, _ = as_conf_batch(q2, name="q2")
+        if a.shape != b.shape:
+            raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
+        if self.edge_check is not self.certified_check:
+            return self.edge_check.valid(self.checker, a, b, max_configs)
+        ends = (np.asarray(records1, dtype=float), np.asarray(records2, dtype=float))
+        return self.certified_check.valid(self.checker, a, b, max_configs, ends)
+
     def _edges_by(self, check, prev_conf, current_conf, max_configs: int):
         """``check.valid`` on the edges prev_conf -> current_conf, answering in kind."""
         a, single_a = as_conf_batch(prev_conf, name="prev_conf")

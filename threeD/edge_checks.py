@@ -68,7 +68,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from twoD import checks
-from twoD.edge_bounds import Steps, bisect_edges
+from twoD.edge_bounds import bisect_edges
 
 # Most configurations the local planner checks on one edge: more is refused up front.
 MAX_EDGE_CONFIGS = 10**9
@@ -289,13 +289,31 @@ class MotionBound:
         motion[:, self._still] = 0.0
         return motion
 
-    def certified(self, steps: Steps) -> np.ndarray:
-        """(S,) True where both ends' clearances cover the step's motion bound, every row."""
+    # A bound of the path length over the step (a tent's integral), not of the speed: half a
+    # step may take more than half of it, so the bisection bounds each half on its own.
+    speed_bound = False
+
+    @property
+    def clearances(self) -> int:
+        """The number of clearance columns of a row (``clearance_rows``), as the bisection
+        (``twoD.edge_bounds.bisect_edges``) names them."""
+        return self.clearance_rows
+
+    def step_motion(self, qa, qb, ca, cb) -> np.ndarray:
+        """(S, ``clearance_rows``) ``motion`` of the steps qa -> qb (S, 6) [rad] whose end rows
+        ca, cb (S, ``columns``) hold the axis distances."""
         rows = self.clearance_rows
-        ca, cb = steps.ca, steps.cb
-        motion = self.motion(steps.qb - steps.qa, ca[:, rows:], cb[:, rows:])
-        slack = ca[:, :rows] + cb[:, :rows] - motion * (1 + 1e-9)
-        return np.all(slack > 1e-9, axis=1)
+        return self.motion(qb - qa, ca[:, rows:], cb[:, rows:])
+
+    def covers(self, ca, cb, motion) -> np.ndarray:
+        """(S, ``clearance_rows``) True where both ends' clearances cover the step's motion
+        bound, row by row of ``checker.clearances`` (floor, obstacles, pairs)."""
+        rows = self.clearance_rows
+        return ca[:, :rows] + cb[:, :rows] - motion * (1 + 1e-9) > 1e-9
+
+    def certified(self, qa, qb, ca, cb) -> np.ndarray:
+        """(S,) True where one step's ends alone prove it free, every row."""
+        return self.covers(ca, cb, self.step_motion(qa, qb, ca, cb)).all(axis=1)
 
 
 class CertifiedEdges:
@@ -327,9 +345,10 @@ class CertifiedEdges:
             self._bound = (checker, MotionBound(checker))
         return self._bound[1]
 
-    def evaluate(self, checker, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(self, checker, q: np.ndarray, need=None) -> tuple[np.ndarray, np.ndarray]:
         """Exact validity (N,) of configurations q (N, 6) [rad] (``checker.collide``'s verdicts)
-        and their rows (N, ``MotionBound.columns``): clearances, then axis distances, metres."""
+        and their rows (N, ``MotionBound.columns``): clearances, then axis distances, metres.
+        Every row is computed whatever the bisection's ``need`` says."""
         bound, t = self.bound(checker), checker.transform
         valid = np.empty(len(q), dtype=bool)
         rows = np.empty((len(q), bound.columns))
@@ -344,15 +363,21 @@ class CertifiedEdges:
             rows[lo:hi, bound.clearance_rows :] = bound.axis_distances(frames, start, end).T
         return valid, rows
 
-    def valid(self, checker, q1: np.ndarray, q2: np.ndarray, max_configs: int) -> np.ndarray:
+    def valid(
+        self, checker, q1: np.ndarray, q2: np.ndarray, max_configs: int, ends=None
+    ) -> np.ndarray:
         """True (E,) where the whole edge q1[e] -> q2[e] is certified collision free; edges are
-        bisected ``edge_chunk`` (at most ``max_configs``) at a time."""
+        bisected ``edge_chunk`` (at most ``max_configs``) at a time. ``ends``, optional: the
+        (E, ``MotionBound.columns``) rows of ``evaluate`` at q1 and q2, for end points known
+        to be free (they are then not checked again)."""
         bound = self.bound(checker)
         ok = np.zeros(len(q1), dtype=bool)
         chunk = max(1, min(self.edge_chunk, max_configs))
         for lo in range(0, len(q1), chunk):
             sl = slice(lo, lo + chunk)
+            rows = None if ends is None else (ends[0][sl], ends[1][sl])
             ok[sl], _ = bisect_edges(
-                bound, lambda q: self.evaluate(checker, q), q1[sl], q2[sl], self.max_depth
-            )
+                bound, lambda q, need: self.evaluate(checker, q), q1[sl], q2[sl], self.max_depth,
+                rows,
+            )  # fmt: skip
         return ok

@@ -12,7 +12,7 @@ import numpy as np
 from twoD import checks
 from twoD.edge_bounds import EdgeBounds, bisect_edges
 from twoD.environment import MapEnvironment
-from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
+from twoD.segments import EdgeSet, chain_box_clearance, chain_self_tests, points_in_polygon
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
 EE_FOV = np.pi / 3  # end-effector field of view, radians (+-pi/6 around the last link)
@@ -25,8 +25,8 @@ SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 # FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK, the
 # bisection of edges over EDGE_CHUNK edges together.
 FK_CHUNK = 8192
-CHUNK = 1024
-EDGE_CHUNK = 1024
+CHUNK = 4096
+EDGE_CHUNK = 32768
 
 
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
@@ -88,10 +88,6 @@ class BuildingBlocks2D:
                     self.edges.vertices.min(axis=0) - self.tol,
                     self.edges.vertices.max(axis=0) + self.tol,
                 ]
-            )
-            (x0, y0), (x1, y1) = self._obstacle_box
-            self._box_edges = EdgeSet(
-                [np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])], self.tol
             )
         # The arm is connected and contains the fixed base, so an arm that crosses no obstacle
         # edge lies inside an obstacle exactly when the base does: one point-in-polygon test,
@@ -244,15 +240,28 @@ class BuildingBlocks2D:
             valid[rows[self._collisions(pos, unit)]] = False
         return valid
 
-    def _valid_with_clearances(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _valid_with_clearances(self, q: np.ndarray, need=None) -> tuple[np.ndarray, np.ndarray]:
         """``_valid`` of (N, 4) configurations and their clearance rows (N, 17), map units,
         filled for valid rows only (NaN elsewhere); the columns are those of
-        ``twoD.edge_bounds``."""
+        ``twoD.edge_bounds``.
+
+        ``need`` (N, 11) bool, the clearance columns wanted per row (the bisection's, see
+        ``twoD.edge_bounds.bisect_edges``), or None for all: a row that wants no obstacle
+        column skips the obstacle test, one that wants no pair column the self-collision test
+        (their columns stay NaN); joint limits and bounds are always tested, and the reaches
+        are computed only without ``need`` (the bisection bounds the halves of a step by its
+        own bound).
+        """
         valid = self._within_limits(q)
         clear = np.full((len(q), self.edge_bounds.columns), np.nan)
+        n = self.dof
         for rows, pos, unit in self._arms_to_test(q, valid):
-            bad, found = self._collisions_and_clearances(pos, unit)
-            clear[rows[~bad]] = found
+            if need is None:
+                obs = pair = None
+            else:
+                obs, pair = need[rows, :n].any(axis=1), need[rows, 2 * n :].any(axis=1)
+            bad, found = self._collisions_and_clearances(pos, unit, obs, pair)
+            clear[rows[~bad], : found.shape[1]] = found
             valid[rows[bad]] = False
         return valid, clear
 
@@ -270,39 +279,51 @@ class BuildingBlocks2D:
         )[0]
         return hit
 
-    def _collisions_and_clearances(self, pos: np.ndarray, unit: np.ndarray):
+    def _collisions_and_clearances(self, pos: np.ndarray, unit: np.ndarray, obs=None, pair=None):
         """Like ``_collisions``, plus the clearance rows (``twoD.edge_bounds``) of the arms that
         are free: returns bad (N,) and rows (number free, 17). Obstacle clearances are exact for
-        arms reaching into the obstacles' bounding box, distances to the box otherwise."""
+        arms reaching into the obstacles' bounding box, distances to the box otherwise.
+
+        ``obs``, ``pair`` (N,) bool: the arms to test against the obstacles and against
+        themselves (default all); the others count as free there, with NaN clearances. Only
+        without them are the rows full, the reaches included; otherwise they stop before.
+        """
         n = len(pos)
-        hits, obs = np.zeros(n, dtype=bool), np.full((n, self.dof), np.inf)
-        if len(self.edges):
-            near = self._near_obstacles(pos)
+        full = obs is None and pair is None
+        obs = np.ones(n, dtype=bool) if obs is None else obs
+        pair = np.ones(n, dtype=bool) if pair is None else pair
+        hits = np.zeros(n, dtype=bool)
+        clear_obs = np.full((n, self.dof), np.nan)
+        if not len(self.edges):
+            clear_obs[obs] = np.inf
+        elif obs.any():
+            near = self._near_obstacles(pos) & obs
             rows = np.flatnonzero(near)
             if len(rows):
-                hits[rows], obs[rows] = self.edges.chain_tests(
+                hits[rows], clear_obs[rows] = self.edges.chain_tests(
                     pos[rows], unit[rows], self.links, True
                 )
             # The obstacles lie inside their bounding box, so an arm wholly outside it touches
-            # none and each link's distance to the box is a lower bound of its clearance: three
-            # times cheaper with the box's four edges, and equal wherever the box's nearest
-            # point is an obstacle's.
-            rows = np.flatnonzero(~near)
+            # none and each link's distance to the box is a lower bound of its clearance: far
+            # cheaper than the obstacles' edges, and equal wherever the box's nearest point is
+            # an obstacle's.
+            rows = np.flatnonzero(obs & ~near)
             if len(rows):
-                obs[rows] = self._box_edges.chain_clearance(pos[rows], unit[rows], self.links)
-        selfhit, pair = chain_self_tests(pos, unit, self.links, SELF_PAIRS, self.tol, True)
-        bad = hits | selfhit
-        free = ~bad
-        rows = np.concatenate(
-            [
-                obs[free],
-                self._border_clearance(pos[free]),
-                pair[free],
-                self.edge_bounds.reaches(pos[free]),
-            ],
-            axis=1,
-        )
-        return bad, rows
+                clear_obs[rows] = chain_box_clearance(
+                    pos[rows], unit[rows], self.links, self._obstacle_box
+                )
+        clear_pair = np.full((n, len(SELF_PAIRS)), np.nan)
+        rows = np.flatnonzero(pair & ~hits)
+        if len(rows):
+            selfhit, clear_pair[rows] = chain_self_tests(
+                pos[rows], unit[rows], self.links, SELF_PAIRS, self.tol, True
+            )
+            hits[rows[selfhit]] = True
+        free = ~hits
+        parts = [clear_obs[free], self._border_clearance(pos[free]), clear_pair[free]]
+        if full:  # a full row: the reaches too
+            parts.append(self.edge_bounds.reaches(pos[free]))
+        return hits, np.concatenate(parts, axis=1)
 
     def _near_obstacles(self, pos: np.ndarray) -> np.ndarray:
         """(N, 5, 2) joint positions -> (N,) False where every link lies wholly on one side of
@@ -371,8 +392,11 @@ class BuildingBlocks2D:
         valid, _ = self.edge_check_steps(config1, config2)
         return bool(valid[0]) if np.ndim(config1) == 1 and np.ndim(config2) == 1 else valid
 
-    def edge_check_steps(self, q1, q2) -> tuple[np.ndarray, np.ndarray]:
+    def edge_check_steps(self, q1, q2, records=None) -> tuple[np.ndarray, np.ndarray]:
         """``edge_validity_checker`` on (E, 4) batches, with the resolution it reached.
+
+        ``records``, optional: the rows of ``check_configs`` at q1 and at q2, (E, 17) each, for
+        end points known to be valid (they are then not checked again).
 
         Returns valid (E,) bool and steps (E,) int: 2**d for the deepest bisection level d used
         on each edge, so 1 / steps is the finest fraction of the edge between two checked
@@ -382,11 +406,33 @@ class BuildingBlocks2D:
         b, _ = _as_batch(q2, self.dof, "q2")
         if a.shape != b.shape:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
+        if records is not None:
+            ra, rb = (np.asarray(r, dtype=float) for r in records)
+            width = (len(a), self.edge_bounds.columns)
+            if ra.shape != width or rb.shape != width:
+                raise ValueError(
+                    f"records must be two {width} arrays, got {ra.shape} and {rb.shape}"
+                )
         ok = np.zeros(len(a), dtype=bool)
         steps = np.ones(len(a), dtype=np.int64)
         for lo in range(0, len(a), EDGE_CHUNK):
             sl = slice(lo, lo + EDGE_CHUNK)  # bisection work grows with the number of edges
+            ends = None if records is None else (ra[sl], rb[sl])
             ok[sl], steps[sl] = bisect_edges(
-                self.edge_bounds, self._valid_with_clearances, a[sl], b[sl], self.max_depth
+                self.edge_bounds, self._valid_with_clearances, a[sl], b[sl], self.max_depth, ends
             )
         return ok, steps
+
+    # --- the planners' records (``twoD.planning.PlanningSpace``) ---------------------------------
+
+    def check_configs(self, configs) -> tuple[np.ndarray, np.ndarray]:
+        """Validity (N,) of configurations (N, 4) [rad] and their clearance rows (N, 17), map
+        units (NaN where invalid; columns of ``twoD.edge_bounds``): ``config_validity_checker``
+        with what ``check_edges`` reuses at an edge's end points."""
+        q, _ = _as_batch(configs, self.dof, "configs")
+        return self._valid_with_clearances(q)
+
+    def check_edges(self, q1, q2, records1, records2) -> np.ndarray:
+        """``edge_validity_checker`` of the edges q1[e] -> q2[e], (E, 4) each, between valid
+        configurations whose ``check_configs`` rows are records1, records2 (E, 17)."""
+        return self.edge_check_steps(q1, q2, (records1, records2))[0]

@@ -56,8 +56,8 @@ samples hit the border with probability zero).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
-from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -181,36 +181,77 @@ class EdgeBounds:
         bound = least_split(terms, self._targets)
         return np.concatenate([bound[:, :n], bound], axis=1)
 
-    def certified(self, steps: Steps) -> np.ndarray:
-        """(S,) True where the clearances at both ends of a step cover its motion bound."""
+    # A step's bound holds its speed, not only its path length: half a step moves at most half.
+    speed_bound = True
+
+    def step_motion(self, qa, qb, ca, cb) -> np.ndarray:
+        """(S, clearances) ``motion`` of the steps qa -> qb (S, 4) [rad] whose end rows ca, cb
+        (S, columns) hold the reaches."""
+        k = self.clearances
+        return self.motion(qb - qa, ca[:, k:], cb[:, k:])
+
+    def covers(self, ca, cb, motion) -> np.ndarray:
+        """(S, clearances) True where the clearances at both ends of a step, ca and cb (S,
+        columns), cover its motion bound (S, clearances), column by column: a link against the
+        obstacles, a joint against the border, a pair of links. NaN (a column not computed at an
+        end, an earlier step having proven it) covers nothing."""
         n, k = self.dof, self.clearances
-        ca, cb = steps.ca, steps.cb
-        bound = self.motion(steps.qb - steps.qa, ca[:, k:], cb[:, k:])
-        slack = ca[:, :k] + cb[:, :k] - bound * (1 + 1e-9)
+        slack = ca[:, :k] + cb[:, :k] - motion * (1 + 1e-9)
         # Obstacles and links must stay strictly apart (touching is a collision), with a margin
         # far above the rounding error of the distances; joints may reach the border (the
         # bounds are closed), so a joint that does not move passes.
-        strict = np.concatenate([slack[:, :n], slack[:, 2 * n :]], axis=1)
-        return np.all(strict > 1e-3 * self.tol, axis=1) & np.all(slack[:, n : 2 * n] >= 0, axis=1)
+        out = slack > 1e-3 * self.tol
+        out[:, n : 2 * n] = slack[:, n : 2 * n] >= 0
+        return out
+
+    def certified(self, qa, qb, ca, cb) -> np.ndarray:
+        """(S,) True where one step's ends alone prove it free (``covers`` of its own
+        ``step_motion``, every column)."""
+        return self.covers(ca, cb, self.step_motion(qa, qb, ca, cb)).all(axis=1)
 
 
-@dataclass
 class Steps:
     """The pending steps of the bisection, one row each: the edge it belongs to, its end
-    configurations and their clearance rows.
+    configurations, their clearances, its motion bound and the columns already proven.
 
-    Attributes
-    ----------
+    Parameters and attributes
+    -------------------------
     edge : (S,) int index of the edge.
-    qa, qb : (S, 4) start and end configurations, radians.
-    ca, cb : (S, columns) clearance rows at the start and the end, map units.
+    qa, qb : (S, dof) start and end configurations, radians.
+    ca, cb : (S, width) the first ``width`` columns of ``evaluate``'s rows at the start and the
+        end (map units for the planar arm, metres for the UR5e): the clearances, and the
+        geometry the bound needs where it is computed anew for every step; a column an
+        earlier, longer step had proven may be NaN.
+    motion : (S, clearances) the step's motion bound, column by column.
+    done : (S, clearances) bool, True for the clearance columns proven free all along the step:
+        by this step's own ends, or by a longer step it is part of (a proof for every t of that
+        step holds for every t of a part of it).
+
+    The float fields are column blocks of one array (``qa``, ..., ``motion`` are views into it,
+    read and written in place), so that selecting or splitting steps copies three arrays.
     """
 
-    edge: np.ndarray
-    qa: np.ndarray
-    qb: np.ndarray
-    ca: np.ndarray
-    cb: np.ndarray
+    def __init__(self, edge, qa, qb, ca, cb, motion, done) -> None:
+        self.edge = np.asarray(edge)
+        self.done = np.asarray(done, dtype=bool)
+        self._data = np.concatenate([qa, qb, ca, cb, motion], axis=1)
+        ends = np.cumsum([0, qa.shape[1], qb.shape[1], ca.shape[1], cb.shape[1], motion.shape[1]])
+        self._blocks = [slice(lo, hi) for lo, hi in itertools.pairwise(ends)]
+
+    def _like(self, edge, data, done) -> Steps:
+        steps = Steps.__new__(Steps)
+        steps.edge, steps._data, steps.done, steps._blocks = edge, data, done, self._blocks
+        return steps
+
+    qa, qb, ca, cb, motion = (
+        property(
+            lambda steps, i=i: steps._data[:, steps._blocks[i]],
+            lambda steps, value, i=i: steps._data.__setitem__(
+                (slice(None), steps._blocks[i]), value
+            ),
+        )
+        for i in range(5)
+    )
 
     def __len__(self) -> int:
         return len(self.edge)
@@ -218,52 +259,96 @@ class Steps:
     def take(self, rows: np.ndarray) -> Steps:
         """The steps selected by ``rows`` (an (S,) bool mask or an index array), all fields
         alike."""
-        return Steps(*(getattr(self, f.name)[rows] for f in fields(self)))
+        return self._like(self.edge[rows], self._data[rows], self.done[rows])
 
-    def halves(self, qm: np.ndarray, cm: np.ndarray) -> Steps:
-        """Each step split at its midpoint qm (S, 4), with clearances cm: the first halves
-        qa -> qm of all steps, then the second halves qm -> qb."""
-        return Steps(
-            np.concatenate([self.edge, self.edge]),
-            np.concatenate([self.qa, qm]),
-            np.concatenate([qm, self.qb]),
-            np.concatenate([self.ca, cm]),
-            np.concatenate([cm, self.cb]),
-        )
+    def halves(self, qm: np.ndarray, cm: np.ndarray, rows=None) -> Steps:
+        """The steps of ``rows`` (an index array; default all) split at their midpoints qm
+        (R, dof), whose rows are cm (R, width): the first halves qa -> qm, then the second
+        halves qm -> qb. Both keep their step's proven columns and its motion bound, which
+        bounds a part of the step as well (the bisection tightens it)."""
+        if rows is None:
+            rows = np.arange(len(self))
+        n = len(rows)
+        data = np.empty((2 * n, self._data.shape[1]))
+        data[:n] = self._data[rows]
+        data[n:] = data[:n]
+        qa, qb, ca, cb, _ = self._blocks
+        data[:n, qb], data[:n, cb] = qm, cm
+        data[n:, qa], data[n:, ca] = qm, cm
+        edge, done = self.edge[rows], self.done[rows]
+        return self._like(np.concatenate([edge, edge]), data, np.concatenate([done, done]))
 
 
 def bisect_edges(
-    bounds: EdgeBounds,
-    evaluate: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    bounds,
+    evaluate: Callable[[np.ndarray, np.ndarray | None], tuple[np.ndarray, np.ndarray]],
     a: np.ndarray,
     b: np.ndarray,
     max_depth: int,
+    ends: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The bisection of the module docstring on edges a -> b, (E, 4) each, radians.
+    """The bisection of the module docstring on edges a -> b, (E, dof) each, radians.
 
-    ``evaluate`` maps (N, 4) configurations to their exact validity (N,) and clearance rows
-    (N, columns), filled for valid rows. Returns valid (E,) bool and steps (E,) int, 2**d for the
-    deepest level d bisected on each edge.
+    Parameters
+    ----------
+    bounds : the motion bound (``EdgeBounds``, or the UR5e's ``threeD.edge_checks.MotionBound``):
+        ``clearances`` (the number of clearance columns), ``step_motion(qa, qb, ca, cb)`` and
+        ``covers(ca, cb, motion)``, both (S, clearances), and ``speed_bound``: whether half a
+        step moves at most half of the step's bound (then the halves take half of it, and the
+        midpoints need no geometry for bounds of their own).
+    evaluate : ``evaluate(q, need)`` maps (N, dof) configurations to their exact validity (N,)
+        and rows (N, columns), filled for valid rows. ``need`` (N, clearances) bool names the
+        clearance columns wanted at each row, or None for all: a column not wanted has been
+        proven free at that configuration by a longer step, so its tests may be skipped, its
+        value left NaN, and the validity judged on the wanted columns only. With ``need``
+        given and ``bounds.speed_bound``, the columns after the clearances are not read.
+    a, b : (E, dof) the edges' end configurations.
+    max_depth : the most halvings of an edge.
+    ends : optional (ca, cb), the (E, columns) rows of ``evaluate(.., None)`` at a and b, which
+        the caller then vouches are valid (a roadmap's nodes, checked once when added).
+
+    Returns
+    -------
+    valid : (E,) bool
+    steps : (E,) int, 2**d for the deepest level d bisected on each edge.
     """
-    # Roadmap edges share their end points: evaluate each distinct configuration once.
-    ends, inverse = np.unique(np.vstack([a, b]), axis=0, return_inverse=True)
-    inverse = inverse.ravel()
-    v_end, c_end = evaluate(ends)
-    ia, ib = inverse[: len(a)], inverse[len(a) :]
-    ok = v_end[ia] & v_end[ib]
+    if ends is None:
+        # Roadmap edges share their end points: evaluate each distinct configuration once.
+        configs, inverse = np.unique(np.vstack([a, b]), axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        v_end, c_end = evaluate(configs, None)
+        ia, ib = inverse[: len(a)], inverse[len(a) :]
+        ok = v_end[ia] & v_end[ib]
+        ca, cb = c_end[ia], c_end[ib]
+    else:
+        ca, cb = ends
+        ok = np.ones(len(a), dtype=bool)
     depth = np.zeros(len(a), dtype=np.int64)
     eid = np.flatnonzero(ok)
-    steps = Steps(eid, a[eid], b[eid], c_end[ia[eid]], c_end[ib[eid]])
-    for level in range(1, max_depth + 1):
-        steps = steps.take(~bounds.certified(steps))
-        if len(steps) == 0:
+    qa, qb, ca, cb = a[eid], b[eid], ca[eid], cb[eid]
+    motion = bounds.step_motion(qa, qb, ca, cb)
+    # With a speed bound the halves halve their step's bound: the clearances are all they need.
+    width = bounds.clearances if bounds.speed_bound else ca.shape[1]
+    done = np.zeros(motion.shape, dtype=bool)
+    steps = Steps(eid, qa, qb, ca[:, :width], cb[:, :width], motion, done)
+    for level in range(1, max_depth + 2):
+        steps.done |= bounds.covers(steps.ca, steps.cb, steps.motion)
+        pending = np.flatnonzero(~steps.done.all(axis=1))
+        if len(pending) == 0:
             break
-        depth[steps.edge] = level
-        qm = 0.5 * (steps.qa + steps.qb)
-        vm, cm = evaluate(qm)
-        ok[steps.edge[~vm]] = False
-        keep = ok[steps.edge]  # drop every step of an edge just rejected
-        steps = steps.take(keep).halves(qm[keep], cm[keep])
-    else:
-        ok[steps.edge[~bounds.certified(steps)]] = False  # not certified after max_depth halvings
+        edge = steps.edge[pending]
+        if level > max_depth:  # not certified after max_depth halvings
+            ok[edge] = False
+            break
+        depth[edge] = level
+        qm = 0.5 * (steps.qa[pending] + steps.qb[pending])
+        vm, cm = evaluate(qm, ~steps.done[pending])
+        ok[edge[~vm]] = False
+        keep = ok[edge]  # drop every step of an edge just rejected
+        steps = steps.halves(qm[keep], cm[keep, :width], pending[keep])
+        if bounds.speed_bound:
+            steps.motion *= 0.5
+        else:  # a bound of the path length only: each half gets its own, where it is less
+            own = bounds.step_motion(steps.qa, steps.qb, steps.ca, steps.cb)
+            np.minimum(steps.motion, own, out=steps.motion)
     return ok, 2**depth

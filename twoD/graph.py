@@ -12,6 +12,8 @@ import itertools
 import math
 from collections.abc import Callable, Hashable, Iterable
 
+import numpy as np
+
 
 class TooManyNodes(ValueError):
     """A search reached its ``max_nodes``; ``distance`` is where it was when it stopped."""
@@ -57,11 +59,13 @@ def shortest_paths(
     Notes
     -----
     Nodes are settled in order of distance, ties in the order their best entry was pushed, so
-    among equally short paths the first one found wins. Entries are never decreased: a node may
-    sit in the heap several times, and every entry after the first is skipped when popped.
+    among equally short paths the first one found wins. Entries are never decreased: a node is
+    pushed again only at a shorter distance than it was pushed before, so it may sit in the heap
+    several times, and every entry after the first is skipped when popped.
     """
     dist: dict = {}
     parent: dict = {}
+    best = {source: 0.0}  # the shortest distance pushed so far, per node not yet settled
     tie = itertools.count()  # breaks ties in the heap so that nodes are never compared
     heap = [(0.0, next(tie), source, None)]
     while heap:
@@ -69,13 +73,18 @@ def shortest_paths(
         if node in dist:
             continue  # a stale entry: the node was settled at a smaller distance
         dist[node], parent[node] = d, par
+        del best[node]
         if max_nodes is not None and len(dist) > max_nodes:
             raise TooManyNodes(max_nodes, d)
         if stop is not None and stop(node):
             return dist, parent, node
         for nxt, length in edges(node, d):
-            if nxt not in dist:
-                heapq.heappush(heap, (d + length, next(tie), nxt, node))
+            if nxt in dist:
+                continue
+            total = d + length
+            if total < best.get(nxt, math.inf):  # only entries that improve are pushed
+                best[nxt] = total
+                heapq.heappush(heap, (total, next(tie), nxt, node))
     return dist, parent, None
 
 
@@ -130,6 +139,56 @@ def dijkstra(graph, source, target, weight: str = "weight"):
             if w < 0:
                 raise ValueError(f"edge ({u!r}, {v!r}) has negative weight {w}; expected >= 0")
             yield v, w
+
+    dist, parent, end = shortest_paths(source, edges, stop=lambda node: node == target)
+    if end is None:
+        return math.inf, None
+    return dist[end], path_to(parent, end)
+
+
+def roadmap_path(nodes: int, a, b, weights, source: int, target: int):
+    """Shortest path from ``source`` to ``target`` in an undirected graph given as arrays.
+
+    ``shortest_paths`` over the edges a[e] -- b[e] of length weights[e] (e.g. a PRM's roadmap,
+    without building a networkx graph): the neighbours of each node in the order of its edges.
+
+    Parameters
+    ----------
+    nodes : int, the node ids are 0 .. nodes - 1.
+    a, b : (E,) int arrays, the edges' end nodes.
+    weights : (E,) non-negative edge lengths.
+    source, target : node ids.
+
+    Returns
+    -------
+    (float, list or None)
+        As ``dijkstra``: the path length and the node ids from source to target, or
+        (inf, None) when the target cannot be reached.
+
+    Examples
+    --------
+    >>> roadmap_path(3, [0, 1, 0], [1, 2, 2], [1.0, 1.5, 3.0], 0, 2)
+    (2.5, [0, 1, 2])
+    """
+    a, b = np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64)
+    weights = np.asarray(weights, dtype=float)
+    if not (a.shape == b.shape == weights.shape) or a.ndim != 1:
+        raise ValueError(f"a, b and weights must be (E,) arrays of one length, got {a.shape}, "
+                         f"{b.shape} and {weights.shape}")  # fmt: skip
+    for name, node in (("source", source), ("target", target)):
+        if not 0 <= node < nodes:
+            raise ValueError(f"{name} node {node!r} is not in the graph of {nodes} nodes")
+    if len(weights) and weights.min() < 0:
+        raise ValueError(f"edge weights must be >= 0, got {weights.min()}")
+    tail = np.concatenate([a, b])
+    order = np.argsort(tail, kind="stable")
+    head = np.concatenate([b, a])[order].tolist()
+    length = np.concatenate([weights, weights])[order].tolist()
+    start = np.concatenate([[0], np.cumsum(np.bincount(tail, minlength=nodes))]).tolist()
+
+    def edges(u, _):
+        lo, hi = start[u], start[u + 1]
+        return zip(head[lo:hi], length[lo:hi], strict=True)
 
     dist, parent, end = shortest_paths(source, edges, stop=lambda node: node == target)
     if end is None:

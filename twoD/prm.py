@@ -17,13 +17,14 @@ import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
 from scipy.spatial import cKDTree
 
 from twoD import checks
-from twoD.graph import dijkstra
+from twoD.graph import roadmap_path
 from twoD.k_rules import SPEC_K_RULES, as_k, resolve_k
 from twoD.k_rules import positive_int as _positive_int
 from twoD.planning import PlanningSpace, PlanResult
@@ -31,6 +32,7 @@ from twoD.sampling import make_rng
 
 # isort: split
 # Re-exported, so that the k rules' table is found beside the PRM too.
+from twoD.graph import dijkstra  # noqa: F401
 from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule  # noqa: F401
 
 # Edges are validated in batches of this many, to bound the memory of the batch checker.
@@ -41,6 +43,35 @@ MAX_MILESTONES = 10_000_000
 SAMPLE_BATCH = 200_000
 # Node ids of the query end points; milestones get ids 2, 3, ...
 START, GOAL = 0, 1
+
+
+@dataclass(frozen=True)
+class Milestones:
+    """Valid configurations and what the space recorded when it checked them.
+
+    Attributes
+    ----------
+    configs : (n, dof) array, radians.
+    records : (n, W) array or None: the rows of ``PlanningSpace.check_configs`` (for the planar
+        arm and the UR5e, the clearances their certified edge checks start from), None for a
+        space that keeps none.
+    """
+
+    configs: np.ndarray
+    records: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.configs)
+
+    def first(self, n: int) -> Milestones:
+        """The first n milestones."""
+        return Milestones(self.configs[:n], None if self.records is None else self.records[:n])
+
+    @staticmethod
+    def concatenate(parts: Sequence[Milestones]) -> Milestones:
+        """The milestones of ``parts``, in order."""
+        records = None if parts[0].records is None else np.concatenate([p.records for p in parts])
+        return Milestones(np.concatenate([p.configs for p in parts]), records)
 
 
 class PRMController:
@@ -89,6 +120,11 @@ class PRMController:
         if weights.shape != (self.dof,) or np.any(weights <= 0):
             raise ValueError(f"metric_weights must be {self.dof} positive numbers, got {weights}")
         self._scale = np.sqrt(weights)
+        # Spaces that keep what they learn about a configuration (clearances) for the edges
+        # that end there: each node is then checked once, when it is sampled or added.
+        self._records_kept = callable(getattr(bb, "check_configs", None)) and callable(
+            getattr(bb, "check_edges", None)
+        )
         self.time = None
         self.cost = None
         self.reset()
@@ -106,25 +142,45 @@ class PRMController:
 
     def reset(self) -> None:
         """Empty the roadmap down to its two query nodes (start and goal, no edges)."""
-        self.graph = nx.Graph()
         self._configs = np.vstack([self.start, self.goal])
-        self.graph.add_node(START, config=self.start)
-        self.graph.add_node(GOAL, config=self.goal)
+        self._records = self._check(self._configs)[1]
+        self._edge_a, self._edge_b, self._edge_w = [], [], []
+        self._graph = None  # the networkx view, built when first asked for
         self._tree = cKDTree(self._configs * self._scale)
         self.coordinates_history = []
         # Nodes with ids below this are connected; start and goal wait for the first batch of
         # milestones and are then connected like them.
         self._connected = 0
 
+    def _check(self, configs: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Validity (N,) of (N, dof) configurations and, when the space keeps them
+        (``PlanningSpace.check_configs``), the records its edge check reuses at the ends."""
+        if self._records_kept:
+            valid, records = self.bb.check_configs(configs)
+            return np.asarray(valid, dtype=bool).reshape(-1), records
+        return np.asarray(self.bb.config_validity_checker(configs), dtype=bool).reshape(-1), None
+
+    @property
+    def graph(self) -> nx.Graph:
+        """The roadmap as a networkx Graph (the course's attribute; see the class docstring),
+        built from the controller's arrays when first asked for and kept up to date after."""
+        if self._graph is None:
+            graph = nx.Graph()
+            graph.add_nodes_from((i, {"config": q}) for i, q in enumerate(self._configs))
+            for a, b, w in zip(self._edge_a, self._edge_b, self._edge_w, strict=True):
+                graph.add_weighted_edges_from(zip(a.tolist(), b.tolist(), w.tolist(), strict=True))
+            self._graph = graph
+        return self._graph
+
     @property
     def nodes(self) -> int:
         """Number of roadmap nodes (milestones plus start and goal)."""
-        return self.graph.number_of_nodes()
+        return len(self._configs)
 
     @property
     def edges(self) -> int:
         """Number of roadmap edges."""
-        return self.graph.number_of_edges()
+        return sum(len(a) for a in self._edge_a)
 
     def gen_coords(self, n=5) -> np.ndarray:
         """Sample ``n`` valid configurations uniformly within ``bb.limits``.
@@ -144,6 +200,10 @@ class PRMController:
             If n is not a positive integer of at most ``MAX_MILESTONES``, or if valid
             configurations are so rare that fewer than n were found among 1000 n + 10**6 samples.
         """
+        return self.sample(n).configs
+
+    def sample(self, n) -> Milestones:
+        """``gen_coords(n)`` with the records the space keeps for its edge checks."""
         n = _positive_int(n, "n")
         if n > MAX_MILESTONES:
             raise ValueError(f"n must be at most {MAX_MILESTONES:,} milestones, got {n:,}")
@@ -151,7 +211,7 @@ class PRMController:
         if limits.shape != (self.dof, 2) or not np.all(limits[:, 0] <= limits[:, 1]):
             raise ValueError(f"limits must be {self.dof} rows [low, high], got {limits.tolist()}")
         low, high = limits[:, 0], limits[:, 1]
-        found, have, drawn = [], 0, 0
+        found, records, have, drawn = [], [], 0, 0
         max_draws = 1000 * n + 10**6
         while have < n:
             if drawn >= max_draws:
@@ -162,13 +222,17 @@ class PRMController:
             rate = (have + 1) / (drawn + 1)  # optimistic start, then the observed acceptance
             batch = int(min(max(math.ceil(1.25 * (n - have) / rate), 256), SAMPLE_BATCH))
             q = self.rng.uniform(low, high, size=(batch, self.dof))
-            valid = q[np.asarray(self.bb.config_validity_checker(q), dtype=bool)]
-            found.append(valid)
-            have += len(valid)
+            valid, rows = self._check(q)
+            found.append(q[valid])
+            if rows is not None:
+                records.append(rows[valid])
+            have += int(valid.sum())
             drawn += batch
-        return np.concatenate(found)[:n]
+        return Milestones(
+            np.concatenate(found)[:n], np.concatenate(records)[:n] if records else None
+        )
 
-    def sample_milestones(self, ns: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    def sample_milestones(self, ns: Sequence[int]) -> tuple[Milestones, np.ndarray]:
         """Milestones drawn in advance, as the spec's TIP suggests, in timed chunks ending at ns.
 
         Parameters
@@ -178,8 +242,8 @@ class PRMController:
 
         Returns
         -------
-        milestones : (ns[-1], dof) array
-            Valid configurations, in the order drawn.
+        milestones : Milestones of ns[-1] valid configurations (``configs``, (ns[-1], dof)), in
+            the order drawn, with the space's records.
         sample_s : (len(ns), 2) array
             Row i: ns[i] and the seconds taken to sample chunk i; the sampling time of the first
             n milestones is the sum of the rows with ns[i] <= n.
@@ -188,9 +252,9 @@ class PRMController:
         chunks, sample_s = [], []
         for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
             t0 = time.perf_counter()
-            chunks.append(self.gen_coords(hi - lo))
+            chunks.append(self.sample(hi - lo))
             sample_s.append((hi, time.perf_counter() - t0))
-        return np.concatenate(chunks), np.array(sample_s, dtype=float)
+        return Milestones.concatenate(chunks), np.array(sample_s, dtype=float)
 
     def find_nearest_neighbour(self, config, k=5) -> np.ndarray:
         """Indices of the k roadmap nodes nearest to ``config`` in the space's metric.
@@ -249,19 +313,29 @@ class PRMController:
         if len(configs) == 0:
             configs = np.zeros((0, self.dof))
         configs, _ = checks.configurations(configs, self.dof, "configs")
-        valid = np.asarray(self.bb.config_validity_checker(configs), dtype=bool).reshape(-1)
+        valid, records = self._check(configs)
         if not valid.all():
             bad = int(np.argmin(valid))
             raise ValueError(
                 f"configs[{bad}] = {configs[bad].tolist()} is not a valid configuration; a "
                 "roadmap node must be collision free and within the limits"
             )
+        self._connect(Milestones(configs, records), k)
+
+    def _connect(self, milestones: Milestones, k: int) -> None:
+        """``add_to_graph`` of milestones known to be valid."""
+        configs = milestones.configs
         first = self.nodes
-        ids = range(first, first + len(configs))
-        self.graph.add_nodes_from((i, {"config": q}) for i, q in zip(ids, configs, strict=True))
         self.coordinates_history.extend(configs)
         self._configs = np.vstack([self._configs, configs])
+        if self._records is not None:
+            self._records = np.vstack([self._records, milestones.records])
         self._tree = cKDTree(self._configs * self._scale)
+        if self._graph is not None:
+            ids = range(first, first + len(configs))
+            self._graph.add_nodes_from(
+                (i, {"config": q}) for i, q in zip(ids, configs, strict=True)
+            )
 
         new = np.arange(self._connected, self.nodes, dtype=np.int64)
         self._connected = self.nodes
@@ -280,22 +354,33 @@ class PRMController:
         weights = np.asarray(
             self.bb.compute_distance(self._configs[a], self._configs[b]), dtype=float
         ).reshape(len(a))
-        self.graph.add_weighted_edges_from(
-            zip(a.tolist(), b.tolist(), weights.tolist(), strict=True)
-        )
+        self._edge_a.append(a)
+        self._edge_b.append(b)
+        self._edge_w.append(weights)
+        if self._graph is not None:
+            self._graph.add_weighted_edges_from(
+                zip(a.tolist(), b.tolist(), weights.tolist(), strict=True)
+            )
 
     def _check_edges(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Validity of the segments between nodes a[i] and b[i], checked in batches."""
         valid = np.empty(len(a), dtype=bool)
         for s in range(0, len(a), EDGE_BATCH):
-            qa, qb = self._configs[a[s : s + EDGE_BATCH]], self._configs[b[s : s + EDGE_BATCH]]
-            valid[s : s + EDGE_BATCH] = np.asarray(self.bb.edge_validity_checker(qa, qb))
+            ia, ib = a[s : s + EDGE_BATCH], b[s : s + EDGE_BATCH]
+            qa, qb = self._configs[ia], self._configs[ib]
+            if self._records is None:
+                answer = self.bb.edge_validity_checker(qa, qb)
+            else:
+                answer = self.bb.check_edges(qa, qb, self._records[ia], self._records[ib])
+            valid[s : s + EDGE_BATCH] = np.asarray(answer)
         return valid
 
     def _query(self) -> np.ndarray | None:
         """The cheapest roadmap path from start to goal (Dijkstra) as (m, dof), or None; sets
         ``self.cost`` to its cost (None if no path)."""
-        cost, nodes = dijkstra(self.graph, START, GOAL)
+        edges = [np.concatenate(x) if x else np.zeros(0) for x in (self._edge_a, self._edge_b)]
+        weights = np.concatenate(self._edge_w) if self._edge_w else np.zeros(0)
+        cost, nodes = roadmap_path(self.nodes, *edges, weights, START, GOAL)
         if nodes is None:
             self.cost = None
             return None
@@ -312,7 +397,7 @@ class PRMController:
         """Build a fresh roadmap of ``num_coords`` milestones with k neighbours and query it.
 
         Any earlier roadmap is discarded. The milestones are ``gen_coords(num_coords)``, or the
-        first ``num_coords`` rows of ``milestones`` when given (drawn in advance, as the P1/P2
+        first ``num_coords`` of ``milestones`` when given (drawn in advance, as the P1/P2
         study does); they are connected by one ``add_to_graph`` call, the symmetric
         k-nearest-neighbour graph. The wall-clock time of the run (sampling when it samples,
         connecting, query) is ``runtime_s`` and ``self.time`` (seconds).
@@ -322,21 +407,28 @@ class PRMController:
         num_coords : int, positive
             Number of milestones n (start and goal come on top).
         k : positive int, or a positive real rounded up (``as_k``; ``resolve_k`` has the rules)
-        milestones : (>= num_coords, dof) array, optional
-            Pre-sampled valid configurations.
+        milestones : Milestones (from ``sample_milestones``: checked once, when sampled) or a
+            (>= num_coords, dof) array of valid configurations (checked here), optional.
         """
         num_coords = _positive_int(num_coords, "num_coords")
         k = as_k(k)
         if milestones is not None:
-            milestones = np.asarray(milestones, dtype=float)
-            if milestones.ndim != 2 or milestones.shape[1] != self.dof:
-                raise ValueError(f"milestones must be (N, {self.dof}), got {milestones.shape}")
-            if len(milestones) < num_coords:
-                raise ValueError(f"{len(milestones)} milestones given, {num_coords} asked for")
+            given = milestones.configs if isinstance(milestones, Milestones) else milestones
+            given = np.asarray(given, dtype=float)
+            if given.ndim != 2 or given.shape[1] != self.dof:
+                raise ValueError(f"milestones must be (N, {self.dof}), got {given.shape}")
+            if len(given) < num_coords:
+                raise ValueError(f"{len(given)} milestones given, {num_coords} asked for")
         t0 = time.perf_counter()
         self.reset()
-        sample = self.gen_coords(num_coords) if milestones is None else milestones[:num_coords]
-        self.add_to_graph(sample, k)
+        if milestones is None:
+            self._connect(self.sample(num_coords), k)
+        elif isinstance(milestones, Milestones) and (
+            milestones.records is not None or not self._records_kept
+        ):
+            self._connect(milestones.first(num_coords), k)
+        else:  # plain configurations: checked as add_to_graph checks them
+            self.add_to_graph(given[:num_coords], k)
         path = self._query()
         self.time = time.perf_counter() - t0
         return PlanResult(path, self.cost, self.nodes, self.edges, self.time)

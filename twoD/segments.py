@@ -14,6 +14,8 @@ start configuration has links 2, 3 and 4 on one line) free of collision.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
@@ -34,6 +36,51 @@ def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         x_at = xa + (y - ya) * (xb - xa) / (yb - ya)
     return np.count_nonzero(crosses & (x < x_at), axis=1) % 2 == 1
+
+
+def chain_box_clearance(
+    joints: np.ndarray, unit: np.ndarray, lengths: np.ndarray, box: np.ndarray
+) -> np.ndarray:
+    """Distance of each segment of chains to an axis-aligned box, for segments that each lie
+    wholly on one side of it (both ends left of it, or right, below or above).
+
+    Such a segment and the box are disjoint convex sets, so their distance is reached at a
+    vertex of one of them: the least of the segment's end points' distances to the box and the
+    distances to the segment of the box corners on the segment's side (the box's nearest
+    points lie on that side's edge).
+
+    Parameters
+    ----------
+    joints : (N, K + 1, 2) chain points, map units; segment j runs from joint j to j + 1.
+    unit : (N, K, 2) unit direction of each segment.
+    lengths : (K,) segment lengths.
+    box : (2, 2) [[x0, y0], [x1, y1]], the box's lower-left and upper-right corners.
+
+    Returns
+    -------
+    (N, K) distances, exact for segments on one side (the caller's promise).
+    """
+    (x0, y0), (x1, y1) = box
+    x, y = joints[..., 0], joints[..., 1]
+    ox = np.maximum(np.maximum(x0 - x, x - x1), 0.0)  # how far each point lies outside
+    oy = np.maximum(np.maximum(y0 - y, y - y1), 0.0)
+    point2 = ox * ox + oy * oy
+    best = np.minimum(point2[:, :-1], point2[:, 1:])  # (N, K) squared, from the end points
+    xa, ya, xb, yb = x[:, :-1], y[:, :-1], x[:, 1:], y[:, 1:]
+    left, right = (xa < x0) & (xb < x0), (xa > x1) & (xb > x1)
+    below = (ya < y0) & (yb < y0)
+    # The side's corners: a vertical side has x fixed and both y's, a horizontal one y fixed.
+    vertical = left | right
+    cx = np.where(left, x0, x1)
+    cy = np.where(below, y0, y1)
+    ux, uy = unit[..., 0], unit[..., 1]
+    for corner in range(2):
+        px = np.where(vertical, cx, x0 if corner == 0 else x1) - xa
+        py = np.where(vertical, y0 if corner == 0 else y1, cy) - ya
+        h = np.clip(px * ux + py * uy, 0.0, lengths)
+        ex, ey = px - h * ux, py - h * uy
+        np.minimum(best, ex * ex + ey * ey, out=best)
+    return np.sqrt(best)
 
 
 class EdgeSet:
@@ -156,6 +203,43 @@ class EdgeSet:
         return np.sqrt(np.minimum(np.minimum(joint2[:, :-1], joint2[:, 1:]), vert2))
 
 
+@functools.lru_cache(maxsize=16)
+def _self_test_rows(k: int, pairs: tuple[tuple[int, int], ...]):
+    """The index arrays of ``chain_self_tests`` for chains of k segments and these pairs.
+
+    The (line, joint) entries the tests need: both ends of each paired segment against the
+    other's line, and the far end of each next segment against the previous line (folding).
+    Returns the pairs' segments a and c, the adjacent segments, the entries' line and joint,
+    and the entry rows of: segment c's ends against line a (ac0, ac1), segment a's ends against
+    line c (ca0, ca1), and each next segment's far end against the previous line (fold).
+    """
+    a = [p[0] for p in pairs]
+    c = [p[1] for p in pairs]
+    adj = list(range(k - 1))
+    needed: dict[tuple[int, int], int] = {}
+    for x, y in pairs:
+        for entry in ((x, y), (x, y + 1), (y, x), (y, x + 1)):
+            needed.setdefault(entry, len(needed))
+    for x in adj:
+        needed.setdefault((x, x + 2), len(needed))
+
+    def rows(entries):
+        return np.array([needed[e] for e in entries], dtype=np.int64)
+
+    return (
+        np.array(a, dtype=np.int64),
+        np.array(c, dtype=np.int64),
+        np.array(adj, dtype=np.int64),
+        np.array([e[0] for e in needed], dtype=np.int64),
+        np.array([e[1] for e in needed], dtype=np.int64),
+        rows([(x, y) for x, y in pairs]),
+        rows([(x, y + 1) for x, y in pairs]),
+        rows([(y, x) for x, y in pairs]),
+        rows([(y, x + 1) for x, y in pairs]),
+        rows([(x, x + 2) for x in adj]),
+    )
+
+
 def chain_self_tests(
     joints: np.ndarray,
     unit: np.ndarray,
@@ -186,21 +270,10 @@ def chain_self_tests(
     """
     n, k1, _ = joints.shape
     k = k1 - 1
-    lengths = np.broadcast_to(lengths, (n, k)).T  # (K, N)
-    a = [p[0] for p in pairs]
-    c = [p[1] for p in pairs]
-    adj = list(range(k - 1))
-    # The (line, joint) entries the tests need: both ends of each paired segment against the
-    # other's line, and the far end of each next segment against the previous line.
-    wanted = [(x, y) for x, y in zip(a, c, strict=True)]
-    needed = {}
-    for x, y in wanted:
-        for entry in ((x, y), (x, y + 1), (y, x), (y, x + 1)):
-            needed.setdefault(entry, len(needed))
-    for x in adj:
-        needed.setdefault((x, x + 2), len(needed))
-    line = np.array([e[0] for e in needed])
-    joint = np.array([e[1] for e in needed])
+    lengths = np.asarray(lengths, dtype=float)
+    # (K, 1) or (K, N): one length per segment, or per segment and chain.
+    lengths = lengths[:, None] if lengths.ndim == 1 else np.broadcast_to(lengths, (n, k)).T
+    a, c, adj, line, joint, ac0, ac1, ca0, ca1, fold = _self_test_rows(k, tuple(map(tuple, pairs)))
     # Entries first, (E, N): gathers of entries are row copies and stay fast.
     jt = joints.transpose(1, 2, 0)  # (K + 1, 2, N)
     ut = unit.transpose(1, 2, 0)  # (K, 2, N)
@@ -208,15 +281,6 @@ def chain_self_tests(
     ux, uy = ut[line, 0], ut[line, 1]
     g = ux * rel[:, 1] - uy * rel[:, 0]  # signed distance to the line, (E, N)
     side = (g > tol).view(np.int8) - (g < -tol).view(np.int8)
-
-    def rows(entries):
-        return np.array([needed[e] for e in entries])
-
-    ac0 = rows([(x, y) for x, y in wanted])  # ends of segment c against line a
-    ac1 = rows([(x, y + 1) for x, y in wanted])
-    ca0 = rows([(y, x) for x, y in wanted])  # ends of segment a against line c
-    ca1 = rows([(y, x + 1) for x, y in wanted])
-    fold = rows([(x, x + 2) for x in adj])
     apart = (side[ac0] * side[ac1] > 0) | (side[ca0] * side[ca1] > 0)
     hit = ~apart  # (P, N)
     h = None

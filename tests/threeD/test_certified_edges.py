@@ -402,3 +402,20 @@ def test_the_bound_follows_the_pairs_in_either_order():
         swapped.certified_edge_validity_checker(a, b), bb.certified_edge_validity_checker(a, b)
     )
     assert isinstance(swapped.certified_check.bound(swapped.checker), MotionBound)
+
+
+def test_records_of_the_planners_give_the_checkers_answers(random_edge_verdicts):
+    # check_configs / check_edges (each roadmap node checked once) answer as
+    # config_validity_checker / edge_validity_checker, with either edge check.
+    run = random_edge_verdicts[1]
+    for certify in (True, False):
+        bb = make_bb(run.env_idx, certify_edges=certify)
+        q = np.random.default_rng(4).uniform(-4, 4, size=(2000, 6))  # some beyond the limits
+        valid, rows = bb.check_configs(q)
+        assert np.array_equal(valid, bb.config_validity_checker(q))
+        assert 0 < valid.sum() < len(q) and np.isnan(rows[~valid]).all()
+        a, b = run.a, run.b
+        got = bb.check_edges(a, b, bb.check_configs(a)[1], bb.check_configs(b)[1])
+        assert np.array_equal(got, bb.edge_validity_checker(a, b))
+        if certify:
+            assert np.array_equal(got, run.certified)

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
 from twoD.edge_bounds import Steps, bisect_edges
 from twoD.environment import MapEnvironment
-from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
+from twoD.segments import EdgeSet, chain_box_clearance, chain_self_tests, points_in_polygon
 
 PI = math.pi
 BB = BuildingBlocks2D(MapEnvironment())  # for property tests, which cannot take fixtures
@@ -382,6 +382,70 @@ def test_validity_with_and_without_clearances_agree(bb):
     assert np.all(clear[valid][:, :11] > 0)  # valid arms keep clear of everything
 
 
+def test_wanted_columns_are_the_full_rows_and_their_tests_alone_judge_validity(bb):
+    # The bisection asks only for the columns an earlier step had not proven: a configuration
+    # is then judged on the obstacle test (if an obstacle column is wanted), the self test (if
+    # a pair column is), and the bounds; the wanted columns are those of the full row.
+    rng = np.random.default_rng(12)
+    q = mixed_configurations(rng, 30000)
+    full_valid, full = bb._valid_with_clearances(q)
+    need = rng.random((len(q), 11)) < 0.3
+    valid, rows = bb._valid_with_clearances(q, need)
+    assert rows.shape == full.shape
+    # Valid configurations stay valid, with the same wanted columns and no reaches.
+    both = full_valid & valid
+    assert np.array_equal(both, full_valid)
+    np.testing.assert_array_equal(rows[both][:, :11][need[both]], full[both][:, :11][need[both]])
+    assert np.isnan(rows[both][:, 11:]).all()
+    np.testing.assert_array_equal(rows[both][:, 4:8], full[both][:, 4:8])  # bounds always
+    # An invalid configuration is found exactly when a wanted test sees its collision.
+    reasons = {i: bb.invalidity_reasons(q[i]) for i in np.flatnonzero(~full_valid)[:3000]}
+    seen = 0
+    for i, why in reasons.items():
+        wants = set()
+        if need[i, :4].any():
+            wants.add("obstacle")
+        if need[i, 8:].any():
+            wants.add("self-collision")
+        caught = bool({"joint limits", "out of bounds"} & set(why)) or bool(wants & set(why))
+        assert valid[i] == (not caught), (i, why, wants)
+        seen += caught
+    assert 300 < seen < len(reasons)  # both outcomes well represented
+
+
+def test_records_of_the_planners_give_the_checkers_answers(bb):
+    # check_configs / check_edges, what the PRM calls so that each node is checked once, answer
+    # as config_validity_checker / edge_validity_checker.
+    rng = np.random.default_rng(13)
+    q = mixed_configurations(rng, 3000)
+    valid, records = bb.check_configs(q)
+    assert np.array_equal(valid, bb.config_validity_checker(q))
+    np.testing.assert_array_equal(records[valid], bb._valid_with_clearances(q)[1][valid])
+    qa, qb = random_edges(bb, rng, 1500)
+    ra, rb = bb.check_configs(qa)[1], bb.check_configs(qb)[1]
+    assert np.array_equal(bb.check_edges(qa, qb, ra, rb), bb.edge_validity_checker(qa, qb))
+    with pytest.raises(ValueError, match=r"records must be two \(1500, 17\) arrays"):
+        bb.check_edges(qa, qb, ra[:, :11], rb)
+
+
+def test_box_clearance_of_links_on_one_side_is_the_exact_distance(bb):
+    # Links wholly left, right, below or above a box: the distance to the box, checked against
+    # shapely on arms outside the obstacles' bounding box (every link on one side of it).
+    rng = np.random.default_rng(14)
+    q = mixed_configurations(rng, 60000)
+    pos, unit = bb._joints(q)
+    far = ~bb._near_obstacles(pos)
+    pos, unit = pos[far][:4000], unit[far][:4000]
+    box = bb._obstacle_box
+    got = chain_box_clearance(pos, unit, bb.links, box)
+    rect = shapely.box(*box.ravel())
+    want = np.array(
+        [[shapely.LineString(arm[j : j + 2]).distance(rect) for j in range(4)] for arm in pos]
+    )
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+    assert (want[:, 3] < 20).sum() > 100  # many links come close to the box
+
+
 def make_steps(n):
     rng = np.random.default_rng(n)
     return Steps(
@@ -390,7 +454,12 @@ def make_steps(n):
         rng.normal(size=(n, 4)),
         rng.normal(size=(n, 17)),
         rng.normal(size=(n, 17)),
+        rng.normal(size=(n, 11)),
+        rng.random((n, 11)) < 0.5,
     )
+
+
+FIELDS = ("qa", "qb", "ca", "cb", "motion", "done")
 
 
 def test_steps_take_filters_every_field_alike():
@@ -399,7 +468,7 @@ def test_steps_take_filters_every_field_alike():
     for rows in (mask, np.flatnonzero(mask)):
         kept = steps.take(rows)
         assert len(kept) == 3 and np.array_equal(kept.edge, [0, 20, 30])
-        for name in ("qa", "qb", "ca", "cb"):
+        for name in FIELDS:
             np.testing.assert_array_equal(getattr(kept, name), getattr(steps, name)[[0, 2, 3]])
     assert len(steps.take(np.zeros(6, dtype=bool))) == 0
 
@@ -414,14 +483,22 @@ def test_steps_halves_split_each_step_at_its_midpoint():
     np.testing.assert_array_equal(halves.qb, np.vstack([qm, steps.qb]))
     np.testing.assert_array_equal(halves.ca, np.vstack([steps.ca, cm]))
     np.testing.assert_array_equal(halves.cb, np.vstack([cm, steps.cb]))
+    # Both halves keep the proven columns and their step's bound (a bound of a part too).
+    np.testing.assert_array_equal(halves.motion, np.vstack([steps.motion, steps.motion]))
+    np.testing.assert_array_equal(halves.done, np.vstack([steps.done, steps.done]))
+    # Fields are written in place, and the parent's arrays are not shared with the halves.
+    halves.motion *= 0.5
+    np.testing.assert_array_equal(2 * halves.motion[:3], steps.motion)
+    halves.qa[:] = 0
+    assert np.all(steps.qa == make_steps(3).qa)
 
 
 def test_bisection_evaluates_each_end_once_and_stops_at_max_depth(bb):
     calls = []
 
-    def evaluate(q):
+    def evaluate(q, need):
         calls.append(len(q))
-        return bb._valid_with_clearances(q)
+        return bb._valid_with_clearances(q, need)
 
     qa = np.array([[0.2, 0, 0, 0], [0.2, 0, 0, 0], [0.2, 0, 0, 0]])
     qb = np.array([[1.4, 0, 0, 0], [0.25, 0, 0, 0], [0.2, 0, 0, 0]])  # through the ring, short, 0

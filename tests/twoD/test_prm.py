@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import PointSpace
-from twoD.graph import path_to, shortest_paths
+from twoD.graph import path_to, roadmap_path, shortest_paths
 from twoD.prm import (
     K_RULE_DOC,
     K_RULE_TABLE,
@@ -66,6 +66,42 @@ def test_dijkstra_matches_networkx_on_random_graphs():
             length, rel=1e-12, abs=1e-12
         )
     assert disconnected > 20  # the sample really contains unreachable targets
+
+
+def test_roadmap_path_on_arrays_matches_networkx_on_random_graphs():
+    rng = np.random.default_rng(2)
+    disconnected = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 40))
+        graph = random_graph(rng, n, int(rng.integers(0, 2 * n)))
+        a, b = (np.array([e[i] for e in graph.edges], dtype=int) for i in (0, 1))
+        w = np.array([graph[u][v]["weight"] for u, v in graph.edges])
+        s, t = (int(x) for x in rng.integers(0, n, size=2))
+        length, path = roadmap_path(n, a, b, w, s, t)
+        assert (length, path) == dijkstra(graph, s, t)  # same core, same neighbour order
+        try:
+            expected = nx.shortest_path_length(graph, s, t, weight="weight")
+        except nx.NetworkXNoPath:
+            disconnected += 1
+            assert length == math.inf and path is None
+            continue
+        assert length == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    assert disconnected > 20
+
+
+def test_roadmap_path_known_answer_and_bad_input():
+    # a - b - c is cheaper than a - c; d hangs off c; e is alone.
+    a, b, w = [0, 1, 0, 2], [1, 2, 2, 3], [1.0, 1.5, 3.0, 1.0]
+    assert roadmap_path(5, a, b, w, 0, 3) == (3.5, [0, 1, 2, 3])
+    assert roadmap_path(5, a, b, w, 3, 0) == (3.5, [3, 2, 1, 0])
+    assert roadmap_path(5, a, b, w, 0, 4) == (math.inf, None)
+    assert roadmap_path(1, [], [], [], 0, 0) == (0.0, [0])
+    with pytest.raises(ValueError, match="target node 5"):
+        roadmap_path(5, a, b, w, 0, 5)
+    with pytest.raises(ValueError, match="weights must be >= 0"):
+        roadmap_path(5, a, b, [1.0, -1.0, 3.0, 1.0], 0, 3)
+    with pytest.raises(ValueError, match="one length"):
+        roadmap_path(5, a, b, w[:3], 0, 3)
 
 
 def test_dijkstra_known_answer_prefers_two_cheap_edges():
@@ -203,7 +239,7 @@ def test_gen_coords_valid_within_limits_and_seeded():
 def test_gen_coords_gives_up_on_an_empty_free_space():
     bb = PointSpace.unit_cube([[0.5, 0.5]], [2.0], [1.0, 1.0])
     prm = PRMController.__new__(PRMController)  # start/goal cannot be valid in a full world
-    prm.bb, prm.dof, prm.rng = bb, 2, np.random.default_rng(0)
+    prm.bb, prm.dof, prm.rng, prm._records_kept = bb, 2, np.random.default_rng(0), False
     with pytest.raises(ValueError, match="free space"):
         prm.gen_coords(1)
 
@@ -496,3 +532,50 @@ def test_add_to_graph_refuses_an_invalid_node():
         prm.add_to_graph(np.zeros((4, 3)), 3)
     prm.add_to_graph([], 3)  # no milestones: nothing to add
     assert prm.nodes == 2
+
+
+def test_each_milestone_is_checked_once_and_the_roadmap_is_the_same(arm):
+    # The planar arm keeps each node's clearances (check_configs) for the edges that end there:
+    # a run checks every drawn configuration once, and edges between nodes never check their
+    # ends again; the roadmap equals the one built from the plain checkers.
+    env, bb = arm
+    seen = []
+    evaluate = bb._valid_with_clearances
+
+    def counting(q, need=None):
+        seen.append(np.array(q))
+        return evaluate(q, need)
+
+    bb._valid_with_clearances = counting
+    try:
+        prm = PRMController(env.start, env.goal, bb, seed=3)
+        result = prm.plan(200, 12)
+    finally:
+        del bb._valid_with_clearances
+    rows = np.vstack(seen)
+    for node in prm.coordinates_history[:50]:
+        assert np.sum(np.all(rows == node, axis=1)) == 1
+    plain = PRMController(env.start, env.goal, PointLike(bb), seed=3)
+    again = plain.plan(200, 12)
+    assert edge_set(plain.graph) == edge_set(prm.graph) and again.cost == result.cost
+
+
+def edge_set(graph):
+    return {tuple(sorted(e)) for e in graph.edges}
+
+
+class PointLike:
+    """A space with the arm's checkers but none of its records (``check_configs``)."""
+
+    def __init__(self, bb):
+        self.bb, self.dof, self.limits = bb, bb.dof, bb.limits
+        self.metric_weights = bb.metric_weights
+
+    def config_validity_checker(self, q):
+        return self.bb.config_validity_checker(q)
+
+    def edge_validity_checker(self, q1, q2):
+        return self.bb.edge_validity_checker(q1, q2)
+
+    def compute_distance(self, q1, q2):
+        return self.bb.compute_distance(q1, q2)
