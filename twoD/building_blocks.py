@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from twoD import checks
+from twoD import checks, inspection
+from twoD.course_map import as_map
 from twoD.edge_bounds import EdgeBounds, bisect_edges
 from twoD.environment import MapEnvironment
+from twoD.sampling import goal_biased_valid_sample, make_rng
 from twoD.segments import EdgeSet, chain_self_tests, points_in_polygon
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
@@ -40,14 +42,18 @@ class BuildingBlocks2D:
 
     Parameters
     ----------
-    env : MapEnvironment, the map (bounds and obstacle polygons, map units).
+    env : MapEnvironment, the map (bounds and obstacle polygons, map units); a map made by the
+        course's own ``MapEnvironment`` (``xlimit``, ``ylimit``, ``obstacles``,
+        ``obstacles_edges``) is read through ``twoD.course_map.CourseMap``.
     link_lengths : (4,) link lengths in map units.
     max_depth : maximum number of bisection levels of ``edge_validity_checker``; an edge not
         certified by then is reported invalid (a false positive, never a false negative).
+    seed : None, int or numpy.random.Generator, the source of ``sample_random_config``
+        (``twoD.sampling.make_rng``: None follows numpy's global state).
 
     Attributes
     ----------
-    env : the map.
+    env : the map (``twoD.course_map.as_map`` of the one given).
     dof, dim : int, number of joints (4); ``dim`` is the course's name.
     limits : (4, 2) joint bounds [low, high] in radians, [-pi, pi] for every joint.
     metric_weights : (4,) weights of ``compute_distance``, all ones (plain Euclidean norm).
@@ -58,8 +64,11 @@ class BuildingBlocks2D:
     The obstacles are read from ``env`` again whenever ``env.load_obstacles`` has replaced them.
     """
 
-    def __init__(self, env: MapEnvironment, link_lengths=LINK_LENGTHS, max_depth: int = 24) -> None:
-        self.env = env
+    def __init__(
+        self, env: MapEnvironment, link_lengths=LINK_LENGTHS, max_depth: int = 24, seed=None
+    ) -> None:
+        self.env = as_map(env)
+        self.rng = make_rng(seed)
         self.links = checks.vector(link_lengths, "link_lengths", len(LINK_LENGTHS))
         if np.any(self.links <= 0):
             raise ValueError(f"link_lengths must be positive, got {self.links.tolist()}")
@@ -70,7 +79,7 @@ class BuildingBlocks2D:
         self.ee_fov = EE_FOV
         self.vis_dist = VIS_DIST
         self.max_depth = checks.integer(max_depth, "max_depth", 0)
-        scale = max(env.xlimit[1], env.ylimit[1], self.links.sum())
+        scale = max(self.env.xlimit[1], self.env.ylimit[1], self.links.sum())
         self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
         self._revision = None
         self._sync_obstacles()
@@ -113,7 +122,8 @@ class BuildingBlocks2D:
 
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` (a list of
-        (4,) configurations or an (m, 4) array), radians; 0 for fewer than two."""
+        (4,) configurations or an (m, 4) array), radians; 0 for fewer than two, so 0 for [].
+        None, ``run_PRM``'s answer when there is no path, has no cost: a ValueError."""
         if path is not None and len(path) == 0:  # None is refused by the check below
             return 0.0
         path, _ = _as_batch(path, self.dof, "path")
@@ -390,3 +400,41 @@ class BuildingBlocks2D:
                 self.edge_bounds, self._valid_with_clearances, a[sl], b[sl], self.max_depth
             )
         return ok, steps
+
+    # --- the next homework's blocks: sampling and inspection (twoD.inspection) ----------------
+
+    def sample_random_config(self, goal_prob, goal) -> np.ndarray:
+        """``goal`` (4,) with probability ``goal_prob``, else a valid configuration uniform within
+        ``limits``, radians, from ``rng`` (``twoD.sampling.goal_biased_valid_sample``)."""
+        goal_prob = checks.probability(goal_prob, "goal_prob")
+        q = checks.vector(goal, "goal", self.dof)
+        return goal_biased_valid_sample(
+            self.rng, self.limits, goal_prob, q, self.config_validity_checker
+        )
+
+    def inspected_mask(self, config) -> np.ndarray:
+        """Which of ``env.inspection_points`` (P) the end effector inspects: (4,) -> (P,) bool,
+        (N, 4) -> (N, P) (``twoD.inspection.inspected_mask``)."""
+        return inspection.inspected_mask(self, config)
+
+    def get_inspected_points(self, config):
+        """The inspection points the end effector inspects, in the map's order: (4,) -> (M, 2);
+        (N, 4) -> a list of N such arrays (``twoD.inspection.inspected_points``)."""
+        return inspection.inspected_points(self, config)
+
+    def compute_angle_of_vector(self, vec):
+        """Direction of a vector (2,) -> float, or (N, 2) -> (N,), radians in [-pi, pi)."""
+        return inspection.angle_of_vector(vec)
+
+    def check_if_angle_in_range(self, angle, ee_range):
+        """Whether ``angle`` (radians; a number or (N,)) is on the field of view ``ee_range`` =
+        [start, end], the counterclockwise arc from start to end (ends included)."""
+        return inspection.angle_in_range(angle, ee_range)
+
+    def compute_union_of_points(self, points1, points2) -> np.ndarray:
+        """The distinct rows of two sets of points ((M, 2) or lists, may be empty), sorted."""
+        return inspection.union_of_points(points1, points2)
+
+    def compute_coverage(self, inspected_points) -> float:
+        """Share of ``env.inspection_points`` among ``inspected_points``, in [0, 1]."""
+        return inspection.coverage(inspected_points, self.env.inspection_points)

@@ -6,10 +6,12 @@ Map files are JSON objects with upper-case keys::
                           0 <= x <= WIDTH - 1, 0 <= y <= HEIGHT - 1
     OBSTACLES             list of polygons, each a list of [x, y] vertices (open or closed)
     START, GOAL           optional configurations (C-space, radians); the course's maps have none
-    INSPECTION_POINTS     optional list of [x, y] workspace points
+    INSPECTION_POINTS     list of [x, y] workspace points; optional, required by task "ip"
 
 Other keys (for example the tethered robot's BASE and L) are kept in ``MapEnvironment.data`` and
 can be checked with the validators below, so every map goes through the same checks.
+
+A map made by the course's own ``MapEnvironment`` is read through ``twoD.course_map``.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ HERE = Path(__file__).resolve().parent
 MAX_MAP_BYTES = 10 * 2**20
 # Largest WIDTH and HEIGHT (map units): whole numbers far below float's exact-integer range.
 MAX_MAP_SIZE = 1e9
+# The course's task names: motion planning, inspection planning.
+TASKS = ("mp", "ip")
 
 
 def read_json(path: str | Path) -> dict:
@@ -132,6 +136,9 @@ class MapEnvironment:
     json_file : str or Path
         The map, a path taken relative to the working directory (default: ``map_mp.json``
         beside this module).
+    task : {"mp", "ip"}
+        The course's task: motion planning, or inspection planning, whose map must have
+        INSPECTION_POINTS (with "mp" they are loaded too when the map has them).
     dof : int
         Length of the START and GOAL configurations (4 for the arm, 2 for a point robot).
 
@@ -148,13 +155,21 @@ class MapEnvironment:
     revision : int, incremented by every ``load_obstacles``, so that building blocks made on
         this map notice new obstacles.
     start, goal : (dof,) arrays in radians, or None when the map has none.
-    inspection_points : (P, 2) array of workspace points (P may be 0).
+    inspection_points : (P, 2) array of workspace points (P may be 0; P >= 1 for task "ip").
+    task : the task given.
     data : the parsed JSON object, for keys this class does not interpret.
     """
 
-    def __init__(self, json_file: str | Path = HERE / "map_mp.json", dof: int = 4):
+    def __init__(
+        self, json_file: str | Path = HERE / "map_mp.json", task: str = "mp", dof: int = 4
+    ):
         if not isinstance(json_file, (str, os.PathLike)):
             raise ValueError(f"json_file must be a path to a JSON map, got {json_file!r}")
+        if not isinstance(task, str) or task not in TASKS:
+            raise ValueError(
+                f"task must be 'mp' (motion planning) or 'ip' (inspection planning), got {task!r}"
+            )
+        self.task = task
         self.path = Path(json_file)
         data = read_json(self.path)
         self.data = data
@@ -184,6 +199,8 @@ class MapEnvironment:
 
         self.start = self._optional_vector("START", dof)
         self.goal = self._optional_vector("GOAL", dof)
+        if task == "ip" and not data.get("INSPECTION_POINTS"):
+            raise ValueError(f"{where}: task 'ip' needs a non-empty list INSPECTION_POINTS")
         raw = data.get("INSPECTION_POINTS", [])
         self.inspection_points = as_points(raw, f"{where}: INSPECTION_POINTS")
 
@@ -237,3 +254,40 @@ class MapEnvironment:
             & (y >= self.ylimit[0])
             & (y <= self.ylimit[1])
         )
+
+    @classmethod
+    def from_fields(cls, xlimit, ylimit, obstacles, inspection_points=(), where: str = ""):
+        """A map from its fields instead of a file, checked as a file's are.
+
+        ``xlimit``, ``ylimit``: [low, high] of x and y, map units (low < high); ``obstacles``:
+        polygons as ``load_obstacles`` takes them; ``inspection_points``: [x, y] points. The
+        map has no START, GOAL, path or other keys; its task is "ip" when it has inspection
+        points. ``where`` prefixes the error messages.
+        """
+        env = cls.__new__(cls)
+        env.path, env.data, env.start, env.goal = None, {}, None, None
+        env.xlimit = _limit(xlimit, f"{where}xlimit")
+        env.ylimit = _limit(ylimit, f"{where}ylimit")
+        env.revision = 0
+        env.load_obstacles(_as_list(obstacles, f"{where}obstacles"), where=where)
+        points = _as_list(inspection_points, f"{where}inspection_points")
+        env.inspection_points = as_points(points, f"{where}inspection_points")
+        env.task = "ip" if len(env.inspection_points) else "mp"
+        return env
+
+
+def _as_list(value, name: str) -> list:
+    """A list or tuple (an array: its rows) as a list; ValueError naming ``name`` otherwise."""
+    if isinstance(value, np.ndarray):
+        value = [row.tolist() if isinstance(row, np.ndarray) else row for row in value]
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"{name} must be a list, got {value!r}")
+    return [v.tolist() if isinstance(v, np.ndarray) else v for v in value]
+
+
+def _limit(value, name: str) -> list:
+    """[low, high] of a map's coordinate: two finite numbers, low < high (ints stay ints)."""
+    pair = as_vector(value, name, 2)
+    if not pair[0] < pair[1]:
+        raise ValueError(f"{name} must be [low, high] with low < high, got {value!r}")
+    return [int(v) if isinstance(v, (int, np.integer)) else float(v) for v in value]

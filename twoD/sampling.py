@@ -77,6 +77,39 @@ def goal_biased_sample(rng, limits: np.ndarray, goal_prob: float, goal_conf) -> 
     return rng.uniform(limits[:, 0], limits[:, 1])
 
 
+# Uniform draws made at once by goal_biased_valid_sample, and the most it makes in all.
+VALID_BATCH = 64
+MAX_VALID_DRAWS = 10**6
+
+
+def goal_biased_valid_sample(
+    rng, limits: np.ndarray, goal_prob: float, goal_conf, is_valid: Callable
+) -> np.ndarray:
+    """One draw: a copy of ``goal_conf`` (dof,) with probability ``goal_prob`` (valid or not),
+    else the first valid configuration of uniform draws within ``limits`` (dof, 2), made
+    VALID_BATCH at a time from ``rng`` (``make_rng``) and checked by ``is_valid`` ((B, dof) ->
+    (B,) bool).
+
+    Raises
+    ------
+    ValueError
+        When none of MAX_VALID_DRAWS uniform draws is valid (the free space is empty or
+        nearly so).
+    """
+    if rng.random() < goal_prob:
+        return np.array(goal_conf, dtype=float)
+    limits = np.asarray(limits, dtype=float)
+    for _ in range(MAX_VALID_DRAWS // VALID_BATCH):
+        q = rng.uniform(limits[:, 0], limits[:, 1], size=(VALID_BATCH, len(limits)))
+        valid = np.flatnonzero(np.asarray(is_valid(q), dtype=bool))
+        if len(valid):
+            return q[valid[0]]
+    raise ValueError(
+        f"no valid configuration among {MAX_VALID_DRAWS:,} uniform samples: the free space is "
+        "empty or nearly so"
+    )
+
+
 def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
     """A sampler: ``sampler(goal_conf)`` is ``goal_biased_sample`` with ``p_bias``.
 

@@ -22,10 +22,12 @@ from matplotlib.patches import Circle, Polygon, Rectangle, Wedge  # noqa: E402
 
 from outputs import figure_saved, save_figure, save_gif, timestamped_path  # noqa: E402
 
+PYPLOT = plt  # the module, for methods whose argument ``plt`` may be None
 LINK_COLOR = "tab:blue"
 OBSTACLE_COLOR = "0.55"
 POINT_COLOR = "tab:orange"
 TRACE_COLOR = "tab:red"
+SEEN_COLOR = "tab:green"  # inspection points already inspected
 # Joint-space step of the course's interpolate_plan (and of the frames of its GIF), radians.
 PLAN_STEP = 0.05
 
@@ -151,6 +153,22 @@ def draw_ends(ax, bb, path) -> None:
     ax.legend(loc="upper right", fontsize=10)
 
 
+def plan_rows(plan, dof: int) -> tuple[np.ndarray, bool]:
+    """A plan as an array and whether its rows are configurations: (N, dof) configurations
+    (radians) -> True, (N, 2) workspace points (map units, as the course's drivers pass the end
+    effector's positions) -> False; any other shape is a ValueError."""
+    try:
+        rows = np.asarray(plan, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"plan must be a list of configurations or points, got {plan!r}") from None
+    if rows.ndim != 2 or rows.shape[1] not in (dof, 2) or not np.all(np.isfinite(rows)):
+        raise ValueError(
+            f"plan must be (N, {dof}) configurations or (N, 2) workspace points (finite), got "
+            f"shape {rows.shape}"
+        )
+    return rows, rows.shape[1] == dof
+
+
 def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> Path:
     """Save a PNG of a (m, 4) path: the map, arm snapshots along the path (light to dark, the
     start and goal drawn fully), the end effector's trace and its start and goal marked;
@@ -166,27 +184,45 @@ def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> 
 
 
 def animate_path(
-    env, bb, path, out_gif: str | os.PathLike, frames: int = 90, fps: float = 20.0
+    env,
+    bb,
+    path,
+    out_gif: str | os.PathLike,
+    frames: int = 90,
+    fps: float = 20.0,
+    ends=None,
+    inspected: bool = False,
 ) -> int:
     """Save a GIF of the arm moving along a (m, 4) path, interpolated to about ``frames``
     frames at a steady joint-space pace (``interpolate_path``); the end effector leaves a trace.
     The file is written whole or not at all (``outputs.save_gif``).
 
+    ``ends``: (start, goal) configurations whose end effectors are marked (``draw_ends``).
+    ``inspected``: on a map with inspection points, the points inspected so far along the path
+    (``bb.inspected_mask`` of the frames) are drawn green.
+
     Returns the number of frames written.
     """
     qs = interpolate_path(path, frames)
     pts = np.concatenate([np.zeros((len(qs), 1, 2)), bb.compute_forward_kinematics(qs)], axis=1)
+    targets = env.inspection_points
+    seen = None
+    if inspected and len(targets):
+        seen = np.logical_or.accumulate(bb.inspected_mask(qs), axis=0)
     fig, ax = plt.subplots(figsize=(4, 4))
     try:
         draw_map(ax, env)
+        if ends is not None:
+            draw_ends(ax, bb, ends)
         ax.set_title(f"cost {bb.compute_path_cost(path):.3f}", fontsize=9)
         fig.tight_layout()
         # Draw the static map once, then per frame only the moving artists (blitting).
         fig.canvas.draw()
         background = fig.canvas.copy_from_bbox(fig.bbox)
         (trace,) = ax.plot([], [], "-", color=TRACE_COLOR, lw=1.2, zorder=7, animated=True)
-        artists = [trace, *draw_arm(ax, bb, qs[0])]
-        links, joints, ee = artists[1:]
+        (found,) = ax.plot([], [], "o", color=SEEN_COLOR, ms=5, zorder=8, animated=True)
+        artists = [trace, found, *draw_arm(ax, bb, qs[0])]
+        links, joints, ee = artists[2:]
         for artist in artists:
             artist.set_animated(True)
         images = []
@@ -195,6 +231,8 @@ def animate_path(
             joints.set_data(pts[i, :-1, 0], pts[i, :-1, 1])
             ee.set_data(pts[i, -1:, 0], pts[i, -1:, 1])
             trace.set_data(pts[: i + 1, -1, 0], pts[: i + 1, -1, 1])
+            if seen is not None:
+                found.set_data(targets[seen[i], 0], targets[seen[i], 1])
             fig.canvas.restore_region(background)
             for artist in artists:
                 ax.draw_artist(artist)
@@ -238,7 +276,8 @@ class Visualizer:
         return Path.cwd() if self.out_dir is None else Path(self.out_dir)
 
     def visualize_map(self, config, plan=None, show_map=True):
-        """The map, its obstacles, the plan (when given) and the arm at ``config`` (4,).
+        """The map, its obstacles, the plan (when given: (N, 2) workspace points or (N, 4)
+        configurations, as ``visualize_plan`` draws them) and the arm at ``config`` (4,).
 
         With ``show_map`` the figure is saved as ``map_<timestamp>.png`` and closed; without,
         it stays open for more drawing. Returns the pyplot module.
@@ -265,10 +304,30 @@ class Visualizer:
         draw_obstacles(plt.gca(), self.bb.env)
         return plt
 
-    def visualize_plan(self, plt, plan, color):
-        """The end effector's trace along ``plan`` (a list of (4,) configurations or an
-        (m, 4) array) in ``color``, with arm snapshots along it."""
-        draw_path(plt.gca(), self.bb, plan, color=color)
+    def visualize_plan(self, plt=None, plan=None, color=None, start=None, goal=None):
+        """Draw a plan (this homework's form), or write its GIF (the next homework's form).
+
+        ``visualize_plan(plt, plan, color)``: on the current axes (of ``plt``, by default the
+        pyplot module), in ``color``, ``plan`` as
+        ``plan_rows`` reads it: (N, 2) workspace points joined by lines, or (N, 4)
+        configurations drawn as the end effector's trace with arm snapshots along it. Returns
+        the pyplot module.
+
+        ``visualize_plan(plan=..., start=..., goal=...)`` (also positionally, ``(plan, start,
+        goal)``): writes ``plan_<timestamp>.gif`` of the arm along the (N, 4) plan, with the end
+        effector at ``start`` and ``goal`` marked and, on a map with inspection points, the
+        points inspected so far drawn green; returns the GIF's path.
+        """
+        if start is not None or goal is not None or not (plt is None or hasattr(plt, "gca")):
+            if start is None and goal is None:  # the positional form (plan, start, goal)
+                plan, start, goal = plt, plan, color
+            return self._plan_gif(plan, start, goal)
+        plt = PYPLOT if plt is None else plt
+        rows, configs = plan_rows(plan, self.bb.dof)
+        if configs:
+            draw_path(plt.gca(), self.bb, rows, color=color)
+        else:
+            plt.gca().plot(rows[:, 0], rows[:, 1], ".-", color=color, lw=1.5, zorder=7)
         return plt
 
     def visualize_robot(self, plt, config):
@@ -294,10 +353,26 @@ class Visualizer:
     def visualize_plan_as_gif(self, plan) -> Path:
         """Write ``plan_<timestamp>.gif`` of the arm moving along ``plan``, one frame per
         configuration of ``interpolate_plan``; returns its path."""
-        if len(plan) == 0:
+        return self._plan_gif(plan)
+
+    def _plan_gif(self, plan, start=None, goal=None) -> Path:
+        """``plan_<timestamp>.gif`` of the arm along a plan of (4,) configurations; with
+        ``start`` and ``goal``, their end effectors marked and the points inspected so far."""
+        if plan is None or len(plan) == 0:
             raise ValueError("plan is empty: there is no motion to animate")
-        plan = np.atleast_2d(np.asarray(plan, dtype=float))
+        plan, configs = plan_rows(plan, self.bb.dof)
+        if not configs:
+            raise ValueError(f"plan must be (N, {self.bb.dof}) configurations to animate")
+        ends = None
+        if start is not None or goal is not None:
+            ends = plan_rows(
+                [plan[0] if start is None else start, plan[-1] if goal is None else goal],
+                self.bb.dof,
+            )[0]
         path = timestamped_path(self._folder(), "plan", ".gif")
-        animate_path(self.bb.env, self.bb, plan, path, frames=_plan_frames(self.bb, plan))
+        frames = _plan_frames(self.bb, plan)
+        animate_path(
+            self.bb.env, self.bb, plan, path, frames=frames, ends=ends, inspected=ends is not None
+        )
         print(f"saved {path}")
         return path
