@@ -4,7 +4,9 @@ The tree knows the robot only through the metric of its planning space
 (``twoD.planning.PlanningSpace``): ``bb.metric_weights`` (w, shape (dof,)) with distance(a, b) =
 sqrt(sum_i w_i (a_i - b_i)^2), the same metric as ``bb.compute_distance``. Vertices live in one
 growing (capacity, dof) array, so a nearest-vertex query is a single vectorised pass over the tree
-instead of a Python loop over its vertices.
+instead of a Python loop over its vertices. Building blocks with ``compute_distance`` only (the
+next homework's point robot has no ``dof`` or ``metric_weights``) are asked for the distance to
+each vertex in turn, as the course's tree does, and the dimension is that of the first vertex.
 
 The course's interface (``vertices`` and ``edges`` as mappings, ``add_vertex`` / ``add_edge``,
 ``get_nearest_config`` -> (id, config), ``get_k_nearest_neighbors``, ...) reads and writes the same
@@ -55,9 +57,7 @@ class RRTVertex:
 
     def set_cost(self, cost: float) -> None:
         """Set the vertex's cost (for planners that rewire the tree, as RRT* does)."""
-        if not cost >= 0:
-            raise ValueError(f"cost must be a non-negative number, got {cost!r}")
-        self._tree._costs[self._id] = float(cost)
+        self._tree._costs[self._id] = checks.non_negative(cost, "cost")
 
     @property
     def inspected_points(self):
@@ -101,8 +101,7 @@ class _Edges(MutableMapping):
         return parent
 
     def __setitem__(self, child, parent) -> None:
-        tree = self._tree
-        tree._parents[tree._check_id(child)] = tree._check_id(parent)
+        self._tree._set_parent(parent, child)
 
     def __delitem__(self, child) -> None:
         self[child]  # KeyError when it has no parent
@@ -124,12 +123,14 @@ class RRTTree:
 
     Parameters
     ----------
-    bb : PlanningSpace
-        The tree reads only its ``dof`` (number of joints) and ``metric_weights`` ((dof,)
-        weights of the configuration metric).
+    bb : PlanningSpace, or any building blocks with ``compute_distance(config1, config2)``
+        The tree reads ``dof`` (number of coordinates) and ``metric_weights`` ((dof,) weights of
+        the configuration metric) when ``bb`` has them; without ``metric_weights`` it measures
+        with ``bb.compute_distance`` vertex by vertex, without ``dof`` it takes the length of
+        the first configuration added. Task "ip" also needs ``bb.compute_coverage``.
     task : {"mp", "ip"}
-        The course's task name: motion planning, or inspection planning (whose vertices may
-        carry ``inspected_points``).
+        The course's task name: motion planning, or inspection planning, whose vertices carry
+        ``inspected_points`` and whose tree keeps the best coverage (``max_coverage``).
     capacity : int
         Initial number of vertex slots; the storage doubles when full.
 
@@ -142,6 +143,15 @@ class RRTTree:
         vertices not attached yet.
     costs : (n,) float array, read-only: cost of the tree path from the root to every vertex,
         in the space's metric (radians, weighted).
+    max_coverage, max_coverage_id : float and int, task "ip": the largest
+        ``bb.compute_coverage(inspected_points)`` of a vertex added with its inspected points,
+        and the first vertex that has it (0 and 0 while none has more than 0).
+
+    Raises
+    ------
+    ValueError
+        For a ``bb`` without ``compute_distance`` (or, in task "ip", ``compute_coverage``), an
+        unknown task, or ``metric_weights`` that are not ``dof`` positive numbers.
     """
 
     def __init__(self, bb: PlanningSpace, task: str = "mp", capacity: int = 1024):
@@ -149,23 +159,44 @@ class RRTTree:
             raise ValueError(
                 f"task must be 'mp' (motion planning) or 'ip' (inspection), got {task!r}"
             )
+        needs = ("compute_distance", "compute_coverage") if task == "ip" else ("compute_distance",)
+        for name in needs:
+            if not callable(getattr(bb, name, None)):
+                raise ValueError(
+                    f"bb must be building blocks with {name}(...) (a planning space such as "
+                    f"BuildingBlocks2D) for task {task!r}, got {type(bb).__name__}"
+                )
         self.bb = bb
         self.task = task
-        self.dof = int(bb.dof)
-        weights = np.asarray(bb.metric_weights, dtype=float)
-        if weights.shape != (self.dof,) or not np.all(weights > 0):
-            raise ValueError(
-                f"bb.metric_weights must be {self.dof} positive numbers, got {weights!r}"
-            )
+        dof = getattr(bb, "dof", None)
+        weights = getattr(bb, "metric_weights", None)
+        if weights is not None:
+            weights = np.asarray(weights, dtype=float)
+            dof = len(weights) if dof is None and weights.ndim == 1 else dof
+            if dof is None or weights.shape != (int(dof),) or not np.all(weights > 0):
+                raise ValueError(
+                    f"bb.metric_weights must be {dof} positive numbers, got {weights!r}"
+                )
         self.weights = weights
-        capacity = max(int(capacity), 1)
-        self._configs = np.empty((capacity, self.dof))
-        self._parents = np.empty(capacity, dtype=int)
-        self._costs = np.empty(capacity)
+        self.dof = None if dof is None else checks.positive_int(dof, "bb.dof")
+        self._capacity = max(int(capacity), 1)
+        self._configs = np.empty((0, 0))
+        self._parents = np.empty(0, dtype=int)
+        self._costs = np.empty(0)
+        if self.dof is not None:
+            self._allocate(self.dof)
         self._inspected: dict[int, object] = {}
         self._n = 0
+        self.max_coverage = 0.0
+        self.max_coverage_id = 0
         self.vertices = _Vertices(self)
         self.edges = _Edges(self)
+
+    def _allocate(self, dof: int) -> None:
+        self.dof = dof
+        self._configs = np.empty((self._capacity, dof))
+        self._parents = np.empty(self._capacity, dtype=int)
+        self._costs = np.empty(self._capacity)
 
     def __len__(self) -> int:
         return self._n
@@ -196,12 +227,26 @@ class RRTTree:
         return int(vid)
 
     def _as_config(self, config) -> np.ndarray:
-        q = np.asarray(config, dtype=float).reshape(-1) if np.size(config) == self.dof else None
-        if q is None or not np.all(np.isfinite(q)):
+        """``config`` as a finite float (dof,) vector: (dof,), or a (dof, 1) or (1, dof) array
+        of numbers (strings, bools and non-finite values are refused)."""
+        numeric = isinstance(config, np.ndarray) and config.dtype.kind in "iuf"
+        shaped = numeric and config.shape == (self.dof or max(config.size, 1),)
+        if shaped and np.all(np.isfinite(config)):  # the planners' case: no item checks
+            return config.astype(float)
+        try:
+            items = np.asarray(config, dtype=object)
+        except (TypeError, ValueError):
+            items = np.empty(0, dtype=object)
+        flat = items.ndim == 1 or (items.ndim == 2 and 1 in items.shape)
+        want = self.dof if self.dof is not None else "dof"
+        if not flat or items.size == 0 or items.size != (self.dof or items.size):
+            raise ValueError(f"expected a configuration of shape ({want},), got {config!r}")
+        values = items.reshape(-1)
+        if not all(checks.is_real(v) for v in values):
             raise ValueError(
-                f"expected a finite configuration of shape ({self.dof},), got {config!r}"
+                f"expected a finite configuration of {len(values)} numbers, got {config!r}"
             )
-        return q
+        return values.astype(float)
 
     # --- building the tree ----------------------------------------------------------------------
 
@@ -210,15 +255,24 @@ class RRTTree:
         return 0
 
     def add_vertex(
-        self, config, parent_id: int | None = None, edge_cost: float = 0.0, inspected_points=None
+        self, config, inspected_points=None, *, parent_id: int | None = None, edge_cost=0.0
     ) -> int:
         """Add ``config`` ((dof,), radians) as a vertex; return its id (0 for the root).
 
-        With ``parent_id`` (an existing vertex) it is attached at once, as by
-        ``add_edge(parent_id, id, edge_cost)``; without, it has no parent and cost 0 until
-        ``add_edge`` attaches it (the course's two-step form).
+        ``inspected_points`` (task "ip": the points seen from ``config``, as
+        ``bb.get_inspected_points`` gives them) is kept as the vertex's ``inspected_points``; in
+        task "ip" its ``bb.compute_coverage`` updates ``max_coverage`` and ``max_coverage_id``
+        when it is larger. With ``parent_id`` (an existing vertex) the vertex is attached at
+        once, as by ``add_edge(parent_id, id, edge_cost)``; without, it has no parent and cost 0
+        until ``add_edge`` attaches it (the course's two-step form). A refused vertex is not
+        added.
         """
         q = self._as_config(config)
+        coverage = None
+        if self.task == "ip" and inspected_points is not None:
+            coverage = float(self.bb.compute_coverage(inspected_points=inspected_points))
+        if self.dof is None:
+            self._allocate(len(q))
         if self._n == len(self._configs):
             self._grow()
         vid = self._n
@@ -226,26 +280,42 @@ class RRTTree:
         self._parents[vid] = NO_PARENT
         self._costs[vid] = 0.0
         self._n += 1
-        if inspected_points is not None:
-            self._inspected[vid] = inspected_points
         if parent_id is not None:
             try:
                 self.add_edge(parent_id, vid, edge_cost)
             except ValueError:
                 self._n -= 1  # nothing is added when the parent is refused
                 raise
+        if inspected_points is not None:
+            self._inspected[vid] = inspected_points
+        if coverage is not None and coverage > self.max_coverage:
+            self.max_coverage, self.max_coverage_id = coverage, vid
         return vid
 
     def add_edge(self, sid: int, eid: int, edge_cost: float = 0) -> None:
         """Make vertex ``sid`` the parent of vertex ``eid``; eid's cost becomes sid's cost plus
-        ``edge_cost`` (non-negative, the space's metric)."""
+        ``edge_cost`` (non-negative, the space's metric). Refused (ValueError): ids that are not
+        existing vertices, and a parent link that would close a cycle (``eid`` an ancestor of
+        ``sid``, or ``sid`` itself)."""
+        edge_cost = checks.non_negative(edge_cost, "edge_cost")
+        sid, eid = self._set_parent(sid, eid)
+        self._costs[eid] = self._costs[sid] + edge_cost
+
+    def _set_parent(self, sid, eid) -> tuple[int, int]:
+        """Link eid to its parent sid (ids checked, cycles refused); returns both as ints."""
         sid, eid = self._check_id(sid), self._check_id(eid)
         if sid == eid:
             raise ValueError(f"a vertex cannot be its own parent, got sid = eid = {sid}")
-        if not edge_cost >= 0:
-            raise ValueError(f"edge_cost must be a non-negative number, got {edge_cost!r}")
+        vid = sid
+        while vid != NO_PARENT:  # a tree has no cycle, so this walk ends at the root
+            if vid == eid:
+                raise ValueError(
+                    f"vertex {eid} is an ancestor of vertex {sid}: making {sid} its parent "
+                    "would close a cycle"
+                )
+            vid = int(self._parents[vid])
         self._parents[eid] = sid
-        self._costs[eid] = self._costs[sid] + float(edge_cost)
+        return sid, eid
 
     def _grow(self) -> None:
         size = 2 * len(self._configs)
@@ -260,7 +330,11 @@ class RRTTree:
     def _distances(self, config) -> np.ndarray:
         if self._n == 0:
             raise ValueError("the tree is empty: add the root vertex first")
-        diff = self._configs[: self._n] - self._as_config(config)
+        q = self._as_config(config)
+        if self.weights is None:  # the space's own metric, vertex by vertex
+            dist = [self.bb.compute_distance(q, v) for v in self._configs[: self._n]]
+            return np.array(dist, dtype=float).reshape(self._n)
+        diff = self._configs[: self._n] - q
         return np.sqrt((diff * diff) @ self.weights)
 
     def nearest(self, config) -> tuple[int, np.ndarray, float]:
@@ -295,6 +369,8 @@ class RRTTree:
     def get_idx_for_config(self, config) -> int | None:
         """Id of the first vertex whose configuration equals ``config`` exactly, or None."""
         q = self._as_config(config)
+        if self._n == 0:
+            return None
         hits = np.flatnonzero(np.all(self._configs[: self._n] == q, axis=1))
         return int(hits[0]) if len(hits) else None
 

@@ -150,6 +150,62 @@ def test_tree_rejects_bad_input():
         RRTTree(PointSpace.square(weights=(1.0, 0.0)))
 
 
+@pytest.mark.parametrize(
+    "config",
+    [["1", "2"], [True, 1.0], np.array([True, False]), "12", None, {"a": 1}, [[1, 2], [3]]],
+)
+def test_tree_refuses_configurations_that_are_not_numbers(config):
+    tree = RRTTree(PointSpace.square())
+    with pytest.raises(ValueError, match="configuration"):
+        tree.add_vertex(config)
+    assert len(tree) == 0
+    tree.add_vertex([1.0, 2.0])
+    with pytest.raises(ValueError, match="configuration"):
+        tree.nearest(config)
+    assert len(tree) == 1
+
+
+def test_tree_takes_a_column_or_a_row_of_numbers():
+    tree = RRTTree(PointSpace.square())
+    tree.add_vertex(np.array([[1], [2]]))
+    tree.add_vertex(np.array([[3.0, 4.0]]))
+    np.testing.assert_array_equal(tree.configs, [[1.0, 2.0], [3.0, 4.0]])
+
+
+@pytest.mark.parametrize("bb", [None, 3, "bb", PointSpace.square().metric_weights])
+def test_tree_needs_building_blocks_with_a_distance(bb):
+    with pytest.raises(ValueError, match="bb must be building blocks with compute_distance"):
+        RRTTree(bb)
+
+
+def test_tree_refuses_parent_cycles_and_ids_that_are_not_integers():
+    tree = RRTTree(PointSpace.square())
+    for q in ([0, 0], [1, 0], [2, 0], [3, 0]):
+        tree.add_vertex(q)
+    tree.add_edge(0, 1, 1.0)
+    tree.add_edge(1, 2, 1.0)
+    tree.add_edge(2, 3, 1.0)
+    with pytest.raises(ValueError, match="ancestor"):
+        tree.add_edge(3, 0)  # 0 -> 1 -> 2 -> 3 -> 0
+    with pytest.raises(ValueError, match="ancestor"):
+        tree.add_edge(3, 1)
+    with pytest.raises(ValueError, match="ancestor"):
+        tree.edges[1] = 2  # the course's dict form is checked alike
+    np.testing.assert_array_equal(tree.parents, [-1, 0, 1, 2])
+    np.testing.assert_array_equal(tree.costs, [0.0, 1.0, 2.0, 3.0])
+    assert len(tree.path_to(3)) == 4
+    for sid, eid in (("0", 1), (0, "1"), (0.0, 1), (True, 1), (0, None)):
+        with pytest.raises(ValueError, match="vertex id must be an integer"):
+            tree.add_edge(sid, eid)
+    for cost in ("1", None, float("nan"), -1.0):
+        with pytest.raises(ValueError, match="edge_cost must be a non-negative number"):
+            tree.add_edge(0, 3, cost)
+    with pytest.raises(ValueError, match="cost must be a non-negative number"):
+        tree.vertices[2].set_cost("2")
+    tree.add_edge(0, 3, 0.5)  # a rewiring that keeps the tree a tree
+    np.testing.assert_array_equal(tree.parents, [-1, 0, 1, 0])
+
+
 # --- the sampler ----------------------------------------------------------------------------------
 
 

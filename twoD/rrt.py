@@ -95,7 +95,7 @@ class RRTPlanner:
         near = tree.configs[vid]
         to_goal = float(self.bb.compute_distance(near, self.goal))
         if to_goal <= self.max_step and self.bb.edge_validity_checker(near, self.goal):
-            return tree.add_vertex(self.goal, vid, to_goal)
+            return tree.add_vertex(self.goal, parent_id=vid, edge_cost=to_goal)
         return None
 
     def plan(self, progress: Callable[[int, int], None] | None = None) -> PlanResult:
@@ -125,7 +125,9 @@ class RRTPlanner:
                 if self.goal_only:
                     break
                 continue
-            new_id = tree.add_vertex(new, near_id, float(self.bb.compute_distance(near, new)))
+            new_id = tree.add_vertex(
+                new, parent_id=near_id, edge_cost=float(self.bb.compute_distance(near, new))
+            )
             goal_id = new_id if np.array_equal(new, goal) else self._join_goal(tree, new_id)
         path = cost = None
         if goal_id is not None:
