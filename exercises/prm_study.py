@@ -271,20 +271,20 @@ def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Pat
     return Path(out_png)
 
 
-def draw(study: PRMStudy, out_dir: str | Path) -> list[Path]:
-    """prm_p1.png (cost vs n) and prm_p2.png (cost vs runtime) in ``out_dir``."""
+def draw(
+    study: PRMStudy, out_dir: str | Path, names: Sequence[str] = ("prm_p1.png", "prm_p2.png")
+) -> list[Path]:
+    """P1 (cost vs n) and P2 (cost vs runtime) in ``out_dir``, named ``names``."""
     out_dir = Path(out_dir)
     summary = study.summary
-    p1 = _draw(
-        summary, "n", "number of milestones n", "P1: PRM path cost vs n", out_dir / "prm_p1.png"
-    )
+    p1 = _draw(summary, "n", "number of milestones n", "P1: PRM path cost vs n", out_dir / names[0])
     p2 = _draw(
         summary,
         "runtime_median",
         "runtime of a run (s, log scale): median over the seeds of each run's median of repeats;"
         "\nx bars: min-max over the seeds",
         "P2: PRM path cost vs runtime",
-        out_dir / "prm_p2.png",
+        out_dir / names[1],
     )
     return [p1, p2]
 

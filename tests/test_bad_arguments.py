@@ -54,7 +54,7 @@ def test_planar_distance_checks_its_arguments_and_pairs_batches(bb2):
 
 
 def test_a_path_cost_of_no_path_says_so(bb2):
-    assert bb2.compute_path_cost([]) == 0.0  # run_PRM's answer without a path
+    assert bb2.compute_path_cost([]) == 0.0  # an empty path costs nothing
     assert bb2.compute_path_cost([[0, 0, 0, 0], [3, 4, 0, 0]]) == 5.0
     bb3 = BuildingBlocks3D.for_env(0)
     for bb in (bb2, bb3):

@@ -29,9 +29,10 @@ import networkx as nx  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_rgba  # noqa: E402
-from shapely.geometry import LineString  # noqa: E402
+from shapely.geometry import LineString, Point  # noqa: E402
 
 from RRTTree import RRTTree  # noqa: E402
+from tests.conftest import PointSpace  # noqa: E402
 from tests.threeD import course_fakes  # noqa: E402
 from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
 from threeD.environment import Environment  # noqa: E402
@@ -135,6 +136,43 @@ def hand_fk_2d(q):
     return np.cumsum(steps, axis=0)
 
 
+class CourseMapEnvironment:
+    """The course's own MapEnvironment, written as the course writes it: the public attributes
+    xlimit, ylimit, obstacles (closed lists), obstacles_edges (LineStrings) and, for the
+    inspection task, inspection_points; nothing of this package."""
+
+    def __init__(self, json_file, task="mp"):
+        with open(json_file) as f:
+            json_dict = json.load(f)
+        self.xlimit = [0, json_dict["WIDTH"] - 1]
+        self.ylimit = [0, json_dict["HEIGHT"] - 1]
+        self.load_obstacles(obstacles=json_dict["OBSTACLES"])
+        if task == "ip":
+            self.inspection_points = np.array(json_dict["INSPECTION_POINTS"])
+
+    def load_obstacles(self, obstacles):
+        self.obstacles, self.obstacles_edges = [], []
+        for obstacle in obstacles:
+            outside = [
+                x[0] < self.xlimit[0]
+                or x[0] > self.xlimit[1]
+                or x[1] < self.ylimit[0]
+                or x[1] > self.ylimit[1]
+                for x in obstacle
+            ]
+            if any(outside):
+                raise ValueError("An obstacle coincides with the maps boundaries!")
+            if obstacle[0] != obstacle[-1]:
+                obstacle.append(obstacle[0])
+            self.obstacles_edges.append(
+                [
+                    LineString([Point(x[0], x[1]), Point(y[0], y[1])])
+                    for x, y in zip(obstacle[:-1], obstacle[1:], strict=True)
+                ]
+            )
+            self.obstacles.append(obstacle)
+
+
 def segments_cross(p1, p2, p3, p4):
     """True when segments p1-p2 and p3-p4 cross properly (strict orientation test)."""
 
@@ -189,6 +227,13 @@ def artist_colours(fig):
         for patch in ax.patches:
             colours += [tuple(patch.get_edgecolor()), tuple(patch.get_facecolor())]
     return colours
+
+
+def same_plan(a, b):
+    """Both None (no path), or lists of the same configurations."""
+    if a is None or b is None:
+        return a is None and b is None
+    return len(a) == len(b) and all(np.array_equal(p, q) for p, q in zip(a, b, strict=True))
 
 
 def edge_set(graph):
@@ -476,6 +521,45 @@ def test_edge_validity_checker_returns_bool(bb2d):
     assert direct is False
 
 
+def test_bb2d_works_on_the_course_map_class(bb2d):
+    # Graders may build the map with the course's own class, which has public attributes only.
+    course_env = CourseMapEnvironment(json_file=str(MAP_MP))
+    assert not any(
+        hasattr(course_env, a) for a in ("revision", "obstacle_vertices", "contains_points")
+    )
+    bb = BuildingBlocks2D(course_env)
+    rng = np.random.default_rng(5)
+    configs = np.vstack([rng.uniform(-PI, PI, (3000, 4)), START + rng.normal(0, 0.4, (1000, 4))])
+    want = bb2d.config_validity_checker(config=configs)
+    got = bb.config_validity_checker(config=configs)
+    assert 100 < want.sum() < len(configs) - 100
+    assert np.array_equal(got, want)
+    ends = configs[want][:300]
+    other = ends + rng.normal(0, 0.3, ends.shape)
+    edges = bb2d.edge_validity_checker(config1=ends, config2=other)
+    assert 0 < edges.sum() < len(ends)
+    assert np.array_equal(bb.edge_validity_checker(config1=ends, config2=other), edges)
+    assert bb.config_validity_checker(config=START) is True
+    # The course's load_obstacles replaces the obstacles: the building blocks see the new ones
+    # (this square cuts the start's links 2-4 along y = 56.2, x = 56.9..206.9).
+    square = [[150, 40], [160, 40], [160, 70], [150, 70]]
+    course_env.load_obstacles(obstacles=[list(map(list, square))])
+    assert bb.config_validity_checker(config=START) is False
+    from twoD.visualizer import Visualizer
+
+    Visualizer(bb).visualize_map(config=GOAL, show_map=False)
+    assert all(near_drawn(plt.gcf(), v) for v in square)
+
+
+def test_bb2d_refuses_what_is_not_a_map():
+    with pytest.raises(ValueError, match="MapEnvironment"):
+        BuildingBlocks2D(None)
+    course_env = CourseMapEnvironment(json_file=str(MAP_MP))
+    del course_env.obstacles
+    with pytest.raises(ValueError, match="without obstacles"):
+        BuildingBlocks2D(course_env)
+
+
 # === twoD/prm.py: PRMController ===============================================================
 
 
@@ -509,20 +593,24 @@ def test_run_prm_finds_spec_path_as_list(bb2d):
     assert len(prm.coordinates_history) == n
 
 
-def test_run_prm_answers_a_list_empty_without_path(bb2d):
+def test_run_prm_answers_none_without_path(bb2d):
     np.random.seed(1)
     prm = new_prm(bb2d)
     path = prm.run_PRM(num_coords=40, k=5)
-    assert isinstance(path, list)
-    if path:
+    assert path is None or isinstance(path, list)
+    if path is not None:
         assert np.allclose(path[0], START) and np.allclose(path[-1], GOAL)
     assert len(prm.coordinates_history) == 40
     np.random.seed(0)
     prm = new_prm(bb2d)
     # Two milestones cannot bridge start and goal (the goal reaches through the ring's gap).
     path = prm.run_PRM(num_coords=2, k=2)
-    assert path == []
-    assert isinstance(path, list)
+    assert path is None  # the skeleton: "return the found plan and None if couldn't find"
+    assert prm.shortest_path() is None
+    # The cost of no path: an empty list costs 0, None is refused (there is nothing to measure).
+    assert bb2d.compute_path_cost(path=[]) == 0.0
+    with pytest.raises(ValueError, match="path"):
+        bb2d.compute_path_cost(path=None)
 
 
 @pytest.mark.parametrize("k_float, k_int", [(4.2, 5), (60 / 10, 6), (10 * np.log(60), 41)])
@@ -536,8 +624,7 @@ def test_run_prm_float_k_is_rounded_up(bb2d, k_float, k_int):
     path_i = prm.run_PRM(num_coords=60, k=k_int)
     assert edge_set(prm.graph) == edges_f
     assert prm.graph.number_of_nodes() == nodes_f
-    assert len(path_f) == len(path_i)
-    assert all(np.allclose(a, b) for a, b in zip(path_f, path_i, strict=True))
+    assert same_plan(path_f, path_i)
 
 
 def test_prm_default_arguments(bb2d):
@@ -596,7 +683,8 @@ def test_shortest_path_same_kind_as_run_prm(bb2d):
     assert all(np.allclose(a, b) for a, b in zip(again, path, strict=True))
 
 
-def test_create_graph_returns_the_study_per_k_rule(bb2d):
+def test_create_graph_returns_the_study_per_k_rule(bb2d, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     np.random.seed(8)
     prm = new_prm(bb2d)
     result = prm.create_graph(base_number=50, how_many_to_add=50, num_searches=2)
@@ -621,6 +709,39 @@ def test_create_graph_returns_the_study_per_k_rule(bb2d):
         assert all(isinstance(t, float) and t >= 0 for t in row["runtime_s"])
 
 
+def test_create_graph_without_arguments_runs_p1_p2_and_saves_the_figures(
+    tmp_path, monkeypatch, capsys
+):
+    # The course's run.py calls prm.create_graph() bare: the defaults are the P1/P2 sweep.
+    params = inspect.signature(PRMController.create_graph).parameters
+    defaults = [params[name].default for name in ("base_number", "how_many_to_add", "num_searches")]
+    assert defaults == [100, 100, 7]
+    monkeypatch.chdir(tmp_path)
+    before = repo_pictures()
+    # A point robot in [0, 10]^2 behind a wall x in [4, 6], y <= 8: a fast space, a known answer.
+    bb = PointSpace.square(boxes=[(4, 0, 6, 8)])
+    np.random.seed(3)
+    result = PRMController([1.0, 1.0], [9.0, 1.0], bb).create_graph()
+    assert set(result) == set(K_RULES)
+    assert all(row["n"] == [100, 200, 300, 400, 500, 600, 700] for row in result.values())
+    # Around the wall's top corners (4, 8) and (6, 8): no path is shorter than this.
+    around = 2 * math.hypot(3, 7) + 2
+    costs = [c for row in result.values() for c in row["cost"] if c is not None]
+    assert costs and all(c >= around - 1e-9 for c in costs)
+    pngs = sorted(tmp_path.glob("*.png"))
+    assert [re.fullmatch(r"prm_(p[12])_[\d_-]+\.png", p.name).group(1) for p in pngs] == [
+        "p1",
+        "p2",
+    ]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    printed = capsys.readouterr().out
+    assert all(str(p) in printed for p in pngs)
+    assert repo_pictures() == before
+    # Another call writes two more figures beside them, overwriting none.
+    PRMController([1.0, 1.0], [9.0, 1.0], bb, seed=1).create_graph(10, 10, 2, out_dir=tmp_path)
+    assert len(list(tmp_path.glob("prm_p*.png"))) == 4 and set(pngs) <= set(tmp_path.iterdir())
+
+
 def test_np_random_seed_makes_prm_repeatable(bb2d):
     np.random.seed(11)
     a = new_prm(bb2d).gen_coords(n=10)
@@ -638,8 +759,7 @@ def test_np_random_seed_makes_prm_repeatable(bb2d):
     np.random.seed(13)
     path2 = prm.run_PRM(num_coords=60, k=5)
     assert edge_set(prm.graph) == edges1
-    assert len(path1) == len(path2)
-    assert all(np.array_equal(p, q) for p, q in zip(path1, path2, strict=True))
+    assert same_plan(path1, path2)
 
 
 def test_explicit_seed_ignores_global_state(bb2d):
@@ -740,6 +860,35 @@ def test_visualize_plan_as_gif_writes_timestamped_gif(vis2d, tmp_path, monkeypat
     assert re.fullmatch(r"plan_.*\d.*\.gif", gifs[0].name)
     assert gifs[0].read_bytes()[:4] == b"GIF8"
     assert repo_pictures() == before
+
+
+def test_visualize_map_draws_an_n_by_2_plan_as_workspace_points(vis2d):
+    # The drivers pass the end effector's positions: rows are (x, y) points joined by lines.
+    points = np.array([[60.0, 40.0], [120.0, 50.0], [200.0, 60.0], [250.0, 150.0]])
+    out = vis2d.visualize_map(config=START, plan=points, show_map=False)
+    assert out is plt
+    lines = [ln for ln in plt.gca().lines if np.array_equal(ln.get_xydata(), points)]
+    assert len(lines) == 1
+    assert to_rgba(lines[0].get_color()) == to_rgba("navy")
+    plt.close("all")
+    vis2d.create_map_visualization()
+    vis2d.visualize_plan(plt=plt, plan=points.tolist(), color="green")
+    lines = [ln for ln in plt.gca().lines if np.array_equal(ln.get_xydata(), points)]
+    assert len(lines) == 1 and to_rgba(lines[0].get_color()) == to_rgba("green")
+
+
+def test_visualize_plan_of_configurations_traces_the_end_effector(vis2d):
+    plan = np.array([START, [0.79, 0.0, 0.1, 0.2], GOAL])
+    vis2d.create_map_visualization()
+    vis2d.visualize_plan(plt=plt, plan=plan, color="navy")
+    assert all(near_drawn(plt.gcf(), hand_fk_2d(q)[-1]) for q in plan)
+
+
+@pytest.mark.parametrize("shape", [(3, 3), (4,), (2, 5), (2, 2, 2)])
+def test_visualize_plan_refuses_other_shapes(vis2d, shape):
+    vis2d.create_map_visualization()
+    with pytest.raises(ValueError, match=r"\(N, 4\) configurations or \(N, 2\) workspace points"):
+        vis2d.visualize_plan(plt=plt, plan=np.zeros(shape), color="r")
 
 
 # === threeD/kinematics.py: UR5e_PARAMS, Transform =============================================
@@ -1005,6 +1154,29 @@ def test_bb3d_next_homework_validity_checkers(bb3d):
     assert isinstance(blocked, bool) and isinstance(short, bool)
     assert blocked is False
     assert short is True
+
+
+def test_bb3d_validity_is_the_limits_and_no_collision(bb3d):
+    # is_in_collision tests collisions only (the course's); config_validity_checker adds the
+    # mechanical limits, [-pi, pi] for every joint.
+    rng = np.random.default_rng(23)
+    confs = rng.uniform(-1.25 * PI, 1.25 * PI, size=(1500, 6))
+    inside = np.all(np.abs(confs) <= PI, axis=1)
+    collide = bb3d.is_in_collision(conf=confs)
+    valid = bb3d.config_validity_checker(conf=confs)
+    assert np.array_equal(valid, inside & ~collide)
+    assert valid.any() and collide.any()
+    differ = np.flatnonzero(~inside & ~collide)
+    assert len(differ)  # free of collision, outside the limits: the one case where they differ
+    for q in confs[differ[:5]]:
+        assert bb3d.is_in_collision(conf=q) is False
+        assert bb3d.config_validity_checker(conf=q) is False
+    for q in confs[:50]:
+        assert bb3d.config_validity_checker(conf=q) is (
+            bool(np.all(np.abs(q) <= PI)) and not bb3d.is_in_collision(conf=q)
+        )
+    readme = " ".join((REPO / "README.md").read_text().split())
+    assert "config_validity_checker(q) == within_limits(q) and not is_in_collision(q)" in readme
 
 
 def test_bb3d_sample_follows_np_random_seed(ur):
@@ -1357,9 +1529,14 @@ def test_course_run_py_driver_end_to_end(tmp_path, monkeypatch):
         prm = PRMController(conf1, conf2, bb)
         n = 300
         plan = prm.run_PRM(num_coords=n, k=10 * np.log(n))
+        if plan is None:
+            return None, None, bb
         cost = bb.compute_path_cost(plan)
-        if plan:
-            visualizer.visualize_plan_as_gif(plan)
+        visualizer.visualize_plan_as_gif(plan)
+        # The drivers draw the end effector's positions as a plan of (N, 2) workspace points.
+        ee_plan = np.array([bb.compute_forward_kinematics(given_config=q)[-1] for q in plan])
+        visualizer.visualize_map(conf1, plan=ee_plan, show_map=False)
+        plt.close("all")
         return plan, cost, bb
 
     def generate_graph():
@@ -1367,17 +1544,9 @@ def test_course_run_py_driver_end_to_end(tmp_path, monkeypatch):
         conf2 = np.array([0.8, 0.8, 0.3, 0.5])
         bb = BuildingBlocks2D(MapEnvironment(json_file="./twoD/map_mp.json"))
         prm = PRMController(conf1, conf2, bb)
-        result = prm.create_graph(base_number=100, how_many_to_add=100, num_searches=2)
-        for name, x_key in (("p1", "n"), ("p2", "runtime_s")):
-            plt.figure()
-            for rule, row in result.items():
-                found = [(x, c) for x, c in zip(row[x_key], row["cost"], strict=True) if c]
-                if found:
-                    plt.plot(*zip(*found, strict=True), "o-", label=rule)
-            plt.legend()
-            plt.savefig(f"{name}.png")
-            plt.close()
-        return result
+        # The course calls create_graph() bare (n = 100..700, as tested on a point robot above);
+        # two sizes keep this run short. It draws and saves P1 and P2 itself.
+        return prm.create_graph(base_number=100, how_many_to_add=100, num_searches=2)
 
     def run_3d():
         ur_params = UR5e_PARAMS(inflation_factor=1)
@@ -1403,7 +1572,7 @@ def test_course_run_py_driver_end_to_end(tmp_path, monkeypatch):
     assert set(result) == set(K_RULES) and all(row["n"] == [100, 200] for row in result.values())
     assert run_3d() is False  # the spec's 5.2.2c configuration is free at inflation 1
     names = sorted(p.name.split("_")[0] for p in tmp_path.iterdir() if p.is_file())
-    assert names == ["map", "p1.png", "p2.png", "plan", "ur5e"], names
+    assert names == ["map", "plan", "prm", "prm", "ur5e"], names
     # The course's drivers seed numpy's global state: the same seed, the same plan.
     np.random.seed(0)
     run_2d()

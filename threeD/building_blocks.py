@@ -267,7 +267,8 @@ class BuildingBlocks3D:
 
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` ((m, 6), or a
-        list of configurations), radians; 0 for fewer than two."""
+        list of configurations), radians; 0 for fewer than two, so 0 for []. None, ``run_PRM``'s
+        answer when there is no path, has no cost: a ValueError."""
         if path is not None and len(path) == 0:  # None is refused by the check below
             return 0.0
         q, _ = as_conf_batch(path, name="path")
@@ -283,7 +284,9 @@ class BuildingBlocks3D:
         The arm is its spheres (``Transform``); two spheres collide when their centres are
         closer than the sum of their radii. Checked: the link pairs of
         ``possible_link_collisions``, every link but the shoulder against the floor z = 0, and
-        every link against every obstacle.
+        every link against every obstacle. Collisions only, as the course's checker: the joint
+        limits are not checked here (``config_validity_checker`` adds them), so a configuration
+        outside the limits may be collision free.
 
         Parameters
         ----------
@@ -306,8 +309,15 @@ class BuildingBlocks3D:
         return bool(inside[0]) if single else inside
 
     def config_validity_checker(self, conf):
-        """True where a configuration (6,) or (N, 6) is valid: within the mechanical limits and
-        not ``is_in_collision``."""
+        """True where a configuration (6,), (6, 1) or (N, 6) is valid; a bool for one.
+
+        Valid means within the mechanical limits (``within_limits``: every joint in
+        ``limits``, [-pi, pi]) and collision free, so everywhere
+        ``config_validity_checker(q) == within_limits(q) and not is_in_collision(q)``. The
+        course's checker tests collisions only; the limit check is kept because a planner must
+        not return a configuration the arm cannot reach (every configuration the samplers
+        draw is within the limits, where the two checkers agree).
+        """
         q, single = as_conf_batch(conf)
         valid = self.within_limits(q)
         valid[valid] = ~self.checker.collide(q[valid])

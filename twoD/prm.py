@@ -6,9 +6,9 @@ the UR5e alike; nearest neighbours are found with a KD-tree on q * sqrt(metric_w
 
 Two faces, one implementation: the course's methods (``run_PRM``, ``gen_coords``,
 ``add_to_graph``, ``find_nearest_neighbour``, ``shortest_path``, ``create_graph``, with the
-course's keywords and list answers) are thin calls of ``plan`` and ``sweep``, which return arrays
-and a ``PlanResult``. The k rules are in ``twoD.k_rules``, Dijkstra in ``twoD.graph``; both are
-re-exported here.
+course's keywords and list answers, None without a path) are thin calls of ``plan`` and ``sweep``,
+which return arrays and a ``PlanResult``. The k rules are in ``twoD.k_rules``, Dijkstra in
+``twoD.graph``; both are re-exported here.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import networkx as nx
 import numpy as np
@@ -302,10 +303,10 @@ class PRMController:
         self.cost = float(cost)
         return self._configs[nodes]
 
-    def shortest_path(self) -> list:
+    def shortest_path(self) -> list | None:
         """The cheapest roadmap path from start to goal (Dijkstra): a list of (dof,)
-        configurations from start to goal, [] when the roadmap does not connect them. Sets
-        ``self.cost`` (None if no path)."""
+        configurations from start to goal, None when the roadmap does not connect them (as
+        ``run_PRM``). Sets ``self.cost`` (None if no path)."""
         return _as_list(self._query())
 
     def plan(self, num_coords, k, milestones=None) -> PlanResult:
@@ -341,9 +342,11 @@ class PRMController:
         self.time = time.perf_counter() - t0
         return PlanResult(path, self.cost, self.nodes, self.edges, self.time)
 
-    def run_PRM(self, num_coords=100, k=5) -> list:
+    def run_PRM(self, num_coords=100, k=5) -> list | None:
         """The course's PRM run: ``plan(num_coords, k)``, the path as a list of (dof,)
-        configurations from start to goal, [] when the roadmap does not connect them.
+        configurations from start to goal, or None when the roadmap does not connect them (the
+        skeleton's "None if couldn't find"; ``compute_path_cost`` refuses None and gives 0 for
+        an empty list).
 
         k may be real (``10 * np.log(n)``, ``n / 10``): it is rounded up. ``self.cost``,
         ``self.time``, ``self.coordinates_history`` and the roadmap describe the run.
@@ -404,11 +407,19 @@ class PRMController:
             runs.extend(rows)
         return runs
 
-    def create_graph(self, base_number, how_many_to_add, num_searches) -> dict:
-        """The course's P1/P2 helper: PRM cost and runtime for each spec k rule and n.
+    def create_graph(
+        self, base_number=100, how_many_to_add=100, num_searches=7, out_dir=None
+    ) -> dict:
+        """The course's P1/P2 helper: PRM cost and runtime for each spec k rule and n, and their
+        figures.
 
         Runs ``sweep`` for n = base_number, base_number + how_many_to_add, ... (num_searches
-        values) and the five k rules of the spec (5, 10, ln n, 10 ln n, n / 10, each rounded up).
+        values; by default the spec's n = 100, 200, ..., 700) and the five k rules of the spec
+        (5, 10, ln n, 10 ln n, n / 10, each rounded up), one run per (rule, n) with its
+        runtime measured once. Then saves P1 (cost against n) and P2 (cost against runtime),
+        drawn by ``exercises.prm_study``, as ``prm_p1_<timestamp>.png`` and
+        ``prm_p2_<timestamp>.png`` in ``out_dir`` (default: the working directory; no earlier
+        file is overwritten) and prints their paths.
 
         Returns
         -------
@@ -426,11 +437,25 @@ class PRMController:
                 f"than {MAX_MILESTONES:,} milestones"
             )
         ns = [base_number + i * how_many_to_add for i in range(num_searches)]
+        runs = self.sweep(ns, SPEC_K_RULES)
         out = {rule: {"n": [], "k": [], "cost": [], "runtime_s": []} for rule in SPEC_K_RULES}
-        for run in self.sweep(ns, SPEC_K_RULES):
+        for run in runs:
             for key in ("n", "k", "cost", "runtime_s"):
                 out[run["k_rule"]][key].append(run[key])
+        for path in self._save_sweep_figures(runs, out_dir):
+            print(f"saved {path}")
         return out
+
+    def _save_sweep_figures(self, runs: list[dict], out_dir) -> list:
+        """P1 and P2 of ``sweep``'s runs, drawn by the study's ``draw`` under timestamped names
+        in ``out_dir`` (default: the working directory); returns their paths."""
+        from exercises import prm_study  # the study draws with matplotlib: imported only here
+        from outputs import timestamped_path
+
+        folder = Path.cwd() if out_dir is None else Path(out_dir)
+        names = [timestamped_path(folder, f"prm_{name}", ".png").name for name in ("p1", "p2")]
+        study = prm_study.PRMStudy(self.start, self.goal, self.dof, runs)
+        return prm_study.draw(study, folder, names)
 
 
 def check_ns(ns: Sequence[int]) -> list[int]:
@@ -441,6 +466,6 @@ def check_ns(ns: Sequence[int]) -> list[int]:
     return ns
 
 
-def _as_list(path: np.ndarray | None) -> list:
-    """A path (m, dof) as the course's list of (dof,) configurations; [] for None."""
-    return [] if path is None else list(path)
+def _as_list(path: np.ndarray | None) -> list | None:
+    """A path (m, dof) as the course's list of (dof,) configurations; None stays None."""
+    return None if path is None else list(path)

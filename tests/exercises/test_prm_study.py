@@ -258,10 +258,10 @@ def test_writeup_counts_rises_and_failures_by_hand(tmp_path):
     assert v["prm.fail.later.places"] == "$k=\\lceil 10\\ln n\\rceil$, seed 1, at $n=300$"
 
 
-def test_create_graph_is_the_study_on_the_spec_rules(arm):
+def test_create_graph_is_the_study_on_the_spec_rules(arm, tmp_path):
     # The course's P1/P2 helper and the study run the same fresh runs on the same milestones.
     graph = PRMController(arm.env.start, arm.env.goal, arm, seed=2).create_graph(
-        base_number=100, how_many_to_add=100, num_searches=2
+        base_number=100, how_many_to_add=100, num_searches=2, out_dir=tmp_path
     )
     runs = prm_study.compute(arm, ns=(100, 200), rules=SPEC_K_RULES, seeds=[2]).runs
     assert list(graph) == list(SPEC_K_RULES) == ["5", "10", "logn", "10logn", "n/10"]

@@ -360,9 +360,9 @@ def test_run_prm_reports_no_path_through_a_wall():
         np.column_stack([np.full_like(ys, 0.5), ys]), np.full(12, 0.1), [1.0, 1.0]
     )
     prm = PRMController([0.1, 0.5], [0.9, 0.5], bb, seed=0)
-    assert prm.run_PRM(300, 20) == []
+    assert prm.run_PRM(300, 20) is None
     assert prm.cost is None and prm.edges > 0
-    assert prm.plan(300, 20).path is None and prm.shortest_path() == []
+    assert prm.plan(300, 20).path is None and prm.shortest_path() is None
 
 
 def test_run_prm_discards_the_previous_roadmap():
@@ -409,8 +409,11 @@ def test_a_real_k_is_rounded_up(real, whole):
     a = PRMController(START3, GOAL3, bb, seed=4)
     b = PRMController(START3, GOAL3, bb, seed=4)
     pa, pb = a.run_PRM(num_coords=150, k=real), b.run_PRM(num_coords=150, k=whole)
-    assert isinstance(pa, list) and all(q.shape == (3,) for q in pa)
-    np.testing.assert_array_equal(np.array(pa), np.array(pb))
+    if pa is None:  # k of 1 or 2 may leave start and goal apart: then both find no path
+        assert pb is None
+    else:
+        assert isinstance(pa, list) and all(q.shape == (3,) for q in pa)
+        np.testing.assert_array_equal(np.array(pa), np.array(pb))
     assert a.edges == b.edges and len(a.coordinates_history) == 150
     assert resolve_k(real, 150, 3) == whole
     # The course's drivers pass 10 ln n and n / 10: the same k as the rules.
