@@ -265,6 +265,18 @@ def cmd_submission(args) -> int:
     return 0
 
 
+def cmd_grade(args) -> int:
+    """A submission laid out as the course's skeleton, checked against exact answers."""
+    from exercises import grade
+
+    say = _progress("grade")
+    result, written = grade.run(args.dir, args.out, args.quick, say)
+    print(grade.table(result), flush=True)
+    say(grade.summary(result))
+    _done(*written)
+    return 0
+
+
 # Steps of `run.py all`, in order: each is the argument list of one subcommand (without --out);
 # `arm` checks the map's START.
 ALL_STEPS: list[list[str]] = [
@@ -405,6 +417,12 @@ def build_parser() -> OneLineParser:
     command("report", cmd_report, "the LaTeX writeup from the results in --out (report.pdf)")
     command("submission", cmd_submission, "zip of the tracked code and report.pdf")
     command("all", cmd_all, "run every study and build the report")
+
+    p = command("grade", cmd_grade, "check a submission's building blocks against exact answers")
+    text = "the submission's folder, laid out as the course's skeleton (twoD/, threeD/, ...)"
+    p.add_argument("dir", type=Path, metavar="DIR", help=text)
+    text = "smaller checks, about 10 s instead of about a minute"
+    p.add_argument("--quick", action="store_true", help=text)
 
     for name, p in sub.choices.items():  # last in every subcommand's help
         opt(p, "--out", str, DEFAULT_OUT, "output folder (default out/)")
