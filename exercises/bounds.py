@@ -10,7 +10,9 @@ defaults are far below them.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -54,6 +56,20 @@ def _edge_configs(args) -> float:
     return UR5E_LONGEST_EDGE / args.resolution if args.resolution > 0 else 0.0
 
 
+def _tree(folder) -> tuple[int, int]:
+    """Files and bytes under ``folder`` (links not followed), as ``run.py grade`` copies it."""
+    from exercises.grade_sandbox import SKIPPED
+
+    files = size = 0
+    for root, dirs, names in os.walk(folder):
+        dirs[:] = [d for d in dirs if d not in SKIPPED]
+        for name in names:
+            with contextlib.suppress(OSError):
+                size += os.lstat(os.path.join(root, name)).st_size
+        files += len(names)
+    return files, size
+
+
 BOUNDS: dict[str, tuple[Bound, ...]] = {
     "ball-volume": (Bound("Monte-Carlo samples per d", 2e6, lambda a: a.samples),),
     "sphere-cover": (Bound("check points per cover", 2e6, lambda a: a.samples),),
@@ -84,6 +100,10 @@ BOUNDS: dict[str, tuple[Bound, ...]] = {
         Bound(
             "configurations per local-planner edge (15.4 rad / --resolution)", 1e5, _edge_configs
         ),
+    ),
+    "grade": (
+        Bound("files in the submission folder (copied)", 2e4, lambda a: _tree(a.dir)[0]),
+        Bound("MiB in the submission folder (copied)", 1024, lambda a: _tree(a.dir)[1] / 2**20),
     ),
     "ur5e-rrt": (
         # Up to about 5 ms a sample with certified edges (p_bias near 1, a blocked goal): 4 min.

@@ -109,7 +109,6 @@ class Limits:
 
     def apply(self) -> None:
         """Set the limits in the calling process (a child, just before it starts)."""
-        os.setsid()  # its own process group, killed whole on a timeout
         for what, mib in (
             (resource.RLIMIT_AS, self.memory_mb),
             (resource.RLIMIT_FSIZE, self.file_mb),
@@ -151,6 +150,7 @@ class Sandbox:
         shutil.copytree(self.submission, self.copy, symlinks=True, ignore=_ignore(skip))
         (self.work / "home").mkdir()
         self.runs = 0
+        self._last_error = None  # why the last child ran no task, if it ran none
 
     def environment(self) -> dict[str, str]:
         """The child's environment: nothing of the parent's but PATH and the locale."""
@@ -187,8 +187,6 @@ class Sandbox:
                 progress(task.id, outcomes[task.id])
         return outcomes
 
-    _last_error = None
-
     def _one_child(self, tasks, inputs, outcomes, progress) -> bool:
         """One child for ``tasks``; fills ``outcomes``; whether it started any task."""
         self.runs += 1
@@ -218,7 +216,8 @@ class Sandbox:
                 stdin=subprocess.DEVNULL,
                 stdout=out,
                 stderr=err,
-                preexec_fn=self.limits.apply,  # noqa: PLW1509  no threads in the parent here
+                start_new_session=True,  # its own process group, killed whole on a timeout
+                preexec_fn=self.limits.apply,
             )
             try:
                 return self._watch(proc, results, stderr_path, by_id, outcomes, progress)
@@ -244,7 +243,10 @@ class Sandbox:
             lines = chunk.split("\n")[:-1]  # only whole lines
             offset += sum(len(line.encode("utf-8")) + 1 for line in lines)
             for line in lines:
-                event = json.loads(line)
+                try:
+                    event = json.loads(line)
+                except ValueError:  # not the child's: the submission wrote into the file
+                    continue
                 if event["event"] == "start":
                     current, started, any_started = event["id"], time.monotonic(), True
                 elif event["event"] == "done":

@@ -174,11 +174,13 @@ def test_the_floor_ignored_gives_false_negatives_in_every_environment(tmp_path):
 
 def test_degrees_for_radians_in_the_collision_check_fails_it(tmp_path):
     sub = make_submission(tmp_path / "sub")
-    old = "        q, single = as_conf_batch(conf)\n        out = self.checker.collide(q)"
-    new = (
-        "        q, single = as_conf_batch(np.deg2rad(conf))\n        out = self.checker.collide(q)"
+    code = (
+        "_in_collision = BuildingBlocks3D.is_in_collision\n\n\n"
+        "def _in_degrees(self, conf):\n"
+        "    return _in_collision(self, np.deg2rad(conf))  # conf is in radians already\n\n\n"
+        "BuildingBlocks3D.is_in_collision = _in_degrees\n"
     )
-    plant(sub, "threeD/building_blocks.py", old, new)
+    append(sub, "threeD/building_blocks.py", "class BuildingBlocks3D", code)
     rows = grade_rows(sub, tmp_path, ["5.2.2-3 is_in_collision (env 1,", "5.2.1"])
     # Radians read as degrees are angles near 0, where the arm collides: every free
     # configuration is called colliding.
@@ -313,6 +315,24 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, make, message):
     assert err.count("\n") == 1 and err.startswith("run.py grade: error: ") and message in err
     if make == "empty":
         assert REQUIRED[0] in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_submission_over_the_size_bound_is_refused_before_any_copy(tmp_path, capsys, monkeypatch):
+    from exercises import bounds
+
+    sub = make_submission(tmp_path / "sub")
+    files = sum(1 for p in sub.rglob("*") if p.is_file())
+    small = (
+        bounds.Bound(
+            "files in the submission folder (copied)", 10, bounds.BOUNDS["grade"][0].amount
+        ),
+    )
+    monkeypatch.setitem(bounds.BOUNDS, "grade", small)
+    status = run.main(["grade", str(sub), "--out", str(tmp_path / "out")])
+    _, err = capsys.readouterr()
+    assert status == 2 and err.count("\n") == 1
+    assert f"files in the submission folder (copied) = {files}, over the limit 10" in err
     assert not (tmp_path / "out").exists()
 
 
