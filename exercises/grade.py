@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from exercises import grade_planar, grade_ur5e
-from exercises.grade_checks import Check
+from exercises.grade_checks import FP_SHARE, Check
 from exercises.grade_sandbox import Limits, Outcome, Sandbox, check_layout
 from outputs import partial_dir, write_json, write_text
 from twoD.building_blocks import BuildingBlocks2D
@@ -202,9 +202,10 @@ def table(grade_: Grade) -> str:
 def summary(grade_: Grade) -> str:
     """One line: how many checks passed, failed and were errors, and the time taken."""
     c = grade_.counts()
+    errors = f"{c['error']} error" + ("" if c["error"] == 1 else "s")
     return (
-        f"{c['pass']} passed, {c['fail']} failed, {c['error']} errors of {len(grade_.rows)} "
-        f"checks in {grade_.seconds:.0f} s{' (--quick)' if grade_.quick else ''}"
+        f"{c['pass']} passed, {c['fail']} failed, {errors} of {len(grade_.rows)} checks in "
+        f"{grade_.seconds:.0f} s{' (--quick)' if grade_.quick else ''}"
     )
 
 
@@ -244,8 +245,9 @@ of the folder (at most {grade_.limits.memory_mb} MiB, a timeout per check), and 
 answers with exact ones on the same inputs: forward kinematics and distances, the exact
 segment tests of the planar arm, certified edges, a dense re-check of the PRM's path, the UR5e
 sphere model at the same inflation factor, and the spec's local-planner rule. A collision
-checker fails on any false negative (a collision called free) or on false positives above 1%
-of the free inputs; "error" means the code raised, hung or died, with its first error line.
+checker fails on any false negative (a collision called free) or on false positives above
+{FP_SHARE:.0%} of the free inputs; "error" means the code raised, hung or died, with its first
+error line.
 """
 
 

@@ -23,7 +23,6 @@ START = np.array([0.78, -0.78, 0.0, 0.0])  # the spec's query of section 4.3, ra
 GOAL = np.array([0.8, 0.8, 0.3, 0.5])
 DENSE_STEP = 0.002  # radians between configurations of the dense re-check of a path
 EDGE_STRETCH = 0.2  # radians: a colliding edge of the check collides over at least this much
-LINKS = (80.0, 70.0, 40.0, 40.0)
 
 # Forward kinematics worked out by hand: link ends (4, 2) of configurations [rad].
 KNOWN_FK = [

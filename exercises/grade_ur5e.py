@@ -183,7 +183,7 @@ def _judge_pairs(result: dict, pair_of, found) -> tuple[bool, str]:
     names = ["-".join(n.removesuffix("_link") for n in p) for p in SELF_COLLISION_PAIRS]
     missed = sorted({int(p) for p in pair_of[: len(got)][~got]})
     absent = [names[i] for i in range(len(names)) if i not in found]
-    note = f"; never alone: {', '.join(absent)}" if absent else ""
+    note = f"; not found alone: {', '.join(absent)}" if absent else ""
     if missed:
         shown = ", ".join(
             f"{names[i]} ({int(np.sum(~got & (pair_of[: len(got)] == i)))} of "
