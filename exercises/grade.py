@@ -152,7 +152,7 @@ def grade(
     say = progress or (lambda line: None)
     sizes = sizes or (QUICK if quick else FULL)
     path = check_layout(submission)
-    work = Path(work)
+    work = Path(work).resolve()  # the child runs elsewhere: every path it is given absolute
     sandbox = Sandbox(path, work, limits, avoid)
     say(f"copied {path} to a temporary folder")
     map_path = _map_file(work)

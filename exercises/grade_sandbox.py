@@ -237,15 +237,17 @@ class Sandbox:
 
         while True:
             ended = proc.poll() is not None
-            with open(results, encoding="utf-8") as handle:
+            with open(results, "rb") as handle:
                 handle.seek(offset)
                 chunk = handle.read()
-            lines = chunk.split("\n")[:-1]  # only whole lines
-            offset += sum(len(line.encode("utf-8")) + 1 for line in lines)
+            lines = chunk.split(b"\n")[:-1]  # only whole lines
+            offset += sum(len(line) + 1 for line in lines)
             for line in lines:
                 try:
                     event = json.loads(line)
                 except ValueError:  # not the child's: the submission wrote into the file
+                    continue
+                if not isinstance(event, dict) or event.get("id") not in by_id:
                     continue
                 if event["event"] == "start":
                     current, started, any_started = event["id"], time.monotonic(), True

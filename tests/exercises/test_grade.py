@@ -69,11 +69,12 @@ def figure_count(figure: str, what: str) -> int:
 # --- the clean copy, through the command line ---------------------------------------------------
 
 
-def test_clean_copy_passes_every_check(tmp_path, capsys):
+def test_clean_copy_passes_every_check(tmp_path, capsys, monkeypatch):
     sub = make_submission(tmp_path / "sub")
     before = {p: p.read_bytes() for p in sub.rglob("*") if p.is_file()}
+    monkeypatch.chdir(tmp_path)  # relative paths, as typed
     out = tmp_path / "out"
-    status = run.main(["grade", str(sub), "--quick", "--out", str(out)])
+    status = run.main(["grade", "sub", "--quick", "--out", "out"])
     stdout, stderr = capsys.readouterr()
     assert status == 0, stderr
     data = json.loads((out / "grade.json").read_text())
