@@ -85,6 +85,7 @@ def planar(params):
 
 
 def task_distance(params, inputs):
+    """compute_distance of the pairs (a, b)."""
     bb = planar(params)
     rows = zip(inputs["a"], inputs["b"], strict=True)
     return each(
@@ -95,6 +96,7 @@ def task_distance(params, inputs):
 
 
 def task_fk(params, inputs):
+    """compute_forward_kinematics of the configurations q."""
     bb = planar(params)
     return each(
         inputs["q"],
@@ -121,6 +123,7 @@ def task_validate_robot(params, inputs):
 
 
 def task_validity(params, inputs):
+    """config_validity_checker of the configurations q."""
     bb = planar(params)
     return each(
         inputs["q"],
@@ -130,6 +133,7 @@ def task_validity(params, inputs):
 
 
 def task_edges(params, inputs):
+    """edge_validity_checker of the edges (a, b)."""
     bb = planar(params)
     rows = zip(inputs["a"], inputs["b"], strict=True)
     return each(
@@ -185,6 +189,7 @@ def ur5e(env_idx, inflation=1.0, resolution=0.1, p_bias=0.05, obstacles=None, ra
 
 
 def task_sample(params, inputs):
+    """``n`` calls of sample after np.random.seed, goal bias ``p_bias``, env 0."""
     import random
 
     bb = ur5e(0, p_bias=params["p_bias"])
@@ -197,6 +202,7 @@ def task_sample(params, inputs):
 
 
 def task_collision(params, inputs):
+    """is_in_collision of the configurations q in ``env`` at ``inflation``."""
     bb = ur5e(params["env"], inflation=params["inflation"])
     return each(
         inputs["q"],

@@ -113,7 +113,9 @@ class Limits:
             (resource.RLIMIT_AS, self.memory_mb),
             (resource.RLIMIT_FSIZE, self.file_mb),
         ):
-            resource.setrlimit(what, (mib * 2**20, mib * 2**20))
+            _, hard = resource.getrlimit(what)
+            limit = mib * 2**20 if hard == resource.RLIM_INFINITY else min(mib * 2**20, hard)
+            resource.setrlimit(what, (limit, limit))  # never above the parent's own hard limit
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
 
