@@ -10,9 +10,10 @@ negative is a sample that collides at 1.0 but not at the factor, a false positiv
 at 1.0 but collides at the factor. Times cover the checking call only, not building the model.
 
 Times: each check of the samples in one environment at one factor is a timed unit of
-``exercises.timing``; all units run together in rounds, so a slow spell of a shared machine falls
-on every factor and both environments alike. ``time_s`` is the median of a unit's repeats,
-``time_s_repeats`` keeps them all.
+``exercises.timing``; all units run together in interleaved rounds (every environment and factor
+once per round, in a shuffled order), so a slow spell of a shared machine falls on every factor
+and both environments alike. ``time_s`` is the median of a unit's repeats, ``time`` their
+``timing.summary``.
 
 False negatives. Inflating does not simply grow each sphere of the factor-1.0 model: a segment
 of length L covered by spheres of radius f r gets max(ceil(L / (f r)) + 1, 3) of them, fewer for
@@ -54,6 +55,13 @@ from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samp
 from outputs import figure_saved, write_json  # noqa: E402
 
 FACTORS = tuple(round(1.0 + 0.1 * i, 1) for i in range(9))
+# Seed of the order in which each round of the timing runs the checks.
+ORDER_SEED = 0
+TIMING_INCLUDES = (
+    "time_s of (environment, factor) = one is_in_collision call on all the samples (the model "
+    "and its checker built and warmed up beforehand, outside the time); the median of the "
+    "unit's repeats"
+)
 ENVS = (0, 1)
 TOOL_LENGTH = 0.135  # metres, the gripper
 
@@ -78,7 +86,7 @@ class EnvStudy:
     """Results for one environment; arrays are indexed like ``factor``.
 
     ``time_s`` holds the median time [s] of each factor's repeats, ``time_s_repeats`` all of
-    them (one list per factor; a single time each when not given).
+    them (one list per factor, in run order; a single time each when not given).
     """
 
     env_idx: int
@@ -97,14 +105,15 @@ class EnvStudy:
 @dataclass
 class InflationStudy:
     """The whole study: one :class:`EnvStudy` per environment, the sample count, total time,
-    spheres per link per factor, where the samples came from and the timing rule."""
+    spheres per link per factor, where the samples came from and ``timing.design`` of the
+    repeats (None when not timed by the rule)."""
 
     envs: list[EnvStudy]
     n_samples: int
     total_time_s: float
     spheres: dict = field(default_factory=dict)
     samples_source: str = STAND_IN
-    timing_rule: timing.Rule = timing.RULE
+    timing: dict | None = None
 
 
 def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
@@ -128,9 +137,10 @@ def _checkers(env_idx: int, samples: np.ndarray, factors) -> tuple[np.ndarray, l
 
 def _env_study(env_idx: int, factors: np.ndarray, timed: list, progress=None) -> EnvStudy:
     """The EnvStudy of ``env_idx`` from its factors' timed checks (``timing.repeat_each``)."""
-    truth = timed[0][0]
+    truth = timed[0].answer
     counts, fns, fps = [], [], []
-    for f, (hit, times) in zip(factors, timed, strict=True):
+    for f, unit in zip(factors, timed, strict=True):
+        hit, times = unit.answer, unit.times
         fn, fp = compare(truth, hit)
         counts.append(int(np.count_nonzero(hit)))
         fns.append(fn)
@@ -144,11 +154,11 @@ def _env_study(env_idx: int, factors: np.ndarray, timed: list, progress=None) ->
     return EnvStudy(
         env_idx=int(env_idx),
         factor=factors,
-        time_s=np.array([np.median(t) for _, t in timed]),
+        time_s=np.array([unit.median for unit in timed]),
         in_collision=np.array(counts),
         false_negatives=np.array(fns),
         false_positives=np.array(fps),
-        time_s_repeats=[list(t) for _, t in timed],
+        time_s_repeats=[list(unit.times) for unit in timed],
     )
 
 
@@ -158,33 +168,23 @@ def study_envs(
     factors=FACTORS,
     progress: Callable[[str], None] | None = None,
     timing_rule: timing.Rule = timing.RULE,
-) -> list[EnvStudy]:
+) -> tuple[list[EnvStudy], dict]:
     """Check ``samples`` (N, 6) [rad] at every factor in every environment of ``envs``; factor
     1.0 is each environment's truth.
 
     Each (environment, factor) check of all samples is one timed unit, and all units run
-    together in rounds (every unit, then again those the timing rule asks for), so that a slow
-    spell of the machine falls on both environments alike and their times compare.
+    together in interleaved rounds (``exercises.timing.repeat_each``), so that a slow spell of
+    the machine falls on both environments and every factor alike and their times compare.
+    Returns the environments' results and ``timing.design`` of the repeats.
     """
     built = [_checkers(e, samples, factors) for e in envs]
     units = [lambda c=c: c.is_in_collision(samples) for _, checkers in built for c in checkers]
-    timed = timing.repeat_each(units, rule=timing_rule)
+    timed = timing.repeat_each(units, rule=timing_rule, seed=ORDER_SEED)
     out, at = [], 0
     for env_idx, (fs, checkers) in zip(envs, built, strict=True):
         out.append(_env_study(env_idx, fs, timed[at : at + len(checkers)], progress))
         at += len(checkers)
-    return out
-
-
-def study_env(
-    env_idx: int,
-    samples: np.ndarray,
-    factors=FACTORS,
-    progress: Callable[[str], None] | None = None,
-    timing_rule: timing.Rule = timing.RULE,
-) -> EnvStudy:
-    """``study_envs`` of the one environment ``env_idx``."""
-    return study_envs([env_idx], samples, factors, progress, timing_rule)[0]
+    return out, timing.design(timed, timing_rule, TIMING_INCLUDES, ORDER_SEED)
 
 
 def compute(
@@ -198,7 +198,7 @@ def compute(
     """Run :func:`study_envs` on the environments ``envs`` and the samples (N, 6), radians.
 
     ``samples_source`` says where the samples came from (``study_samples``); it goes into the
-    JSON, as does ``timing_rule``.
+    JSON, as does the timing (``timing_rule`` and the design of the repeats).
     """
     import time
 
@@ -206,14 +206,14 @@ def compute(
     if samples.ndim != 2 or samples.shape[1] != 6 or len(samples) == 0:
         raise ValueError(f"samples must have shape (N, 6) with N >= 1, got {samples.shape}")
     start = time.perf_counter()
-    results = study_envs(list(envs), samples, factors, progress, timing_rule)
+    results, design = study_envs(list(envs), samples, factors, progress, timing_rule)
     return InflationStudy(
         envs=results,
         n_samples=len(samples),
         total_time_s=time.perf_counter() - start,
         spheres={f"{f:.1f}": spheres_per_link(float(f)) for f in factors},
         samples_source=samples_source,
-        timing_rule=timing_rule,
+        timing=design,
     )
 
 
@@ -350,9 +350,7 @@ def to_json(study: InflationStudy) -> dict:
         out[str(env.env_idx)] = {
             "factor": [round(float(f), 10) for f in env.factor],
             "time_s": np.asarray(env.time_s, dtype=float).tolist(),
-            "time_s_repeats": [list(map(float, t)) for t in env.time_s_repeats],
-            "time_min_s": [float(min(t)) for t in env.time_s_repeats],
-            "time_max_s": [float(max(t)) for t in env.time_s_repeats],
+            "time": [timing.summary(t) for t in env.time_s_repeats],
             "in_collision": env.in_collision.tolist(),
             "false_negatives": env.false_negatives.tolist(),
             "false_positives": env.false_positives.tolist(),
@@ -360,7 +358,7 @@ def to_json(study: InflationStudy) -> dict:
             "spheres_per_link": study.spheres,
             "total_time_s": study.total_time_s,
             "samples_source": study.samples_source,
-            "timing_rule": study.timing_rule.to_json(),
+            "timing": study.timing,
             "cover": cover,
             "analysis": analyse(env, study),
         }

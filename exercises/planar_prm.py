@@ -80,11 +80,12 @@ def compute(
     k = resolve_k(k_rule, n, bb.dof)
     if progress:
         progress(f"n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
-    result, times = timing.repeat(
+    timed = timing.repeat(
         lambda: PRMController(env.start, env.goal, bb, seed=seed).plan(n, k),
         seconds=lambda plan: plan.runtime_s,
         again=lambda plan: plan.path is not None,  # a run without a path is timed once
     )
+    result, times = timed.answer, list(timed.times)
     if progress:
         progress(
             f"{result.nodes} nodes, {result.edges} edges, {float(np.median(times)):.2f} s "
@@ -126,9 +127,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "nodes": result.nodes,
         "edges": result.edges,
         "runtime_s": float(np.median(times)),
-        "runtime_s_repeats": times,
-        "runtime_min_s": float(min(times)),
-        "runtime_max_s": float(max(times)),
+        "runtime": timing.summary(times),
         "path": None if result.path is None else result.path.tolist(),
         "k_rule_tex": rule_labels(plan.k_rule)["tex"],
         **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),

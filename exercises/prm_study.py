@@ -1,22 +1,19 @@
 """P1/P2 of spec 4.3: PRM path cost against the number of milestones n and against runtime.
 
 Every point (n, k rule, seed), n = 100, 200, ..., 700, is a fresh PRM run between the map's START
-and GOAL (twoD/map_mp.json: the spec's start and goal), the roadmap
-``PRMController.run_PRM(n, k(n))`` builds: the symmetric k-nearest-neighbour graph of n
-milestones, made by one ``add_to_graph`` call after ``reset``, then a query. Following the spec's
-TIP, the samples are drawn in advance: per seed, the milestones are sampled once, in timed chunks
-of 100, and the run at n uses the first n of them (``PRMController.sweep``, whose runs are
-``PRMController.plan`` on those milestones), so the runs of one seed are nested in their
-milestones (not in their edges: k changes with n for most rules, and every run connects from
-scratch).
+and GOAL (twoD/map_mp.json: the spec's start and goal): a run of the course's P1/P2 sweep
+(``twoD.prm_sweep.sweep_point``), whose n milestones are the seed's first n, drawn in chunks of
+100 as the spec's TIP suggests, connected into the symmetric k(n)-nearest-neighbour roadmap
+``run_PRM`` builds, and queried.
 
-Timing (``runtime_s``) is the full cost of that one run: the time to sample its n milestones (the
-sum of the timed chunks of 100 it uses, so every rule pays for the sampling, although the
-study's runs share the samples of their seed), plus the time to reset the roadmap and connect
-the n milestones, plus its query. Each run is a timed unit of ``exercises.timing``: repeated
-(a fresh controller with the same seed draws the same milestones, and the same roadmap and path
-follow), the runs of one seed in rounds; ``runtime_s`` is the median of the repeats, which
-``runtime_s_repeats`` keeps.
+Timing. A point's time (``runtime_s``) is the whole run: sampling its n milestones (the chunks
+of 100 up to n), resetting and connecting the roadmap, and the query; nothing is prepared
+outside it, so each repeat draws its milestones afresh (the same ones: a seed's milestones are
+the same however they are drawn). All points of the study are timed units of one
+``exercises.timing.repeat_each``: in rounds, every point that needs a run once per round, in an
+order shuffled each round, so that a slow spell of the machine falls on points of every seed,
+rule and n alike. ``runtime_s`` is the median of the point's repeats and ``runtime`` their
+``timing.summary`` (spread and steadiness included).
 """
 
 from __future__ import annotations
@@ -25,27 +22,25 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from exercises import timing  # noqa: E402
-from exercises.prm_analysis import analyse, rule_labels  # noqa: E402
-from outputs import figure_saved, write_json  # noqa: E402
-from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
-from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k  # noqa: E402
+from exercises import timing
+from exercises.prm_analysis import analyse, rule_labels
+from outputs import write_json
+from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k
+from twoD.prm_sweep import sweep_point
 
 NS = tuple(range(100, 701, 100))
 RULES = K_RULES
-TIMING_DOC = (
-    "runtime_s of (n, k_rule, seed) = time to sample its n milestones (sum of the timed chunks of "
-    "100 it uses) + time to reset the roadmap and connect those n milestones in one add_to_graph "
-    "call (the symmetric k(n)-nearest-neighbour graph run_PRM builds) + time of its query; every "
-    "point is a fresh run on the first n milestones of its seed; runtime_s is the median of the "
-    "run's repeats (runtime_s_repeats, by the timing rule)"
+TIMING_INCLUDES = (
+    "runtime_s of (n, k_rule, seed) = sampling its n milestones (the chunks of 100 up to n) + "
+    "resetting the roadmap and connecting those n milestones in one add_to_graph call (the "
+    "symmetric k(n)-nearest-neighbour graph run_PRM builds) + its query; every repeat is a "
+    "fresh controller of the seed, which draws the same milestones; runtime_s is the median "
+    "of the point's repeats"
 )
+# Seed of the order in which each round runs the points.
+ORDER_SEED = 0
 
 
 @dataclass
@@ -59,15 +54,18 @@ class PRMStudy:
     dof : int
         Dimension of the configuration space (for the k rules).
     runs : list of dict
-        One per (seed, k rule, n): n, k_rule, k, seed, cost (None when no path), runtime_s (the
-        median of runtime_s_repeats, seconds), success, edges, runtime_s_repeats.
+        One per (seed, k rule, n): n, k_rule, k, seed, cost (None when no path), success,
+        edges, checked_edges, runtime_s (the median of the repeats, seconds) and runtime (their
+        ``timing.summary``).
+    timing : dict or None
+        ``timing.design`` of the study's repeats (None for runs timed once).
     """
 
     start: np.ndarray
     goal: np.ndarray
     dof: int
     runs: list[dict]
-    timing_rule: timing.Rule = timing.RULE
+    timing: dict | None = None
 
     @property
     def summary(self) -> list[dict]:
@@ -87,11 +85,6 @@ def compute(
 ) -> PRMStudy:
     """Run the PRM for every seed, k rule and n; see the module docstring for the timing.
 
-    Each seed's runs are those of one ``PRMController.sweep`` (the runs behind the course's
-    ``create_graph``), each repeated by the timing rule (``exercises.timing``): a repeat is a
-    controller seeded with the seed that samples the first n milestones in chunks of 100 and
-    runs ``plan(n, k, milestones)``.
-
     Parameters
     ----------
     bb : building blocks (the planner interface of ``twoD.prm``)
@@ -101,7 +94,7 @@ def compute(
         milestones of its seed
     rules : k rules understood by ``twoD.prm.resolve_k``
     seeds : seeds of the milestone samples, one independent repetition each
-    progress : called with one line of text before the work and one per (seed, rule)
+    progress : called with one line of text before the work and one per rule at the end
     timing_rule : the rule of the repeats (``exercises.timing``)
     """
     if start is None or goal is None:
@@ -113,53 +106,66 @@ def compute(
     ns = check_ns(ns)
     for r in rules:
         resolve_k(r, ns[0], bb.dof)  # reject an unknown rule before any work
-    seeds = list(seeds)
+    seeds = [int(s) for s in seeds]
+    points = [(seed, str(r), n) for seed in seeds for r in rules for n in ns]
     if progress and seeds:
         progress(
-            f"n = {ns[0]}..{ns[-1]}, k rules {', '.join(map(str, rules))}, "
-            f"seeds {seeds[0]}..{seeds[-1]} ..."
+            f"n = {ns[0]}..{ns[-1]}, k rules {', '.join(map(str, rules))}, seeds "
+            f"{seeds[0]}..{seeds[-1]}: {len(points)} runs, timed in interleaved rounds ..."
         )
+
+    def run(seed: int, rule: str, n: int) -> dict:
+        return sweep_point(PRMController(start, goal, bb, seed=seed), ns, n, rule)
+
+    timed = time_points(points, run, timing_rule)
     runs = []
-    for seed in seeds:
-        if progress:
-            progress(f"seed {seed}: {len(rules) * len(ns)} runs, each timed by the timing rule ...")
-        units = [(str(r), n, resolve_k(r, n, bb.dof)) for r in rules for n in ns]
+    for (seed, _, _), unit in zip(points, timed, strict=True):
+        row = {key: value for key, value in unit.answer.items() if key not in SINGLE_RUN}
+        runs.append({**row, "seed": seed, "runtime_s": unit.median, "runtime": unit.summary()})
+    study = PRMStudy(
+        np.asarray(start, dtype=float),
+        np.asarray(goal, dtype=float),
+        bb.dof,
+        runs,
+        timing.design(timed, timing_rule, TIMING_INCLUDES, ORDER_SEED),
+    )
+    if progress:
+        for line in progress_lines(study):
+            progress(line)
+    return study
 
-        def one_run(n: int, k: int, seed=seed):
-            prm = PRMController(start, goal, bb, seed=seed)
-            milestones, sample_s = prm.sample_milestones([m for m in ns if m <= n])
-            result = prm.plan(n, k, milestones)
-            return result, float(sample_s[:, 1].sum()) + result.runtime_s
 
-        timed = timing.repeat_each(
-            [lambda n=n, k=k: one_run(n, k) for _, n, k in units],
-            seconds=lambda out: out[1],
-            rule=timing_rule,
+def time_points(points: list[tuple], run: Callable[..., dict], rule: timing.Rule) -> list:
+    """The study's timing: every point's ``run(*point)`` (a row with its ``runtime_s``) a unit
+    of one ``timing.repeat_each``, all points interleaved in rounds (order seed
+    ``ORDER_SEED``); the ``timing.Timed`` of each point, in the order of ``points``."""
+    return timing.repeat_each(
+        [lambda p=p: run(*p) for p in points],
+        seconds=lambda row: row["runtime_s"],
+        rule=rule,
+        seed=ORDER_SEED,
+    )
+
+
+# Keys of a sweep run that describe its first repeat only, not the point's repeated time.
+SINGLE_RUN = ("sample_s", "plan_s")
+
+
+def progress_lines(study: PRMStudy) -> list[str]:
+    """One line per k rule: paths found, and the median time at the largest n."""
+    lines = []
+    design = study.timing or {}
+    if design:
+        lines.append(
+            f"{design['runs']} timed runs in {design['rounds']} rounds; "
+            f"{design['unsteady']} of {design['units']} points unsteady"
         )
-        for (r, n, k), ((result, _), times) in zip(units, timed, strict=True):
-            runs.append(
-                {
-                    "n": int(n),
-                    "k_rule": r,
-                    "k": k,
-                    "seed": int(seed),
-                    "cost": result.cost,
-                    "runtime_s": float(np.median(times)),
-                    "success": result.success,
-                    "edges": result.edges,
-                    "runtime_s_repeats": times,
-                }
-            )
-        if progress:
-            for r in dict.fromkeys(u[0] for u in units):
-                rows = [x for x in runs if x["seed"] == seed and x["k_rule"] == r]
-                found, last = sum(x["success"] for x in rows), rows[-1]
-                progress(
-                    f"seed {seed} k {r:>6}: {found}/{len(rows)} paths, n = {last['n']} run "
-                    f"{last['runtime_s']:.2f} s (median of {len(last['runtime_s_repeats'])})"
-                )
-    start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    return PRMStudy(start, goal, bb.dof, runs, timing_rule)
+    for row in [r for r in study.summary if r["n"] == max(x["n"] for x in study.runs)]:
+        lines.append(
+            f"k {row['k_rule']:>6}: {row['successes']}/{row['runs']} paths at n = {row['n']}, "
+            f"median run {row['runtime_median']:.2f} s"
+        )
+    return lines
 
 
 def summarise(runs: list[dict]) -> list[dict]:
@@ -191,14 +197,16 @@ def summarise(runs: list[dict]) -> list[dict]:
         row["cost_range"] = float(costs.max() - costs.min()) if len(costs) else None
         edges = [r["edges"] for r in group if "edges" in r]
         row["edges_mean"] = float(np.mean(edges)) if len(edges) == len(group) else None
+        row["unsteady"] = sum(not r["runtime"]["steady"] for r in group if "runtime" in r)
         out.append(row)
     return out
 
 
 def to_json(study: PRMStudy) -> dict:
     """Content of ``prm_study.json``: settings, k rules with their rounding and their labels in
-    the writeup (``k_rule_labels``: tex, key), runs, summary and ``analysis``
-    (``exercises.prm_analysis.analyse``; None without runs)."""
+    the writeup (``k_rule_labels``: tex, key), runs, summary, ``analysis``
+    (``exercises.prm_analysis.analyse``; None without runs) and ``timing`` (what a time
+    includes, the rule, rounds and repeats)."""
     runs = study.runs
     rules = list(dict.fromkeys(r["k_rule"] for r in runs))
     return {
@@ -208,85 +216,21 @@ def to_json(study: PRMStudy) -> dict:
         "ns": sorted({r["n"] for r in runs}),
         "seeds": sorted({r["seed"] for r in runs}),
         "k_rules": {rule: K_RULE_DOC[rule] for rule in rules if rule in K_RULE_DOC},
-        "timing": TIMING_DOC,
+        "timing": study.timing,
         "runs": runs,
         "summary": study.summary,
         "k_rule_labels": {rule: rule_labels(rule) for rule in rules},
         "analysis": analyse(runs, study.dof) if runs else None,
-        "timing_rule": study.timing_rule.to_json(),
     }
 
 
-def _draw(summary: list[dict], x_key: str, xlabel: str, title: str, out_png: Path) -> Path:
-    fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(6.6, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
-    )
-    with figure_saved(fig, out_png, dpi=150):
-        rules = list(dict.fromkeys(row["k_rule"] for row in summary))
-        for i, rule in enumerate(rules):
-            rows = sorted((r for r in summary if r["k_rule"] == rule), key=lambda r: r["n"])
-            colour = f"C{i}"
-            # On the n axis, rules that coincide (k = 5 and ceil(ln n) at n = 100, say) would hide
-            # each other: shift each rule sideways by a few units of n.
-            dodge = (i - (len(rules) - 1) / 2) * 4.0 if x_key == "n" else 0.0
-            x = np.array([r[x_key] for r in rows], dtype=float) + dodge
-            ok = [r for r in rows if r["successes"]]
-            xo = np.array([r[x_key] for r in ok], dtype=float) + dodge
-            mean = np.array([r["cost_mean"] for r in ok], dtype=float)
-            # The spread is the range over the seeds that found a path, shown as asymmetric bars.
-            yerr = np.array(
-                [[r["cost_mean"] - r["cost_min"], r["cost_max"] - r["cost_mean"]] for r in ok]
-            )
-            kwargs = {
-                "color": colour,
-                "marker": "o",
-                "capsize": 3,
-                "label": K_RULE_BY_NAME[rule].label if rule in K_RULE_BY_NAME else rule,
-            }
-            if x_key == "runtime_median":
-                # The spread over the seeds of the runs' median times, as asymmetric bars.
-                kwargs["xerr"] = np.array(
-                    [[r["runtime_median"] - r["runtime_min"] for r in ok],
-                     [r["runtime_max"] - r["runtime_median"] for r in ok]]
-                )  # fmt: skip
-            top.errorbar(xo, mean, yerr=yerr.T if len(ok) else None, **kwargs)
-            bottom.plot(x, [100 * r["success_rate"] for r in rows], "o-", color=colour, ms=4)
-        runs = max((r["runs"] for r in summary), default=0)
-        top.set_ylabel("path cost (joint-space length, rad)", fontsize=10)
-        fig.suptitle(title, fontsize=11)
-        top.grid(alpha=0.3)
-        top.legend(fontsize=8.5)
-        top.set_title(
-            f"mean cost over the seeds that found a path (of {runs}), y bars: min-max of their "
-            "costs" + ("; rules shifted sideways by a few n" if x_key == "n" else ""),
-            fontsize=8,
-        )
-        bottom.set_ylabel("success (%)", fontsize=10)
-        bottom.set_ylim(-5, 105)
-        bottom.set_xlabel(xlabel, fontsize=9.5)
-        bottom.grid(alpha=0.3)
-        if x_key == "runtime_median":
-            bottom.set_xscale("log")
-        fig.tight_layout()
-    return Path(out_png)
+def draw(study: PRMStudy, out_dir: str | Path, names=("prm_p1.png", "prm_p2.png")) -> list[Path]:
+    """P1 (cost vs n) and P2 (cost vs runtime) in ``out_dir`` (``twoD.prm_figures``), as
+    ``names``."""
+    from twoD import prm_figures
 
-
-def draw(
-    study: PRMStudy, out_dir: str | Path, names: Sequence[str] = ("prm_p1.png", "prm_p2.png")
-) -> list[Path]:
-    """P1 (cost vs n) and P2 (cost vs runtime) in ``out_dir``, named ``names``."""
     out_dir = Path(out_dir)
-    summary = study.summary
-    p1 = _draw(summary, "n", "number of milestones n", "P1: PRM path cost vs n", out_dir / names[0])
-    p2 = _draw(
-        summary,
-        "runtime_median",
-        "runtime of a run (s, log scale): median over the seeds of each run's median of repeats;"
-        "\nx bars: min-max over the seeds",
-        "P2: PRM path cost vs runtime",
-        out_dir / names[1],
-    )
-    return [p1, p2]
+    return prm_figures.draw(study.runs, out_dir / names[0], out_dir / names[1])
 
 
 def save(study: PRMStudy, out_dir: str | Path) -> list[Path]:

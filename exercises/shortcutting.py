@@ -35,7 +35,8 @@ class ShortcutRun:
 
 def run(path, bb, seed: int = 0, rule: timing.Rule = timing.RULE) -> ShortcutRun:
     """Shorten ``path`` (m, dof) for ``bb`` with ``seed``; time it by ``rule``."""
-    (shortened, result), times = timing.repeat(lambda: shortcut(path, bb, seed=seed), rule=rule)
+    timed = timing.repeat(lambda: shortcut(path, bb, seed=seed), rule=rule)
+    (shortened, result), times = timed.answer, list(timed.times)
     return ShortcutRun(
         path=shortened,
         cost_before=result.cost_before,
@@ -51,15 +52,12 @@ def run(path, bb, seed: int = 0, rule: timing.Rule = timing.RULE) -> ShortcutRun
 
 def to_json(run: ShortcutRun) -> dict:
     """The run as the planning JSON files hold it (key ``shortcut``)."""
-    times = np.asarray(run.seconds)
     return {
         "cost_before": run.cost_before,
         "cost_after": run.cost_after,
         "gain": run.cost_before - run.cost_after,
-        "time_s": run.seconds,
-        "time_median_s": float(np.median(times)),
-        "time_min_s": float(times.min()),
-        "time_max_s": float(times.max()),
+        "time_s": float(np.median(run.seconds)),
+        "time": timing.summary(run.seconds),
         "vertices_before": run.vertices_before,
         "vertices_after": run.vertices_after,
         "dense_step_rad": run.dense_step,

@@ -5,13 +5,19 @@ second map (twoD/map_tether_many.json, 12 obstacles) gives the graph sizes and t
 larger scene, and its G_h is rebuilt for L = 0.5, 0.625, ..., 1.125 times its L (``SWEEP``) to
 show how the graph grows with the cable: by a nearly constant factor per step of L, i.e.
 exponentially (``growth``). ``twoD.tether.solve_map`` does the solving and holds what the JSON
-quotes of each map. Every time is a timed unit of ``exercises.timing`` (the visibility graph and
-G_h built again, the query asked again): the summary's ``*_time_s`` are medians, ``timing``
-holds the statistics and all repeats. Lengths are in map units, times in seconds.
+quotes of each map. Lengths are in map units, times in seconds.
+
+Timing. Each time is a timed unit of ``exercises.timing``, one quantity each: the visibility
+graph alone (built again on the map's obstacles), G_h alone (built again on that visibility
+graph, ``TetherPlanner.timed_gh``), and the query (asked again of that G_h); the sweep's G_h
+at the second map's own L is the same unit as that map's G_h. All units of the study run in
+one interleaved ``repeat_each``. The summaries' ``*_time_s`` are medians, ``timing`` holds each
+unit's ``timing.summary``.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +27,6 @@ import numpy as np
 from exercises import timing
 from outputs import write_json
 from twoD import tether
-from twoD.tether_map import planner_for
 from twoD.tether_planner import GH_MAX_NODES
 
 EXAMPLE_MAP = tether.HERE / "map_tether.json"
@@ -46,26 +51,26 @@ class SolvedMap:
 
 @dataclass
 class TetherStudy:
-    """The example map, the second map and G_h's growth on it (``growth`` rows)."""
+    """The example map, the second map, G_h's growth on it (``_timed``'s rows) and
+    ``timing.design`` of the repeats."""
 
     example: SolvedMap
     many: SolvedMap
     gh_nodes_by_L: list[dict]
+    timing: dict | None = None
 
 
 def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODES) -> SolvedMap:
     """Load ``map_path``, build G_h at ``L`` (default the map's; at most ``max_nodes`` nodes, None
-    for no bound) and answer the map's query."""
+    for no bound) and answer the map's query (times of this one run; ``compute`` repeats them)."""
     tmap = tether.load_tether_map(map_path)
     name = Path(map_path).name
     say = progress or (lambda line: None)
     say(f"{name}: building G_h, L = {L or tmap.L:g} ...")
     planner, result, summary = tether.solve_map(tmap, L, max_nodes)
-    summary = {**summary, **_timed(tmap, planner, L, max_nodes)}
     say(
         f"{name}: visibility graph {planner.n_visibility_vertices} vertices, "
-        f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes in "
-        f"{planner.build_seconds:.3f} s; query {result.seconds * 1e3:.1f} ms"
+        f"{planner.n_visibility_edges} edges; G_h {planner.n_gh_nodes} nodes"
     )
     say(f"{name}: {summary['classes_at_target']} classes at the target")
     if result.reachable:
@@ -79,59 +84,55 @@ def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODE
     return SolvedMap(tmap, planner, result, summary)
 
 
-def _timed(tmap, planner, L, max_nodes) -> dict:
-    """The repeated times of one map: the visibility graph, the visibility graph with G_h, the
-    query. Returns the summary's three median times and ``timing`` (statistics and repeats)."""
-    visibility = []
-
-    def build():
-        built = planner_for(tmap, L, max_nodes)
-        visibility.append(built.visibility_seconds)
-        return built
-
-    _, builds = timing.repeat(build, seconds=lambda built: built.build_seconds)
-    _, query = timing.repeat(
-        lambda: planner.query(tmap.p_s, tmap.p_t, tmap.w_s), seconds=lambda r: r.seconds
-    )
-    stats = {
-        name: {**timing.stats(t), "repeats_s": t}
-        for name, t in (("visibility", visibility), ("build", builds), ("query", query))
-    }
-    return {
-        "visibility_time_s": stats["visibility"]["median_s"],
-        "build_time_s": stats["build"]["median_s"],
-        "query_time_s": stats["query"]["median_s"],
-        "timing": stats,
-    }
+# Seed of the order in which each round of the timing runs the units.
+ORDER_SEED = 0
+TIMING_INCLUDES = (
+    "visibility_time_s = building the visibility graph of a map's obstacle vertices and base "
+    "(its obstacle tree and reference points built before); gh_time_s = building G_h alone "
+    "on that visibility graph (Dijkstra over (vertex, word) up to L); query_time_s = one "
+    "query on that G_h (start placement, targets, the search); each the median of its repeats"
+)
 
 
-def growth(tmap, lengths, max_nodes=GH_MAX_NODES) -> list[dict]:
-    """G_h of ``tmap`` at each cable length of ``lengths``: nodes and the repeated build time
-    (the visibility graph with G_h; median, range and all repeats, seconds), builds in rounds;
-    ``gh_time_s`` is the median time of G_h alone (the visibility graph's time taken off)."""
-    gh_only: list[list[float]] = [[] for _ in lengths]
-
-    def build(i: int, L: float):
-        planner = planner_for(tmap, L, max_nodes)
-        gh_only[i].append(planner.build_seconds - planner.visibility_seconds)
-        return planner
-
-    timed = timing.repeat_each(
-        [lambda i=i, L=L: build(i, L) for i, L in enumerate(lengths)],
-        seconds=lambda p: p.build_seconds,
-    )
-    return [
+def _timed(maps: list[SolvedMap], lengths: list[float]) -> tuple[list[dict], list[dict], dict]:
+    """Every time of the study in one interleaved ``repeat_each``: per map the visibility graph,
+    G_h and the query, and G_h of the last map at each of ``lengths`` (one unit with the map's
+    own G_h where L is its own). Returns per map its times (the summary's three medians and
+    ``timing``), the growth rows (L, nodes, gh_time_s, gh_time) and ``timing.design``."""
+    units = []
+    for m in maps:
+        tmap, planner = m.tmap, m.planner
+        units += [
+            planner.timed_visibility_graph,
+            planner.timed_gh,
+            lambda t=tmap, p=planner: (None, p.query(t.p_s, t.p_t, t.w_s).seconds),
+        ]
+    last, own = maps[-1].planner, len(units) - 2  # the last map's G_h unit
+    sweep_units = []
+    for L in lengths:
+        if np.isclose(L, last.L, rtol=1e-12):
+            sweep_units.append(own)
+        else:
+            sweep_units.append(len(units))
+            units.append(lambda L=L: last.timed_gh(L))
+    timed = timing.repeat_each(units, seconds=lambda out: out[1], seed=ORDER_SEED)
+    per_map = []
+    for i in range(len(maps)):
+        names = ("visibility", "gh", "query")
+        stats = {name: timed[3 * i + j].summary() for j, name in enumerate(names)}
+        per_map.append(
+            {f"{name}_time_s": stats[name]["median_s"] for name in names} | {"timing": stats}
+        )
+    rows = [
         {
-            "L": planner.L,
-            "gh_nodes": planner.n_gh_nodes,
-            "build_time_s": float(np.median(times)),
-            "build_time_min_s": float(min(times)),
-            "build_time_max_s": float(max(times)),
-            "build_time_s_repeats": times,
-            "gh_time_s": float(np.median(gh)),
+            "L": float(L),
+            "gh_nodes": int(timed[u].answer[0]),
+            "gh_time_s": timed[u].median,
+            "gh_time": timed[u].summary(),
         }
-        for (planner, times), gh in zip(timed, gh_only, strict=True)
+        for L, u in zip(lengths, sweep_units, strict=True)
     ]
+    return per_map, rows, timing.design(timed, timing.RULE, TIMING_INCLUDES, ORDER_SEED)
 
 
 def growth_summary(rows: list[dict]) -> dict:
@@ -139,7 +140,9 @@ def growth_summary(rows: list[dict]) -> dict:
     their geometric mean per step, the step of L, and the least-squares slope of ln(nodes)
     against L with its coefficient of determination (a constant ratio, R^2 near 1: exponential
     growth) and the increase of L that doubles G_h at that slope (``doubling_L``); with the rows'
-    ``gh_time_s``, the time of G_h alone per node [s] at the first and the last L."""
+    ``gh_time_s``, the time of G_h alone per node [s] at the first and the last L, and whether
+    each step of L made G_h's time grow by more than its repeats' spread (``time_grows``: the
+    fastest repeat at the larger L above the slowest at the smaller)."""
     L = np.array([r["L"] for r in rows], dtype=float)
     nodes = np.array([r["gh_nodes"] for r in rows], dtype=float)
     if len(rows) < 2:
@@ -150,7 +153,10 @@ def growth_summary(rows: list[dict]) -> dict:
     ss = float(np.sum((np.log(nodes) - np.log(nodes).mean()) ** 2))
     r2 = 1.0 - float(np.sum((np.log(nodes) - fit) ** 2)) / ss if ss > 0 else 1.0
     per_node = [r["gh_time_s"] / r["gh_nodes"] for r in rows if "gh_time_s" in r]
+    spread = [r["gh_time"] for r in rows if "gh_time" in r]
+    grows = [b["min_s"] > a["max_s"] for a, b in itertools.pairwise(spread)]
     return {
+        "time_grows": grows if len(spread) == len(rows) else None,
         "gh_time_per_node_first_s": per_node[0] if per_node else None,
         "gh_time_per_node_last_s": per_node[-1] if per_node else None,
         "doubling_L": float(np.log(2) / slope) if slope > 0 else None,
@@ -172,20 +178,35 @@ def compute(
     max_nodes=GH_MAX_NODES,
     sweep=SWEEP,
 ) -> TetherStudy:
-    """Solve the example map at ``L`` and the second map at its own L, then sweep the second
-    map's G_h over ``sweep`` (fractions of its L); ``progress`` is called with a line per step.
-    ``max_nodes`` bounds every G_h (``TetherPlanner``; None: no bound)."""
+    """Solve the example map at ``L`` and the second map at its own L, sweep the second map's
+    G_h over ``sweep`` (fractions of its L), then time it all (``_timed``); ``progress`` is
+    called with a line per step. ``max_nodes`` bounds every G_h (``TetherPlanner``; None: no
+    bound)."""
     example = solve(map_path, L, progress, max_nodes)
     many = solve(many_path, None, progress, max_nodes)
     lengths = [f * many.tmap.L for f in sweep]
     if progress:
-        progress(f"{many.tmap.path.name}: G_h for L = {lengths} ...")
-    return TetherStudy(example, many, growth(many.tmap, lengths, max_nodes))
+        shown = ", ".join(f"{x:g}" for x in lengths)
+        progress(
+            f"timing the visibility graphs, G_h (also for L = {shown}) and the queries in "
+            "interleaved rounds ..."
+        )
+    per_map, rows, design = _timed([example, many], lengths)
+    for solved, times in zip((example, many), per_map, strict=True):
+        solved.summary.update(times)
+    if progress:
+        for solved in (example, many):
+            t = solved.summary
+            progress(
+                f"{solved.tmap.path.name}: visibility graph {t['visibility_time_s'] * 1e3:.1f} ms, "
+                f"G_h {t['gh_time_s'] * 1e3:.1f} ms, query {t['query_time_s'] * 1e3:.2f} ms"
+            )
+    return TetherStudy(example, many, rows, design)
 
 
 def to_json(study: TetherStudy) -> dict:
     """Content of ``tether.json``: the summary of each map, the second with the growth rows and
-    their ``growth_summary`` (``gh_growth``), and the timing rule."""
+    their ``growth_summary`` (``gh_growth``), and the timing (``timing.design``)."""
     return {
         "example": study.example.summary,
         "many": {
@@ -193,7 +214,7 @@ def to_json(study: TetherStudy) -> dict:
             "gh_growth": growth_summary(study.gh_nodes_by_L),
             "gh_nodes_by_L": study.gh_nodes_by_L,
         },
-        "timing_rule": timing.RULE.to_json(),
+        "timing": study.timing,
     }
 
 

@@ -169,9 +169,9 @@ def path_certified(query: Query, path: np.ndarray | None, bb=None) -> bool | Non
 
 
 def _plan(command: str, query: Query, bb, settings: dict, timed, edges, iterations=None):
-    """The UR5ePlan of a planner's repeated run ``timed`` (``timing.repeat``: the first result,
-    with path, cost, runtime_s, nodes, and the seconds of every repeat)."""
-    result, times = timed
+    """The UR5ePlan of a planner's repeated run ``timed`` (``timing.repeat``: the first run's
+    result, with path, cost, runtime_s, nodes, and the seconds of every repeat)."""
+    result, times = timed.answer, list(timed.times)
     start, goal = query.configurations()
     path = None if result.path is None else np.asarray(result.path)
     return UR5ePlan(
@@ -213,7 +213,7 @@ def compute_prm(
         again=lambda plan: plan.path is not None,  # a run without a path is timed once
     )
     settings = {"n": n, "k_rule": str(k_rule), "k": k}
-    result = _plan("ur5e-prm", query, bb, settings, timed, edges=timed[0].edges)
+    result = _plan("ur5e-prm", query, bb, settings, timed, edges=timed.answer.edges)
     return result.shortened(progress) if shortcut else result
 
 
@@ -250,7 +250,7 @@ def compute_rrt(
     timed = timing.repeat(
         plan_once, seconds=lambda res: res.runtime_s, again=lambda res: res.path is not None
     )
-    res = timed[0]
+    res = timed.answer
     settings = {"p_bias": p_bias, "max_step": max_step, "max_iterations": max_iterations}
     # A tree has one edge fewer than nodes.
     result = _plan("ur5e-rrt", query, bb, settings, timed, res.nodes - 1, res.iterations)
@@ -280,9 +280,7 @@ def to_json(plan: UR5ePlan) -> dict:
         "runtime_s": plan.runtime_s,
     }
     if plan.runtime_s_repeats is not None:
-        data["runtime_s_repeats"] = plan.runtime_s_repeats
-        data["runtime_min_s"] = float(min(plan.runtime_s_repeats))
-        data["runtime_max_s"] = float(max(plan.runtime_s_repeats))
+        data["runtime"] = timing.summary(plan.runtime_s_repeats)
     if plan.iterations is not None:
         data["iterations"] = plan.iterations
     data["nodes"], data["edges"] = plan.nodes, plan.edges

@@ -141,7 +141,7 @@ def _tether(data, src: Source, v: Values) -> None:
             v[f"{p}.{key.replace('_', '')}"] = integer(need(run, key, src))
         v[f"{p}.classes"] = integer(need(run, "classes_at_target", src))
         v[f"{p}.L"] = sig(need(run, "L", src), 3)
-        for key in ("visibility_time_s", "build_time_s", "query_time_s"):
+        for key in ("visibility_time_s", "gh_time_s", "query_time_s"):
             v[f"{p}.{key.split('_')[0]}time"] = seconds(need(run, key, src))
         for name, stats in need(run, "timing", src).items():
             q = f"{p}.{name}time"
@@ -176,8 +176,9 @@ def _tether_growth(many: dict, src: Source, v: Values) -> None:
     rows = need(many, "gh_nodes_by_L", src)
     v["tether.growth.body"] = " ".join(
         f"{float(need(r, 'L', src)):g} & {integer(need(r, 'gh_nodes', src))} & "
-        f"{seconds(need(r, 'build_time_s', src))} & "
-        f"{seconds(need(r, 'build_time_min_s', src))}--{seconds(need(r, 'build_time_max_s', src))}"
+        f"{seconds(need(r, 'gh_time_s', src))} & "
+        f"{seconds(need(need(r, 'gh_time', src), 'min_s', src))}--"
+        f"{seconds(need(need(r, 'gh_time', src), 'max_s', src))}"
         r" \\"
         for r in rows
     )
@@ -222,9 +223,10 @@ def _prm_path(data, src: Source, v: Values) -> None:
     v["path.seed"] = str(need(data, "seed", src))
     v["path.cost"] = fixed(need(data, "cost", src), 2)
     v["path.time"] = seconds(need(data, "runtime_s", src))
-    v["path.tmin"] = seconds(need(data, "runtime_min_s", src))
-    v["path.tmax"] = seconds(need(data, "runtime_max_s", src))
-    v["path.repeats"] = str(len(need(data, "runtime_s_repeats", src)))
+    runtime = need(data, "runtime", src)
+    v["path.tmin"] = seconds(need(runtime, "min_s", src))
+    v["path.tmax"] = seconds(need(runtime, "max_s", src))
+    v["path.repeats"] = str(need(runtime, "repeats", src))
     path = np.asarray(need(data, "path", src), dtype=float)
     v["path.waypoints"] = str(len(path))
     v["path.start"], v["path.goal"] = vector(path[0], 2), vector(path[-1], 2)

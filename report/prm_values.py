@@ -53,12 +53,21 @@ def prm_values(data, src: Source, v: Values) -> None:
     rep = need(a, "repeats", src) or {}  # None: runs without repeated times
     v["prm.repeats.min"] = or_dash(rep.get("repeats_min"), str)
     v["prm.repeats.max"] = or_dash(rep.get("repeats_max"), str)
-    v["prm.repeats.spread"] = or_dash(rep.get("relative_range_median"), lambda x: percent(x, 0))
-    v["prm.repeats.spreadmax"] = or_dash(rep.get("relative_range_max"), lambda x: percent(x, 0))
-    rule = need(data, "timing_rule", src)
-    v["prm.timing.min"] = str(need(rule, "min_repeats", src))
-    v["prm.timing.max"] = str(need(rule, "max_repeats", src))
-    v["prm.timing.budget"] = f"{float(need(rule, 'budget_s', src)):g}"
+    v["prm.repeats.spread"] = or_dash(rep.get("spread_median"), lambda x: sig(x, 2))
+    v["prm.repeats.spreadmax"] = or_dash(rep.get("spread_max"), lambda x: sig(x, 2))
+    v["prm.repeats.unsteady"] = or_dash(rep.get("unsteady"), str)
+    agree = need(a, "seed_agreement", src) or {}
+    v["prm.seeds.agree"] = or_dash(agree.get("ratio_median"), lambda x: sig(x, 3))
+    v["prm.seeds.agreemax"] = or_dash(agree.get("ratio_max"), lambda x: sig(x, 3))
+    design = need(data, "timing", src) or {}  # None: runs timed once
+    rule = design.get("rule", {})
+    v["prm.timing.min"] = or_dash(rule.get("min_repeats"), str)
+    v["prm.timing.max"] = or_dash(rule.get("max_repeats"), str)
+    v["prm.timing.budget"] = or_dash(rule.get("budget_s"), lambda b: f"{float(b):g}")
+    v["prm.timing.steady"] = or_dash(rule.get("steady_ratio"), lambda b: f"{float(b):g}")
+    v["prm.timing.rounds"] = or_dash(design.get("rounds"), str)
+    v["prm.timing.runs"] = or_dash(design.get("runs"), integer)
+    v["prm.timing.unsteady"] = or_dash(design.get("unsteady"), str)
 
 
 def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> None:

@@ -210,10 +210,10 @@ def _ur5e_plan(data, src: Source, v: Values, p: str) -> None:
     v[f"{p}.straight"] = fixed(need(data, "straight_cost", src), 3)
     v[f"{p}.detour"] = sig(need(data, "detour_ratio", src), 2)
     v[f"{p}.time"] = seconds(need(data, "runtime_s", src))
-    repeats = need(data, "runtime_s_repeats", src)
-    v[f"{p}.tmin"] = seconds(need(data, "runtime_min_s", src))
-    v[f"{p}.tmax"] = seconds(need(data, "runtime_max_s", src))
-    v[f"{p}.repeats"] = str(len(repeats))
+    runtime = need(data, "runtime", src)
+    v[f"{p}.tmin"] = seconds(need(runtime, "min_s", src))
+    v[f"{p}.tmax"] = seconds(need(runtime, "max_s", src))
+    v[f"{p}.repeats"] = str(need(runtime, "repeats", src))
     v.raw[f"{p}.cost"] = float(need(data, "cost", src))
     v.raw[f"{p}.time"] = float(need(data, "runtime_s", src))
     v[f"{p}.nodes"] = integer(need(data, "nodes", src))
@@ -270,8 +270,10 @@ def inflation(data, src: Source, v: Values) -> None:
         n = int(need(study, "n_samples", src))
         p = f"inflation.env{env}"
         cols = [floats(study, c, src) for c in columns]
-        tmin, tmax = floats(study, "time_min_s", src), floats(study, "time_max_s", src)
-        repeats = need(study, "time_s_repeats", src)
+        timed = need(study, "time", src)
+        tmin = [float(need(t, "min_s", src)) for t in timed]
+        tmax = [float(need(t, "max_s", src)) for t in timed]
+        repeats = [int(need(t, "repeats", src)) for t in timed]
         if [f"{f:.1f}" for f in floats(study, "factor", src)] != factors:
             raise Malformed(f"{src.file}: env {env} lacks an inflation factor of {factors}")
         for i, f in enumerate(factors):
@@ -283,8 +285,8 @@ def inflation(data, src: Source, v: Values) -> None:
             timed = rf"{_ms(cols[0][i])} {{\scriptsize({_ms(tmin[i])}--{_ms(tmax[i])})}}"
             rows[f] += [timed, *cells[1:]]
         v[f"{p}.table.body"] = " ".join(" & ".join(r[:1] + r[-4:]) + r" \\" for r in rows.values())
-        v[f"{p}.repeats.min"] = str(min(len(t) for t in repeats))
-        v[f"{p}.repeats.max"] = str(max(len(t) for t in repeats))
+        v[f"{p}.repeats.min"] = str(min(repeats))
+        v[f"{p}.repeats.max"] = str(max(repeats))
         v[f"{p}.fn.total"] = integer(need(a, "false_negatives_total", src))
         v[f"{p}.fn.max"] = integer(need(a, "false_negatives_max", src))
         v[f"{p}.fp.max"] = integer(need(a, "false_positives_max", src))

@@ -214,10 +214,11 @@ def shortcut_values(data, src: Source, v: Values, p: str) -> None:
     before, after = float(need(sc, "cost_before", src)), float(need(sc, "cost_after", src))
     v[f"{p}.sc.before"], v[f"{p}.sc.after"] = fixed(before, 3), fixed(after, 3)
     v[f"{p}.sc.gain"] = percent(1 - after / before, 0) if before > 0 else "--"
-    v[f"{p}.sc.time"] = seconds(need(sc, "time_median_s", src))
-    v[f"{p}.sc.tmin"] = seconds(need(sc, "time_min_s", src))
-    v[f"{p}.sc.tmax"] = seconds(need(sc, "time_max_s", src))
-    v[f"{p}.sc.repeats"] = str(len(need(sc, "time_s", src)))
+    v[f"{p}.sc.time"] = seconds(need(sc, "time_s", src))
+    timed = need(sc, "time", src)
+    v[f"{p}.sc.tmin"] = seconds(need(timed, "min_s", src))
+    v[f"{p}.sc.tmax"] = seconds(need(timed, "max_s", src))
+    v[f"{p}.sc.repeats"] = str(need(timed, "repeats", src))
     v[f"{p}.sc.vbefore"] = str(need(sc, "vertices_before", src))
     v[f"{p}.sc.vafter"] = str(need(sc, "vertices_after", src))
     v[f"{p}.sc.step"] = f"{float(need(sc, 'dense_step_rad', src)):g}"

@@ -14,7 +14,6 @@ which return arrays and a ``PlanResult``. The k rules are in ``twoD.k_rules``, D
 from __future__ import annotations
 
 import itertools
-import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -26,7 +25,7 @@ from scipy.spatial import cKDTree
 
 from twoD import checks
 from twoD.graph import roadmap_path
-from twoD.k_rules import SPEC_K_RULES, as_k, resolve_k
+from twoD.k_rules import SPEC_K_RULES, as_k
 from twoD.k_rules import positive_int as _positive_int
 from twoD.planning import PlanningSpace, PlanResult
 from twoD.sampling import make_rng
@@ -34,13 +33,15 @@ from twoD.sampling import make_rng
 # isort: split
 # Re-exported, so that the k rules' table is found beside the PRM too.
 from twoD.graph import dijkstra  # noqa: F401
-from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule  # noqa: F401
+from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule, resolve_k  # noqa: F401
 
 # Edges are validated in batches of this many, to bound the memory of the batch checker.
 EDGE_BATCH = 50_000
 # The most milestones one request samples: 10 million configurations, hundreds of MB.
 MAX_MILESTONES = 10_000_000
-# Largest batch of random configurations drawn at once by gen_coords.
+# The batches of random configurations gen_coords draws: the first of this many, each next one
+# twice as large, up to SAMPLE_BATCH.
+FIRST_BATCH = 1024
 SAMPLE_BATCH = 200_000
 # Node ids of the query end points; milestones get ids 2, 3, ...
 START, GOAL = 0, 1
@@ -66,13 +67,27 @@ class Milestones:
 
     def first(self, n: int) -> Milestones:
         """The first n milestones."""
-        return Milestones(self.configs[:n], None if self.records is None else self.records[:n])
+        return self.rows(slice(0, n))
+
+    def rows(self, rows) -> Milestones:
+        """The milestones selected by ``rows`` (a slice, mask or index array)."""
+        return Milestones(self.configs[rows], _rows(self.records, rows))
 
     @staticmethod
     def concatenate(parts: Sequence[Milestones]) -> Milestones:
         """The milestones of ``parts``, in order."""
         records = None if parts[0].records is None else np.concatenate([p.records for p in parts])
         return Milestones(np.concatenate([p.configs for p in parts]), records)
+
+
+@dataclass
+class SampleStream:
+    """What ``PRMController.sample`` carries from one call to the next of one stream: the valid
+    samples drawn but not handed out yet, and the number of batches drawn (the next batch's
+    size follows from it)."""
+
+    pool: Milestones | None = None
+    batches: int = 0
 
 
 class PRMController:
@@ -100,6 +115,8 @@ class PRMController:
         run's milestones, in the order drawn).
     nodes, edges : int
         Current number of roadmap nodes (milestones plus start and goal) and edges.
+    checked_edges : int
+        Candidate edges (pairs of k-nearest neighbours) checked since the last ``reset``.
     time : float or None
         Wall-clock seconds of the last ``plan`` / ``run_PRM`` (sampling, connecting and query).
     cost : float or None
@@ -147,6 +164,7 @@ class PRMController:
         self._records = self._check(self._configs)[1]
         self._edge_a, self._edge_b, self._edge_w = [], [], []
         self._graph = None  # the networkx view, built when first asked for
+        self.checked_edges = 0
         self._tree = cKDTree(self._configs * self._scale)
         self.coordinates_history = []
         # Nodes with ids below this are connected; start and goal wait for the first batch of
@@ -203,16 +221,29 @@ class PRMController:
         """
         return self.sample(n).configs
 
-    def sample(self, n) -> Milestones:
-        """``gen_coords(n)`` with the records the space keeps for its edge checks."""
+    def sample(self, n, stream: SampleStream | None = None) -> Milestones:
+        """``gen_coords(n)`` with the records the space keeps for its edge checks.
+
+        Batches of a fixed sequence of sizes (``FIRST_BATCH``, doubling up to ``SAMPLE_BATCH``)
+        are drawn from the controller's generator and checked. With ``stream`` (a
+        ``SampleStream``) the valid configurations left over from one call begin the next,
+        checked again in case the map changed, and the batch sizes go on: the first n
+        milestones are then the same however they are asked for, 700 at once or 100 at a
+        time as the spec's TIP suggests (``sample_milestones``). Without one, the call starts
+        a stream of its own.
+        """
         n = _positive_int(n, "n")
         if n > MAX_MILESTONES:
             raise ValueError(f"n must be at most {MAX_MILESTONES:,} milestones, got {n:,}")
         limits = np.asarray(self.bb.limits, dtype=float)
         if limits.shape != (self.dof, 2) or not np.all(limits[:, 0] <= limits[:, 1]):
             raise ValueError(f"limits must be {self.dof} rows [low, high], got {limits.tolist()}")
-        low, high = limits[:, 0], limits[:, 1]
-        found, records, have, drawn = [], [], 0, 0
+        stream = SampleStream() if stream is None else stream
+        parts = []
+        if stream.pool is not None and len(stream.pool):
+            valid, rows = self._check(stream.pool.configs)
+            parts.append(Milestones(stream.pool.configs[valid], _rows(rows, valid)))
+        have, drawn = sum(len(p) for p in parts), 0
         max_draws = 1000 * n + 10**6
         while have < n:
             if drawn >= max_draws:
@@ -220,18 +251,16 @@ class PRMController:
                     f"only {have} of {n} valid configurations among {drawn} samples: "
                     "the free space is (nearly) empty"
                 )
-            rate = (have + 1) / (drawn + 1)  # optimistic start, then the observed acceptance
-            batch = int(min(max(math.ceil(1.25 * (n - have) / rate), 256), SAMPLE_BATCH))
-            q = self.rng.uniform(low, high, size=(batch, self.dof))
+            batch = min(FIRST_BATCH << min(stream.batches, 20), SAMPLE_BATCH)
+            stream.batches += 1
+            q = self.rng.uniform(limits[:, 0], limits[:, 1], size=(batch, self.dof))
             valid, rows = self._check(q)
-            found.append(q[valid])
-            if rows is not None:
-                records.append(rows[valid])
+            parts.append(Milestones(q[valid], _rows(rows, valid)))
             have += int(valid.sum())
             drawn += batch
-        return Milestones(
-            np.concatenate(found)[:n], np.concatenate(records)[:n] if records else None
-        )
+        drawn_all = Milestones.concatenate(parts)
+        stream.pool = drawn_all.rows(slice(n, None))
+        return drawn_all.rows(slice(0, n))
 
     def sample_milestones(self, ns: Sequence[int]) -> tuple[Milestones, np.ndarray]:
         """Milestones drawn in advance, as the spec's TIP suggests, in timed chunks ending at ns.
@@ -239,7 +268,8 @@ class PRMController:
         Parameters
         ----------
         ns : increasing positive ints; chunk i holds milestones ns[i-1] .. ns[i] - 1, drawn by
-            ``gen_coords(ns[i] - ns[i-1])`` from the controller's generator.
+            ``sample(ns[i] - ns[i-1])`` from the controller's generator, all chunks one stream:
+            the milestones are those of one ``gen_coords(ns[-1])`` of the same generator.
 
         Returns
         -------
@@ -250,10 +280,10 @@ class PRMController:
             n milestones is the sum of the rows with ns[i] <= n.
         """
         ns = check_ns(ns)
-        chunks, sample_s = [], []
+        chunks, sample_s, stream = [], [], SampleStream()
         for lo, hi in zip([0, *ns[:-1]], ns, strict=True):
             t0 = time.perf_counter()
-            chunks.append(self.sample(hi - lo))
+            chunks.append(self.sample(hi - lo, stream))
             sample_s.append((hi, time.perf_counter() - t0))
         return Milestones.concatenate(chunks), np.array(sample_s, dtype=float)
 
@@ -350,6 +380,7 @@ class PRMController:
         # unique codes merge the two directions of a pair of new nodes.
         codes = np.unique((lo << 32) | hi)
         a, b = codes >> 32, codes & 0xFFFFFFFF
+        self.checked_edges += len(codes)
         ok = self._check_edges(a, b)
         a, b = a[ok], b[ok]
         weights = np.asarray(
@@ -451,53 +482,10 @@ class PRMController:
         rules: Sequence = SPEC_K_RULES,
         progress: Callable[[str, list[dict]], None] | None = None,
     ) -> list[dict]:
-        """The P1/P2 runs: a fresh ``plan(n, k(n), milestones)`` for every rule and n.
+        """The P1/P2 runs of ``twoD.prm_sweep.sweep`` on this controller's milestones."""
+        from twoD import prm_sweep
 
-        The milestones are drawn once, in advance, in timed chunks ending at each n
-        (``sample_milestones``), and the run at n uses the first n of them, so the runs are
-        nested in their milestones (not in their edges: k changes with n for most rules, and
-        every run connects from scratch). Each run's ``runtime_s`` is its full cost: the sampling
-        time of its n milestones (the sum of the chunks it uses) plus its reset, connection and
-        query.
-
-        Parameters
-        ----------
-        ns : increasing positive ints, the milestone counts
-        rules : k rules or numbers understood by ``resolve_k`` (default the spec's five)
-        progress : called with (rule, the rule's runs) after each rule
-
-        Returns
-        -------
-        list of dict
-            One per (rule, n), rule-major: n, k_rule, k, cost (None when no path), runtime_s,
-            success, edges.
-        """
-        ns = check_ns(ns)
-        for rule in rules:
-            resolve_k(rule, ns[0], self.dof)  # reject an unknown rule before any work
-        milestones, sample_s = self.sample_milestones(ns)
-        runs = []
-        for rule in rules:
-            rows = []
-            for n in ns:
-                k = resolve_k(rule, n, self.dof)
-                result = self.plan(n, k, milestones)
-                rows.append(
-                    {
-                        "n": int(n),
-                        "k_rule": str(rule),
-                        "k": k,
-                        "cost": result.cost,
-                        "runtime_s": float(sample_s[sample_s[:, 0] <= n, 1].sum())
-                        + result.runtime_s,
-                        "success": result.success,
-                        "edges": result.edges,
-                    }
-                )
-            if progress:
-                progress(str(rule), rows)
-            runs.extend(rows)
-        return runs
+        return prm_sweep.sweep(self, ns, rules, progress)
 
     def create_graph(
         self, base_number=100, how_many_to_add=100, num_searches=7, out_dir=None
@@ -508,10 +496,9 @@ class PRMController:
         Runs ``sweep`` for n = base_number, base_number + how_many_to_add, ... (num_searches
         values; by default the spec's n = 100, 200, ..., 700) and the five k rules of the spec
         (5, 10, ln n, 10 ln n, n / 10, each rounded up), one run per (rule, n) with its
-        runtime measured once. Then saves P1 (cost against n) and P2 (cost against runtime),
-        drawn by ``exercises.prm_study``, as ``prm_p1_<timestamp>.png`` and
-        ``prm_p2_<timestamp>.png`` in ``out_dir`` (default: the working directory; no earlier
-        file is overwritten) and prints their paths.
+        runtime measured once. Then saves P1 (cost against n) and P2 (cost against runtime)
+        as ``prm_p1_<timestamp>.png`` and ``prm_p2_<timestamp>.png`` in ``out_dir`` (default:
+        the working directory; no earlier file is overwritten) and prints their paths.
 
         Returns
         -------
@@ -520,6 +507,8 @@ class PRMController:
             [float, or None where no path was found], "runtime_s": [...]}: what P1 (cost
             against n) and P2 (cost against runtime) plot.
         """
+        from twoD import prm_sweep
+
         base_number = _positive_int(base_number, "base_number")
         how_many_to_add = _positive_int(how_many_to_add, "how_many_to_add")
         num_searches = _positive_int(num_searches, "num_searches")
@@ -530,24 +519,19 @@ class PRMController:
             )
         ns = [base_number + i * how_many_to_add for i in range(num_searches)]
         runs = self.sweep(ns, SPEC_K_RULES)
-        out = {rule: {"n": [], "k": [], "cost": [], "runtime_s": []} for rule in SPEC_K_RULES}
-        for run in runs:
-            for key in ("n", "k", "cost", "runtime_s"):
-                out[run["k_rule"]][key].append(run[key])
         for path in self._save_sweep_figures(runs, out_dir):
             print(f"saved {path}")
-        return out
+        return prm_sweep.by_rule(runs, SPEC_K_RULES)
 
     def _save_sweep_figures(self, runs: list[dict], out_dir) -> list:
-        """P1 and P2 of ``sweep``'s runs, drawn by the study's ``draw`` under timestamped names
-        in ``out_dir`` (default: the working directory); returns their paths."""
-        from exercises import prm_study  # the study draws with matplotlib: imported only here
+        """P1 and P2 of ``sweep``'s runs (``twoD.prm_figures``) under timestamped names in
+        ``out_dir`` (default: the working directory); returns their paths."""
         from outputs import timestamped_path
+        from twoD import prm_figures  # drawn with matplotlib: imported only here
 
         folder = Path.cwd() if out_dir is None else Path(out_dir)
-        names = [timestamped_path(folder, f"prm_{name}", ".png").name for name in ("p1", "p2")]
-        study = prm_study.PRMStudy(self.start, self.goal, self.dof, runs)
-        return prm_study.draw(study, folder, names)
+        p1, p2 = (timestamped_path(folder, f"prm_{name}", ".png") for name in ("p1", "p2"))
+        return prm_figures.draw(runs, p1, p2)
 
 
 def check_ns(ns: Sequence[int]) -> list[int]:
@@ -556,6 +540,11 @@ def check_ns(ns: Sequence[int]) -> list[int]:
     if not ns or any(b <= a for a, b in itertools.pairwise(ns)):
         raise ValueError(f"ns must be increasing positive integers, got {ns}")
     return ns
+
+
+def _rows(records: np.ndarray | None, rows) -> np.ndarray | None:
+    """``records[rows]``, or None for a space without records."""
+    return None if records is None else records[rows]
 
 
 def _as_list(path: np.ndarray | None) -> list | None:

@@ -124,7 +124,7 @@ class TetherPlanner:
         self.max_nodes = (
             max_nodes if max_nodes is None else checks.positive_int(max_nodes, "max_nodes")
         )
-        self.g, self.parent = self._build_gh()
+        self.g, self.parent = self._build_gh(self.L)
         self.by_vertex: dict[int, list[tuple[Word, float]]] = {}
         for (v, w), g in self.g.items():
             self.by_vertex.setdefault(v, []).append((w, g))
@@ -183,18 +183,34 @@ class TetherPlanner:
             adjacency[v].append((u, d, invert(c)))
         return adjacency
 
-    def _build_gh(self):
+    def timed_visibility_graph(self) -> tuple[int, float]:
+        """The visibility graph built again on the planner's obstacles (their tree and
+        reference points kept): its number of edges and the seconds it took."""
+        started = time.perf_counter()
+        adjacency = self._visibility_graph()
+        seconds = time.perf_counter() - started
+        return sum(map(len, adjacency)) // 2, seconds
+
+    def timed_gh(self, L: float | None = None) -> tuple[int, float]:
+        """G_h built again on the planner's visibility graph for cable length ``L`` (default
+        the planner's own), G_h alone: its number of nodes and the seconds it took."""
+        L = self.L if L is None else as_number(L, "L", positive=True)
+        started = time.perf_counter()
+        g, _ = self._build_gh(L)
+        return len(g), time.perf_counter() - started
+
+    def _build_gh(self, L: float):
         """Dijkstra over (vertex, reduced word) from (base, ()), priority cable length, cut at L."""
 
         def edges(key, d):
             v, w = key
-            return (((u, concat(w, c)), n) for u, n, c in self.adjacency[v] if d + n <= self.L)
+            return (((u, concat(w, c)), n) for u, n, c in self.adjacency[v] if d + n <= L)
 
         try:
             g, parent, _ = shortest_paths((self.base_index, ()), edges, max_nodes=self.max_nodes)
         except TooManyNodes as exc:
             raise ValueError(
-                f"G_h for L = {self.L:g} would exceed {exc.max_nodes:,} nodes (reached at cable "
+                f"G_h for L = {L:g} would exceed {exc.max_nodes:,} nodes (reached at cable "
                 f"length {exc.distance:.4g}); ask for a shorter cable, or lift the bound "
                 "(max_nodes=None; --force on the command line)"
             ) from None

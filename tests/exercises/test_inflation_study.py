@@ -103,7 +103,7 @@ def test_inflated_model_can_miss_a_collision():
 
 def test_factors_must_start_with_ground_truth():
     with pytest.raises(ValueError, match="ground truth"):
-        inf.study_env(0, inf.random_samples(5, cache=None), factors=(1.2, 1.0))
+        inf.study_envs([0], inf.random_samples(5, cache=None), factors=(1.2, 1.0))
 
 
 def test_json_keys_and_figure(small_study, tmp_path):

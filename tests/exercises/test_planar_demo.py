@@ -39,10 +39,9 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     assert [p.name for p in written] == ["prm.json"]
     data = json.loads(written[0].read_text())
     keys = ["map", "n", "k_rule", "k", "seed", "success", "cost", "nodes", "edges", "runtime_s"]
-    times = ["runtime_s_repeats", "runtime_min_s", "runtime_max_s"]
-    assert list(data) == [*keys, *times, "path", "k_rule_tex"] and data["path"] is None
+    assert list(data) == [*keys, "runtime", "path", "k_rule_tex"] and data["path"] is None
     # A run without a path is timed once: no result reports its time.
-    assert data["runtime_s_repeats"] == [data["runtime_s"]] == [data["runtime_min_s"]]
+    assert data["runtime"]["times_s"] == [data["runtime_s"]] == [data["runtime"]["min_s"]]
     assert data["k_rule_tex"] == r"\texttt{1}"  # a plain number, not a rule of the table
 
 

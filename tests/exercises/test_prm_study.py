@@ -9,7 +9,7 @@ import pytest
 from exercises import prm_study, timing
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
-from twoD.prm import SPEC_K_RULES, PRMController, resolve_k
+from twoD.prm import SPEC_K_RULES, PRMController, SampleStream, resolve_k
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +44,22 @@ class SlowSquare:
 def test_milestones_are_the_seeds_samples_in_chunks(arm):
     prm = PRMController(arm.env.start, arm.env.goal, arm, seed=3)
     milestones, sample_s = prm.sample_milestones((100, 300))
-    # The same generator drawn by hand: 100, then 200 more.
+    # The same generator drawn at once, 300, and by hand in one stream: 100, then 200 more.
+    at_once = PRMController(arm.env.start, arm.env.goal, arm, seed=3).gen_coords(300)
+    np.testing.assert_array_equal(milestones.configs, at_once)
     sampler = PRMController(arm.env.start, arm.env.goal, arm, seed=3)
-    by_hand = np.vstack([sampler.gen_coords(100), sampler.gen_coords(200)])
-    np.testing.assert_array_equal(milestones, by_hand)
+    stream = SampleStream()
+    by_hand = np.vstack([sampler.sample(100, stream).configs, sampler.sample(200, stream).configs])
+    np.testing.assert_array_equal(by_hand, at_once)
+    # Two separate calls are two streams (the first one's surplus is not handed out later).
+    apart = PRMController(arm.env.start, arm.env.goal, arm, seed=3)
+    assert not np.array_equal(np.vstack([apart.gen_coords(100), apart.gen_coords(200)]), at_once)
     assert sample_s.shape == (2, 2) and sample_s[:, 0].tolist() == [100, 300]
     assert np.all(sample_s[:, 1] > 0)
-    assert arm.config_validity_checker(milestones).all()
+    assert arm.config_validity_checker(milestones.configs).all()
+    # The records are the arm's clearance rows of those configurations, checked once.
+    valid, rows = arm.check_configs(milestones.configs)
+    assert valid.all() and np.array_equal(rows, milestones.records)
 
 
 def test_points_are_fresh_run_prm_builds(arm):
@@ -62,35 +71,77 @@ def test_points_are_fresh_run_prm_builds(arm):
     runs = study.runs
     assert len(runs) == len(ns) * len(rules) * len(seeds)
     assert {tuple(sorted(r)) for r in runs} == {
-        ("cost", "edges", "k", "k_rule", "n", "runtime_s", "runtime_s_repeats", "seed", "success")
-    }
+        (
+            "checked_edges", "cost", "edges", "k", "k_rule", "n", "runtime", "runtime_s", "seed",
+            "success",
+        )
+    }  # fmt: skip
     # Each run is timed by the rule; its runtime is the median of its repeats.
     for r in runs:
-        assert not timing.RULE.wants_more(r["runtime_s_repeats"])
-        assert r["runtime_s"] == pytest.approx(np.median(r["runtime_s_repeats"]))
+        times = r["runtime"]["times_s"]
+        assert not timing.RULE.wants_more(times) and len(times) >= timing.MIN_REPEATS
+        assert r["runtime_s"] == pytest.approx(np.median(times)) == r["runtime"]["median_s"]
+        assert r["runtime"]["rounds"] == list(range(len(times)))  # one run per round
+    assert study.timing["units"] == len(runs) and study.timing["rounds"] >= timing.MIN_REPEATS
     differs = 0
     for seed in seeds:
-        # The seed's milestones drawn by hand, 100 at a time.
-        sampler = PRMController(arm.env.start, arm.env.goal, arm, seed=seed)
-        milestones = np.vstack([sampler.gen_coords(100) for _ in ns])
+        # The seed's milestones, drawn as run_PRM draws them.
+        milestones = PRMController(arm.env.start, arm.env.goal, arm, seed=seed).gen_coords(ns[-1])
         for rule in rules:
             incremental = PRMController(arm.env.start, arm.env.goal, arm)
             for i, n in enumerate(ns):
                 k = resolve_k(rule, n, 4)
-                # run_PRM itself, fed the first n of those milestones instead of fresh samples.
-                prm = PRMController(arm.env.start, arm.env.goal, arm)
-                prm.gen_coords = lambda m, q=milestones: q[:m]
+                # run_PRM itself, seeded: it draws the same first n milestones in one call.
+                prm = PRMController(arm.env.start, arm.env.goal, arm, seed=seed)
                 path = prm.run_PRM(n, k)
+                np.testing.assert_array_equal(prm.coordinates_history, milestones[:n])
                 (got,) = [r for r in runs if (r["seed"], r["k_rule"], r["n"]) == (seed, rule, n)]
                 assert got["k"] == k
-                assert got["success"] == bool(path)
+                assert got["success"] == (path is not None)
                 assert got["cost"] == prm.cost
-                assert got["edges"] == prm.edges
+                assert got["edges"] == prm.edges and got["checked_edges"] == prm.checked_edges
                 # The roadmap grown 100 milestones at a time is another graph: this test tells
                 # a fresh run from an incremental one.
                 incremental.add_to_graph(milestones[i * 100 : (i + 1) * 100], k)
                 differs += incremental.edges != prm.edges
     assert differs > 0
+
+
+def test_a_slow_spell_falls_on_every_seed_alike_under_the_studys_timing():
+    # The study's own timing (``time_points``) of fake points whose run takes 0.4 n s of a fake
+    # clock, three times longer from 20 s of that clock on (other work starting on a shared
+    # machine). Interleaved, the seeds of a point agree; timed seed after seed, they do not.
+    seeds, rules, ns = (0, 1, 2), ("5", "10"), (1, 2, 3, 4)
+    points = [(s, r, n) for s in seeds for r in rules for n in ns]
+
+    def seeds_disagree(timed_points):
+        clock = [0.0]
+
+        def run(seed, rule, n):
+            took = 0.4 * n * (3.0 if clock[0] >= 20.0 else 1.0)
+            clock[0] += took
+            return {"runtime_s": took}
+
+        medians = {p: t.median for p, t in zip(points, timed_points(run), strict=True)}
+        ratios = [
+            max(medians[(s, r, n)] for s in seeds) / min(medians[(s, r, n)] for s in seeds)
+            for r in rules
+            for n in ns
+        ]
+        return float(np.median(ratios))
+
+    def studys(run):
+        return prm_study.time_points(points, run, timing.RULE)
+
+    def seed_after_seed(run):
+        out = []
+        for seed in seeds:
+            mine = [p for p in points if p[0] == seed]
+            out += prm_study.time_points(mine, run, timing.RULE)
+        return out
+
+    assert seeds_disagree(studys) <= 1.2
+    assert seeds_disagree(seed_after_seed) >= 2.5
 
 
 def test_a_run_needs_enough_milestones(arm):
@@ -126,10 +177,18 @@ def test_runtime_counts_sampling_connecting_and_query():
 
 def test_summarise_by_hand():
     runs = [
-        {"n": 100, "k_rule": "5", "k": 5, "seed": s, "cost": c, "runtime_s": t, "success": ok}
-        for s, c, t, ok in [(0, 2.0, 1.0, True), (1, 4.0, 3.0, True), (2, None, 2.0, False)]
-    ]
+        {
+            "n": 100, "k_rule": "5", "k": 5, "seed": s, "cost": c, "runtime_s": t, "success": ok,
+            "runtime": timing.summary(times),
+        }
+        for s, c, t, ok, times in [
+            (0, 2.0, 1.0, True, [1.0, 1.1, 0.9]),
+            (1, 4.0, 3.0, True, [3.0, 7.0, 3.0]),
+            (2, None, 2.0, False, [2.0]),
+        ]
+    ]  # fmt: skip
     (row,) = prm_study.summarise(runs)
+    assert row["unsteady"] == 1  # seed 1's repeats differ by more than twice
     assert row["successes"] == 2 and row["success_rate"] == pytest.approx(2 / 3)
     assert row["cost_mean"] == 3.0 and row["cost_std"] == 1.0 and row["cost_median"] == 3.0
     assert (row["cost_min"], row["cost_max"]) == (2.0, 4.0)
@@ -145,7 +204,9 @@ def test_json_documents_rounding_and_figures_are_written(arm, tmp_path):
     assert data["runs"] == study.runs and data["summary"] == prm_study.summarise(study.runs)
     assert data["k_rules"]["logn"] == "k = ceil(ln n)"
     assert "ceil(e (1 + 1/d) ln n)" in data["k_rules"]["kprm"]
-    assert "sample" in data["timing"]
+    assert "sampling its n milestones" in data["timing"]["includes"]
+    assert data["timing"]["rule"] == timing.RULE.to_json()
+    assert data["analysis"]["repeats"]["repeats_min"] >= timing.MIN_REPEATS
     json.dumps(data)  # plain JSON types only
     pngs = prm_study.draw(study, tmp_path)
     assert [p.name for p in pngs] == ["prm_p1.png", "prm_p2.png"]

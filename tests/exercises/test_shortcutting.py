@@ -22,8 +22,9 @@ def test_the_planar_plan_is_shortened_and_rechecked(plan):
     assert min(run.seconds) > 0 and not timing.RULE.wants_more(run.seconds)
     assert run.dense_valid_before and run.dense_valid_after
     data = planar_prm.to_json(plan)["shortcut"]
-    assert data["time_median_s"] == pytest.approx(np.median(run.seconds))
-    assert data["time_min_s"] <= data["time_median_s"] <= data["time_max_s"]
+    assert data["time_s"] == pytest.approx(np.median(run.seconds)) == data["time"]["median_s"]
+    assert data["time"]["min_s"] <= data["time_s"] <= data["time"]["max_s"]
+    assert data["time"]["times_s"] == run.seconds
     assert data["gain"] == pytest.approx(run.cost_before - run.cost_after)
 
 

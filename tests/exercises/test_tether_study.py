@@ -3,9 +3,11 @@
 import json
 import math
 
+import numpy as np
 import pytest
 
 from exercises import tether_study as ts
+from exercises import timing
 from twoD import tether
 
 SWEEP = (0.5, 0.75, 1.0)  # a short sweep keeps the tests fast
@@ -25,14 +27,24 @@ def test_summaries_are_solve_map_and_the_sweep_is_fractions_of_L(study):
         _, _, summary = tether.solve_map(tether.load_tether_map(path))
         assert without_times(solved.summary) == without_times(summary)
         # Each time is the median of its repeats, which the summary keeps.
-        for name in ("visibility", "build", "query"):
+        for name in ("visibility", "gh", "query"):
             stats = solved.summary["timing"][name]
             assert solved.summary[f"{name}_time_s"] == stats["median_s"]
             assert stats["min_s"] <= stats["median_s"] <= stats["max_s"]
-            assert len(stats["repeats_s"]) == stats["repeats"] >= 2
+            assert len(stats["times_s"]) == stats["repeats"] >= 3
     L = study.many.tmap.L
-    assert [row["L"] for row in study.gh_nodes_by_L] == [0.5 * L, 0.75 * L, L]
-    assert study.gh_nodes_by_L[-1]["gh_nodes"] == study.many.planner.n_gh_nodes
+    rows = study.gh_nodes_by_L
+    assert [row["L"] for row in rows] == [0.5 * L, 0.75 * L, L]
+    # Each row's G_h is built at its own L (the node counts grow), and the row at the map's
+    # own L is the same measurement as the map's G_h, not a second one.
+    assert [r["gh_nodes"] for r in rows] == [
+        study.many.planner.timed_gh(x)[0] for x in (0.5 * L, 0.75 * L, L)
+    ]
+    assert rows[0]["gh_nodes"] < rows[1]["gh_nodes"] < rows[2]["gh_nodes"]
+    assert rows[-1]["gh_nodes"] == study.many.planner.n_gh_nodes
+    assert rows[-1]["gh_time"] == study.many.summary["timing"]["gh"]
+    assert rows[-1]["gh_time_s"] == study.many.summary["gh_time_s"]
+    assert study.timing["units"] == 6 + 2  # three per map, two more G_h of the sweep
     assert ts.SWEEP[-1] * L == 135  # the writeup's sweep ends at L = 135
 
 
@@ -45,11 +57,18 @@ def test_growth_summary_by_hand():
     assert g["doubling_L"] == pytest.approx(5 * math.log(2) / math.log(3))
     assert g["step_L"] == 5.0
     assert g["gh_time_per_node_first_s"] is None  # rows without G_h's own time
-    # G_h's own time per node: 2 ms over 10 nodes at L = 0, 18 ms over 90 nodes at L = 10.
-    timed = [{**r, "gh_time_s": t} for r, t in zip(rows, (0.002, 0.006, 0.018), strict=True)]
+    assert g["time_grows"] is None
+    # G_h's own time per node: 2 ms over 10 nodes at L = 0, 18 ms over 90 nodes at L = 10;
+    # the first step's repeats overlap (no growth above the spread), the second's do not.
+    times = ([0.002, 0.0045], [0.004, 0.006, 0.007], [0.018, 0.019])
+    timed = [
+        {**r, "gh_time_s": float(np.median(t)), "gh_time": timing.summary(t)}
+        for r, t in zip(rows, times, strict=True)
+    ]
     g = ts.growth_summary(timed)
-    assert g["gh_time_per_node_first_s"] == pytest.approx(2e-4)
-    assert g["gh_time_per_node_last_s"] == pytest.approx(2e-4)
+    assert g["gh_time_per_node_first_s"] == pytest.approx(0.00325 / 10)
+    assert g["gh_time_per_node_last_s"] == pytest.approx(0.0185 / 90)
+    assert g["time_grows"] == [False, True]
     # Linear growth is not a constant factor: the ratios fall.
     linear = ts.growth_summary([{"L": float(i), "gh_nodes": 10 + 10 * i} for i in range(4)])
     assert linear["ratio_max"] == 2.0 and linear["ratio_min"] == pytest.approx(4 / 3)
@@ -57,11 +76,13 @@ def test_growth_summary_by_hand():
 
 def test_json_keys_and_files(study, tmp_path):
     data = ts.to_json(study)
-    assert list(data) == ["example", "many", "timing_rule"]
+    assert list(data) == ["example", "many", "timing"]
     assert list(data["many"])[-2:] == ["gh_growth", "gh_nodes_by_L"]
     assert list(data["example"]) == list(study.example.summary)
+    assert "G_h alone" in data["timing"]["includes"]
     for row in data["many"]["gh_nodes_by_L"]:
-        assert row["build_time_min_s"] <= row["build_time_s"] <= row["build_time_max_s"]
+        t = row["gh_time"]
+        assert t["min_s"] <= row["gh_time_s"] == t["median_s"] <= t["max_s"]
         assert row["gh_time_s"] > 0
     lines = []
     written = ts.save(study, tmp_path, progress=lines.append)
@@ -79,7 +100,11 @@ def test_progress_names_each_map_and_the_sweep():
     lines = []
     ts.compute(L=150, progress=lines.append, sweep=(0.75, 1.0))
     assert lines[0] == "map_tether.json: building G_h, L = 150 ..."
-    assert lines[-1] == "map_tether_many.json: G_h for L = [90.0, 120.0] ..."
+    assert lines[-3] == (
+        "timing the visibility graphs, G_h (also for L = 90, 120) and the queries in interleaved "
+        "rounds ..."
+    )
+    assert lines[-2].startswith("map_tether.json: visibility graph ")
     assert any(
         line.startswith("map_tether_many.json: visibility graph 56 vertices") for line in lines
     )

@@ -10,15 +10,13 @@ from threeD.environment import QUERIES_DEG, query
 
 PRM_KEYS = [
     "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
-    "success", "path_certified", "path", "cost", "runtime_s", "runtime_s_repeats", "runtime_min_s",
-    "runtime_max_s", "nodes", "edges", "k_rule_tex", "straight_cost", "detour_ratio",
+    "success", "path_certified", "path", "cost", "runtime_s", "runtime", "nodes", "edges",
+    "k_rule_tex", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 RRT_KEYS = [
     "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
     "edge_check", "resolution", "success", "path_certified", "path", "cost", "runtime_s",
-    "runtime_s_repeats",
-    "runtime_min_s", "runtime_max_s", "iterations", "nodes", "edges", "straight_cost",
-    "detour_ratio",
+    "runtime", "iterations", "nodes", "edges", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 
 
@@ -31,7 +29,7 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
     # No path, nothing to certify; certified edges record no resolution (they use none).
     assert data["path_certified"] is None and data["resolution"] is None
     # A run without a path is timed once (no result reports its time).
-    assert data["runtime_s_repeats"] == [data["runtime_s"]]
+    assert data["runtime"]["times_s"] == [data["runtime_s"]] and data["runtime"]["repeats"] == 1
     rrt = up.compute_rrt(up.Query(env=1), max_iterations=1)
     assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == rrt.nodes - 1
     assert up.draw(rrt, tmp_path) == []
@@ -59,7 +57,7 @@ def test_progress_and_summary_line(monkeypatch):
     assert plan.success  # env 0 has no obstacles
     # A run with a path is repeated by the timing rule, and every repeat rebuilds the same
     # roadmap from the same seed (each repeat's path recorded here).
-    assert 2 <= len(plan.runtime_s_repeats) <= 5
+    assert 3 <= len(plan.runtime_s_repeats) <= 5
     assert plan.runtime_s == pytest.approx(np.median(plan.runtime_s_repeats))
     paths = []
     real_plan = up.PRMController.plan

@@ -21,7 +21,7 @@ import pytest
 
 import run
 from exercises import inflation_study as inf
-from exercises import prm_study, shortcutting, tether_study, ur5e_planning
+from exercises import prm_study, shortcutting, tether_study, timing, ur5e_planning
 from exercises.prm_analysis import rule_labels
 
 K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm": None}
@@ -66,7 +66,8 @@ def standin_runs(
                         "runtime_s": n * k * 1e-5,
                         "success": success,
                         "edges": n * k // 2,
-                        "runtime_s_repeats": [x * n * k * 1e-5 for x in (0.9, 1.0, 1.2)],
+                        "checked_edges": n * k,
+                        "runtime": timing.summary([x * n * k * 1e-5 for x in (0.9, 1.0, 1.2)]),
                     }
                 )
     return runs
@@ -75,7 +76,10 @@ def standin_runs(
 def prm_study_json(runs: list[dict]) -> dict:
     """prm_study.json of ``runs``, as the study writes it (with its analysis)."""
     start, goal = [0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]
-    return prm_study.to_json(prm_study.PRMStudy(np.array(start), np.array(goal), 4, runs))
+    timed = [timing.Timed(None, tuple(r["runtime"]["times_s"]), (0, 1, 2)) for r in runs]
+    design = timing.design(timed, timing.RULE, prm_study.TIMING_INCLUDES)
+    study = prm_study.PRMStudy(np.array(start), np.array(goal), 4, runs, design)
+    return prm_study.to_json(study)
 
 
 def prm_study_standin() -> dict:
@@ -139,9 +143,7 @@ def prm_standin() -> dict:
         "nodes": 702,
         "edges": 12345,
         "runtime_s": 0.8,
-        "runtime_s_repeats": [0.8, 0.85],
-        "runtime_min_s": 0.8,
-        "runtime_max_s": 0.85,
+        "runtime": timing.summary([0.8, 0.85, 0.8]),
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
         "k_rule_tex": rule_labels("10logn")["tex"],
         "shortcut": shortcut_standin(7.25, 6.5, [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]]),
