@@ -17,6 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib import ticker  # noqa: E402
 
 from outputs import figure_saved  # noqa: E402
 from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
@@ -39,7 +40,7 @@ def _groups(runs: list[dict]) -> dict:
 def _draw(runs: list[dict], x_of: str, path: Path, title: str, xlabel: str) -> Path:
     groups = _groups(runs)
     fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(6.8, 5.0), sharex=True, gridspec_kw={"height_ratios": [3.2, 1]}
+        2, 1, figsize=(6.8, 5.4), sharex=True, gridspec_kw={"height_ratios": [3.2, 1]}
     )
     with figure_saved(fig, path, dpi=150):
         for i, (rule, by_n) in enumerate(groups.items()):
@@ -74,13 +75,11 @@ def _draw(runs: list[dict], x_of: str, path: Path, title: str, xlabel: str) -> P
             bottom.plot(bx, shares, "o-", color=colour, ms=3, lw=1.2)
         seeds = max((len(g) for by_n in groups.values() for g in by_n.values()), default=0)
         top.set_title(
-            f"{title}: lines the mean over the seeds that found a path, points the {seeds} "
-            "seeds' runs",
+            f"{title}: mean cost of the seeds with a path (lines), each of {seeds} seeds (points)",
             fontsize=FONT,
         )
-        top.set_ylabel("path cost (joint-space length, rad)", fontsize=FONT)
+        top.set_ylabel("path cost (rad)", fontsize=FONT)
         top.grid(alpha=0.3)
-        top.legend(fontsize=FONT, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         bottom.set_ylabel("paths found (%)", fontsize=FONT)
         bottom.set_ylim(-5, 105)
         bottom.set_xlabel(xlabel, fontsize=FONT)
@@ -89,7 +88,15 @@ def _draw(runs: list[dict], x_of: str, path: Path, title: str, xlabel: str) -> P
             ax.tick_params(labelsize=FONT)
         if x_of == "runtime":
             bottom.set_xscale("log")
-        fig.tight_layout()
+            bottom.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+            bottom.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+            bottom.xaxis.set_minor_formatter(ticker.NullFormatter())
+        handles, labels = top.get_legend_handles_labels()
+        fig.tight_layout(rect=(0, 0.1, 1, 1))
+        fig.legend(
+            handles, labels, loc="lower center", ncol=3, fontsize=FONT, frameon=False,
+            bbox_to_anchor=(0.5, 0.0),
+        )  # fmt: skip
     return Path(path)
 
 
@@ -102,7 +109,6 @@ def draw(runs: list[dict], p1_path, p2_path) -> list[Path]:
         "runtime",
         Path(p2_path),
         "P2",
-        "runtime of a run, s (log scale; lines at the median over the seeds, hollow points: "
-        "repeats over 2x apart)",
+        "runtime of a run (s, log scale; hollow points: repeats more than 2 times apart)",
     )
     return [p1, p2]
