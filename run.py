@@ -300,7 +300,9 @@ def cmd_all(args) -> int:
         print(f"== [{number}/{len(ALL_STEPS)}] run.py {' '.join(step)}", flush=True)
         step_args = parser.parse_args(step)
         step_args.out = args.out  # checked and locked by main
+        started = time.perf_counter()
         status = step_args.func(step_args)
+        print(f"== run.py {' '.join(step)}: {time.perf_counter() - started:.1f} s", flush=True)
         if status:
             print(f"run.py all: step {' '.join(step)} failed", file=sys.stderr)
             return status
@@ -452,6 +454,17 @@ def main(argv: list[str] | None = None) -> int:
     return cli.guarded(body, lambda: name[0])
 
 
+def one_blas_thread() -> None:
+    """numpy's BLAS on one thread unless the environment says otherwise: the planners'
+    matrices are small, one thread computes them fastest, and more only spin on a shared
+    machine. Effective before numpy is first imported (nothing above imports it)."""
+    import os
+
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(name, "1")
+
+
 if __name__ == "__main__":
+    one_blas_thread()
     cli.install_signal_handlers()
     sys.exit(main())

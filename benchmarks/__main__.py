@@ -30,4 +30,8 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+    import run  # noqa: E402  (the package root, first on the path above)
+
+    run.one_blas_thread()  # as the command line runs the planners
     sys.exit(main(sys.argv[1:]))

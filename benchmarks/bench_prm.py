@@ -1,21 +1,29 @@
-"""PRM on the planar arm: ``run_PRM(700, ceil(10 ln n))`` per seed, its paths shortened by
-``twoD.shortcut.shortcut``, the study's points at the same n and k, and the whole P1/P2 study.
+"""PRM on the planar arm: ``run_PRM(700, ceil(10 ln n))`` per seed against an earlier version of
+the package, its paths shortened by ``twoD.shortcut.shortcut``, and the whole P1/P2 study.
+
+Side by side. The same runs of this checkout and of ``BASELINE`` (a commit of this repository,
+checked out into a temporary work tree that is removed afterwards), interleaved seed by seed:
+seed 0 of the baseline, seed 0 of this checkout, seed 1 of the baseline, and so on, each run in a
+process of its own, its time measured inside the planner (``PlanResult.runtime_s`` of
+``PRMController(start, goal, bb, seed).plan(n, k)``, what ``run_PRM`` runs). A slow spell of
+the machine then falls on both alike. Every path of this checkout is re-checked densely
+(every configuration ``DENSE_STEP`` rad apart along it valid).
 
 The shortcut figures: per seed, ``shortcut(path, bb, seed=seed)`` with its default settings on
-the seed's ``run_PRM`` path; median cost before and after, median added time (wall clock, next to
-the PRM's own), and a dense re-check of every shortened path (every configuration
-DENSE_STEP rad apart along it valid).
-
-``run_PRM`` samples its 700 milestones in one call; the study's points use milestones sampled in
-chunks of 100 (the spec's TIP) and build the same kind of roadmap on them, so their median cost is
-the study's (the two sets of milestones differ, hence so do the costs).
+the seed's ``run_PRM`` path; median cost before and after, median added time, and the dense
+re-check of every shortened path.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -29,6 +37,26 @@ SEEDS = range(5)
 N = 700
 RULE = "10logn"
 DENSE_STEP = 0.002  # radians
+ROOT = Path(__file__).resolve().parent.parent
+# The commit before the PRM checked each node once and kept proven clearances (the figures the
+# README compares with).
+BASELINE = "59e4a84"
+
+# One run, in a process of its own, of the tree given as its first argument.
+ONE_RUN = """
+import json, math, sys
+sys.path.insert(0, sys.argv[1])
+from twoD.building_blocks import BuildingBlocks2D
+from twoD.environment import MapEnvironment
+from twoD.prm import PRMController
+env = MapEnvironment(sys.argv[1] + "/twoD/map_mp.json")
+bb = BuildingBlocks2D(env)
+n, k, seed = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+plan = PRMController(env.start, env.goal, bb, seed=seed).plan(n, k)
+path = None if plan.path is None else plan.path.tolist()
+print(json.dumps({"runtime_s": plan.runtime_s, "cost": plan.cost, "edges": plan.edges,
+                  "path": path}))
+"""
 
 
 def dense_recheck(bb: BuildingBlocks2D, path: np.ndarray) -> bool:
@@ -40,13 +68,54 @@ def dense_recheck(bb: BuildingBlocks2D, path: np.ndarray) -> bool:
     return True
 
 
-def _print_summary(label: str, times: list[float], costs: list) -> None:
-    """One line: median and best time over the seeds, median cost of those that found a path."""
-    found = [c for c in costs if c is not None]
-    quality = f"median cost {statistics.median(found):.3f} rad" if found else "no path"
+def one_run(tree: Path, n: int, k: int, seed: int) -> dict:
+    """``plan(n, k)`` of seed ``seed`` in a fresh process importing the package at ``tree``."""
+    out = subprocess.run(
+        [sys.executable, "-c", ONE_RUN, str(tree), str(n), str(k), str(seed)],
+        capture_output=True, text=True, check=True, cwd=tree,
+    )  # fmt: skip
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def side_by_side(bb: BuildingBlocks2D, k: int) -> None:
+    """The baseline and this checkout, seed by seed in alternation (module docstring)."""
+    with tempfile.TemporaryDirectory(prefix="bench-prm-") as tmp:
+        baseline = Path(tmp) / "baseline"
+        made = subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(baseline), BASELINE],
+            capture_output=True, text=True,
+        )  # fmt: skip
+        if made.returncode:
+            print(f"side by side: baseline {BASELINE} not available ({made.stderr.strip()})")
+            return
+        try:
+            rows = []
+            for seed in SEEDS:
+                old, new = one_run(baseline, N, k, seed), one_run(ROOT, N, k, seed)
+                ok = new["path"] is not None and dense_recheck(bb, np.array(new["path"]))
+                rows.append((seed, old, new, ok))
+                print(
+                    f"seed {seed}: {BASELINE} {old['runtime_s']:.3f} s, this checkout "
+                    f"{new['runtime_s']:.3f} s (ratio {new['runtime_s'] / old['runtime_s']:.2f}); "
+                    f"edges {old['edges']} / {new['edges']}, cost {old['cost']} / {new['cost']}, "
+                    f"dense re-check {'passed' if ok else 'FAILED'}",
+                    flush=True,
+                )
+        finally:
+            subprocess.run(
+                ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(baseline)],
+                capture_output=True,
+            )
+    old_t = statistics.median(r[1]["runtime_s"] for r in rows)
+    new_t = statistics.median(r[2]["runtime_s"] for r in rows)
+    ratios = [r[2]["runtime_s"] / r[1]["runtime_s"] for r in rows]
+    costs = [[r[i]["cost"] for r in rows if r[i]["cost"] is not None] for i in (1, 2)]
     print(
-        f"{label}: median {statistics.median(times):.3f} s, best {min(times):.3f} s over "
-        f"{len(times)} seeds; {quality} ({len(found)}/{len(costs)} found)"
+        f"run_PRM({N}, k = {k}) side by side, seeds {SEEDS.start}..{SEEDS.stop - 1}: median "
+        f"{new_t:.3f} s against {old_t:.3f} s at {BASELINE} (ratio of medians "
+        f"{new_t / old_t:.2f}, per seed {min(ratios):.2f}-{max(ratios):.2f}); median cost "
+        f"{statistics.median(costs[1]):.3f} against {statistics.median(costs[0]):.3f} rad; "
+        f"dense re-check {sum(r[3] for r in rows)}/{len(rows)} paths pass"
     )
 
 
@@ -54,25 +123,15 @@ def main() -> None:
     env = MapEnvironment()
     bb = BuildingBlocks2D(env)
     k = resolve_k(RULE, N, bb.dof)
-    times, costs, short = [], [], []
+    side_by_side(bb, k)
+
+    short, times = [], []
     for seed in SEEDS:
         plan = PRMController(env.start, env.goal, bb, seed=seed).plan(N, k)
         times.append(plan.runtime_s)
-        costs.append(plan.cost)
-        shown = "no path" if plan.path is None else f"cost {plan.cost:.3f} rad"
         if plan.path is not None:
             path, result = shortcut(plan.path, bb, seed=seed)
             short.append((result, dense_recheck(bb, path)))
-            shown += (
-                f"; shortcut {result.cost_after:.3f} rad in {result.seconds * 1000:.0f} ms "
-                f"({result.edges_checked} edges checked)"
-            )
-        print(
-            f"run_PRM({N}, k={k}) seed {seed}: {plan.runtime_s:.3f} s, {plan.nodes} nodes, "
-            f"{plan.edges} edges, {shown}",
-            flush=True,
-        )
-    _print_summary(f"run_PRM({N}, k=ceil(10 ln n)={k})", times, costs)
     if short:
         results = [r for r, _ in short]
         before = statistics.median(r.cost_before for r in results)
@@ -84,23 +143,6 @@ def main() -> None:
             f"{sum(ok for _, ok in short)}/{len(short)} paths pass"
         )
 
-    times, costs = [], []
-    for seed in SEEDS:
-        prm = PRMController(env.start, env.goal, bb, seed=seed)
-        milestones, sample_s = prm.sample_milestones(prm_study.NS)
-        plan = prm.plan(N, k, milestones)
-        runtime = sample_s[:, 1].sum() + plan.runtime_s
-        times.append(runtime)
-        costs.append(plan.cost)
-        shown = "no path" if plan.cost is None else f"cost {plan.cost:.3f} rad"
-        print(
-            f"study point n = {N}, k = {k} seed {seed}: {runtime:.3f} s "
-            f"(sampling {sample_s[:, 1].sum():.3f} s), {plan.nodes} nodes, {plan.edges} edges, "
-            f"{shown}",
-            flush=True,
-        )
-    _print_summary(f"study points n = {N}, k = ceil(10 ln n)", times, costs)
-
     t0 = time.perf_counter()
     study = prm_study.compute(bb, seeds=SEEDS)
     total = time.perf_counter() - t0
@@ -110,6 +152,7 @@ def main() -> None:
     ok = sum(r["success"] for r in runs)
     print(
         f"prm study ({len(prm_study.NS)} n x {len(prm_study.RULES)} k rules x {len(SEEDS)} seeds "
-        f"= {len(runs)} fresh runs, {ok} found a path): {total:.1f} s; median cost at n = {N}, "
+        f"= {len(runs)} fresh runs, {ok} found a path, {study.timing['runs']} timed runs in "
+        f"{study.timing['rounds']} rounds): {total:.1f} s; median cost at n = {N}, "
         f"k = ceil(10 ln n): {shown}"
     )
