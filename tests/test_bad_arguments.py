@@ -4,6 +4,7 @@ silent wrong answer, a numpy warning, another exception type or unbounded work."
 import json
 import math
 import warnings
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -157,3 +158,231 @@ def test_a_goal_only_rrt_stops_at_its_first_blocked_extension():
     # With a little exploration it goes on sampling up to its bound.
     rrt = RRTPlanner(space, [1.0, 5.0], [9.0, 5.0], 1.0, p_bias=0.9, seed=0, max_iterations=50)
     assert rrt.plan().iterations == 50
+
+
+# --- numbers where numbers belong: one shared check, a ValueError naming the value ------------
+
+NOT_NUMBERS = ["1", b"1", True, np.bool_(False), 1 + 2j, {"a": 1}, None, object()]
+
+
+def machin_pi(digits: int) -> Fraction:
+    """pi to ``digits`` decimals, exactly as a fraction, by Machin's formula in integers:
+    pi = 16 atan(1/5) - 4 atan(1/239)."""
+    scale = 10 ** (digits + 10)
+
+    def atan_inv(x: int) -> int:
+        total, term, n, sign = 0, scale // x, 1, 1
+        while term:
+            total += sign * (term // n)
+            term //= x * x
+            n, sign = n + 2, -sign
+        return total
+
+    return Fraction(16 * atan_inv(5) - 4 * atan_inv(239), scale)
+
+
+PI_EXACT = machin_pi(400)
+
+
+def wrapped_exactly(x: float) -> float:
+    """The angle ``x`` (a float, taken exactly) wrapped to [-pi, pi], in exact arithmetic."""
+    turn = 2 * PI_EXACT
+    exact = Fraction(x)
+    return float(exact - turn * round(exact / turn))
+
+
+def test_link_angles_of_any_size_are_wrapped_exactly(bb2):
+    # The float 1e17 is 10**17 exactly; 10**17 rad lies -2.658... rad from a whole turn.
+    assert bb2.compute_link_angle(1e17, 0) == pytest.approx(-2.6584887370946806, abs=1e-12)
+    assert wrapped_exactly(1e17) == pytest.approx(-2.6584887370946806, abs=1e-12)
+    rng = np.random.default_rng(25)
+    a = rng.uniform(-1, 1, 400) * 10.0 ** rng.uniform(0, 300, 400)
+    b = rng.uniform(-1, 1, 400) * 10.0 ** rng.uniform(0, 30, 400)
+    got = bb2.compute_link_angle(a, b)
+    for x, y, angle in zip(a, b, got, strict=True):
+        want = wrapped_exactly(wrapped_exactly(x) + wrapped_exactly(y))
+        gap = abs(angle - want)
+        assert min(gap, 2 * math.pi - gap) < 1e-9, (x, y, angle, want)
+        assert -math.pi <= angle <= math.pi
+    # The course's answers for angles of [-pi, pi] are kept: pi stays pi, one turn comes off.
+    assert bb2.compute_link_angle(math.pi, 0.0) == math.pi
+    assert bb2.compute_link_angle(3.0, 1.0) == 4.0 - 2 * math.pi
+
+
+@pytest.mark.parametrize("bad", NOT_NUMBERS)
+def test_link_angles_must_be_numbers(bb2, bad):
+    for args in ((bad, 0.0), (0.0, bad), ([0.1, bad], 0.0)):
+        with pytest.raises(ValueError, match="(link|given)_angle must be"):
+            bb2.compute_link_angle(*args)
+
+
+@pytest.mark.parametrize("bad", NOT_NUMBERS)
+def test_configurations_and_positions_must_be_numbers(bb2, bad):
+    start, goal = [0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]
+    positions = bb2.compute_forward_kinematics(start).tolist()
+    positions[1][0] = bad
+    with pytest.raises(ValueError, match="robot_positions must be"):
+        bb2.validate_robot(robot_positions=positions)
+    with pytest.raises(ValueError, match="robot_positions must be"):
+        bb2.validate_robot(robot_positions=bad)
+    for args in (([*start[:3], bad], goal), (start, [bad, *goal[1:]]), (bad, goal)):
+        with pytest.raises(ValueError, match="(start|goal) must be"):
+            PRMController(*args, bb2, seed=0)
+    prm = PRMController(start, goal, bb2, seed=0)
+    with pytest.raises(ValueError, match="config must be"):
+        prm.find_nearest_neighbour([0.1, bad, 0.0, 0.0], k=1)
+    with pytest.raises(ValueError, match="configs must be"):
+        prm.add_to_graph([[0.1, bad, 0.0, 0.0]], k=1)
+
+
+def test_strings_are_not_read_as_numbers(bb2):
+    # '1' + '2' made 3.0, and string coordinates passed for numbers.
+    with pytest.raises(ValueError, match=r"link_angle must be .*got '1'"):
+        bb2.compute_link_angle("1", "2")
+    with pytest.raises(ValueError, match="robot_positions must be"):
+        bb2.validate_robot([["80", "0"], ["150", "0"], ["190", "0"], ["230", "0"]])
+    with pytest.raises(ValueError, match="start must be"):
+        PRMController(["0.78", "-0.78", "0", "0"], [0.8, 0.8, 0.3, 0.5], bb2)
+
+
+def test_a_planner_needs_a_planning_space():
+    for bad in (None, 5, "bb"):
+        with pytest.raises(ValueError, match="bb must be a planning space"):
+            PRMController([0.0, 0.0], [1.0, 1.0], bad)
+
+
+def test_a_path_cost_takes_a_sequence_of_configurations(bb2):
+    path = [[0.0, 0.0, 0.0, 0.0], [3.0, 4.0, 0.0, 0.0]]
+    assert bb2.compute_path_cost(path) == 5.0
+    for bb in (bb2, BuildingBlocks3D.for_env(0)):
+        for bad in (iter(path), (p for p in path), {"a": 1}, "path"):
+            with pytest.raises(ValueError, match="path must be"):
+                bb.compute_path_cost(bad)
+
+
+def test_map_points_must_be_points(bb2):
+    env = bb2.env
+    for bad in (None, "xy", {"x": 1}, [[1, "2"]], [1.0], True):
+        with pytest.raises(ValueError, match="points must be"):
+            env.contains_points(bad)
+    assert env.contains_points([[10, 10], [-1, 10]]).tolist() == [True, False]
+
+
+@pytest.mark.parametrize("bad", ["5", 2.5, True, 0, -1, None])
+def test_edge_checks_take_a_positive_whole_max_configs(bad):
+    bb = BuildingBlocks3D.for_env(0)
+    q = np.deg2rad([20, -90, 90, -90, -90, -10])
+    with pytest.raises(ValueError, match=f"max_configs must be a positive integer, got {bad!r}"):
+        bb.edge_validity_checker(q, q + 0.1, max_configs=bad)
+    assert bb.edge_validity_checker(q, q + 0.1, max_configs=5) is True
+
+
+# --- the UR5e's parameters and obstacles ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("value", [0.5, "abc", None])
+def test_the_tool_length_is_fixed_with_its_sphere_model(value):
+    params = UR5e_PARAMS(tool_lenght=0.135)
+    tool = [g for g in params.ur_geometry if g[0] == "wrist_3_link"]
+    spheres = Transform(params).local_sphere_coords["wrist_3_link"]
+    for name in ("tool_lenght", "tool_length"):
+        with pytest.raises(AttributeError, match="fixed when the parameters are made"):
+            setattr(params, name, value)
+    # Nothing moved: the number and the spheres built from it agree.
+    assert params.tool_lenght == params.tool_length == 0.135
+    assert [g for g in params.ur_geometry if g[0] == "wrist_3_link"] == tool
+    assert len(spheres) == len(Transform(params).local_sphere_coords["wrist_3_link"])
+    longer = UR5e_PARAMS(tool_lenght=0.5)  # the way to a longer tool: 14 spheres on it
+    assert Transform(longer).segment_count[-1] == 14 == max(math.ceil(0.5 / 0.04) + 1, 3)
+
+
+@pytest.mark.parametrize(
+    "centres, radius, message",
+    [
+        (np.zeros((3, 2)), 0.05, r"obstacles must be centres \[x, y, z\].*shape \(3, 2\)"),
+        (np.zeros((2, 3, 1)), 0.05, r"obstacles must be centres \[x, y, z\]"),
+        ([[0, 0, "1"]], 0.05, "obstacles must be"),
+        ([[0, 0, 1]], True, "radius must be a positive number of metres, got True"),
+        ([[0, 0, 1]], "0.05", "radius must be a positive number of metres, got '0.05'"),
+        ([[0, 0, 1]], 1 + 0j, "radius must be a positive number"),
+        ([[0, 0, 1]], -0.05, "radius must be a positive number"),
+        (np.zeros((2_000_001, 3)), 0.05, "at most 1,000,000 obstacle spheres"),
+    ],
+)
+def test_obstacle_spheres_must_be_centres_and_a_radius(centres, radius, message):
+    with pytest.raises(ValueError, match=message):
+        Environment.from_spheres(centres, radius)
+
+
+def test_one_centre_or_none_make_an_environment():
+    assert Environment.from_spheres([0.1, 0.2, 0.3], 0.05).obstacles.tolist() == [[0.1, 0.2, 0.3]]
+    assert Environment.from_spheres(np.zeros((0, 3)), 0.05).obstacles.shape == (0, 3)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        (0, 0, 1e6, 1e6, 1e6),  # 23 GB of centres before: refused before any is made
+        (0, 0, 1e3, 1e3, 0.1),
+        (0, 0, np.inf, 1, 1),
+        (0, 0, "1", 1, 1),
+    ],
+)
+def test_a_box_of_absurd_size_is_refused_up_front(args):
+    env = Environment(0)
+    obstacles: list = []
+    with pytest.raises(ValueError, match=r"box|must be a finite number"):
+        env.box(*args, obstacles)
+    assert obstacles == []
+    env.box(0, 0, 0.2, 0.2, 0.2, obstacles)  # a box of the homework's size
+    assert len(obstacles) == 5 * 4 * 4  # ceil(0.2 / (2 r)) + 2 = 4 centres per extent
+
+
+def test_a_wall_of_absurd_size_is_refused_up_front():
+    env = Environment(0)
+    with pytest.raises(ValueError, match="spheres; at most"):
+        env.wall_x_const(0, -1e6, 1e6, 0, 1e6)
+
+
+# --- poses of the inverse kinematics --------------------------------------------------------------
+
+
+@pytest.mark.filterwarnings("ignore:the matrix subclass:PendingDeprecationWarning")
+def test_a_pose_must_be_homogeneous():
+    from threeD import inverse_kinematics as ik
+
+    pose = ik.forward_kinematics(np.deg2rad([20, -90, 90, -90, -90, -10]))
+    assert len(ik.inverse_kinematics(pose)) > 0
+    for row in ([0, 0, 0, 2], [0, 0, 1, 1], [0.1, 0, 0, 1]):
+        bad = pose.copy()
+        bad[3] = row
+        with pytest.raises(ValueError, match=r"bottom row must be \[0, 0, 0, 1\]"):
+            ik.inverse_kinematics(bad)
+        with pytest.raises(ValueError, match=r"bottom row must be \[0, 0, 0, 1\]"):
+            ik.inverse_kinematic_solution(ik.DH_matrix_UR5e, np.matrix(bad))
+    with pytest.raises(ValueError, match="pose must be"):
+        ik.inverse_kinematics(pose.astype(str))
+
+
+# --- long values are cut in messages --------------------------------------------------------------
+
+
+def test_a_long_value_is_cut_in_the_message(bb2):
+    long_word = list(range(1, 100_001))
+    with pytest.raises(ValueError) as info:
+        bb2.compute_link_angle("x" * 100_000, 0.0)
+    assert len(str(info.value)) < 200 and "..." in str(info.value)
+    with pytest.raises(ValueError) as info:
+        PRMController([0.0] * 3 + ["x" * 100_000], [0.8, 0.8, 0.3, 0.5], bb2)
+    assert len(str(info.value)) < 200
+    with pytest.raises(ValueError) as info:
+        checks.number(long_word, "L")
+    assert len(str(info.value)) < 200 and "..." in str(info.value)
+    assert checks.shown("x" * 10) == repr("x" * 10)
+    assert len(checks.shown("x" * 1000)) <= 80
+
+
+def test_numbers_too_large_for_a_float_are_not_finite():
+    assert not checks.is_real(10**400)
+    with pytest.raises(ValueError, match="WIDTH must be a finite number, got 1000"):
+        checks.number(10**400, "WIDTH")

@@ -268,8 +268,8 @@ class BuildingBlocks3D:
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` ((m, 6), or a
         list of configurations), radians; 0 for fewer than two."""
-        if path is not None and len(path) == 0:  # None is refused by the check below
-            return 0.0
+        if isinstance(path, (list, tuple, np.ndarray)) and len(path) == 0:
+            return 0.0  # a planner's answer without a path
         q, _ = as_conf_batch(path, name="path")
         if len(q) < 2:
             return 0.0
@@ -392,5 +392,6 @@ class BuildingBlocks3D:
             raise ValueError(
                 f"prev_conf and current_conf must have the same shape, got {a.shape} and {b.shape}"
             )
+        max_configs = checks.positive_int(max_configs, "max_configs")
         valid = check.valid(self.checker, a, b, max_configs)
         return bool(valid[0]) if single_a and single_b else valid

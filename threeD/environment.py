@@ -45,6 +45,11 @@ def query(env_idx: int) -> tuple[np.ndarray, np.ndarray]:
     return np.deg2rad(start), np.deg2rad(goal)
 
 
+# The most obstacle spheres of one environment, and so of one wall (the homework's have at most
+# 278; a million centres are 24 MB): a wall or box metres wide of centimetre spheres is refused
+# before any centre is made.
+MAX_OBSTACLE_SPHERES = 1_000_000
+
 BOX_FACES = ("-x", "+x", "-y", "+y", "top")
 # Other names of the same faces in ``box``'s skip list.
 FACE_ALIASES = {"x": "+x", "y": "+y", "z": "top", "+z": "top"}
@@ -111,17 +116,55 @@ class Environment:
     def _axis(self, lo: float, hi: float) -> np.ndarray:
         return np.linspace(lo, hi, self.sphere_num(lo, hi))
 
+    def _grid(self, const, a_min, a_max, b_min, b_max) -> tuple[np.ndarray, np.ndarray]:
+        """The two axes of a wall's grid, after checking its size (``_wall_size``)."""
+        self._wall_size(const, a_min, a_max, b_min, b_max)
+        return self._axis(a_min, a_max), self._axis(b_min, b_max)
+
+    def _wall_count(self, const, a_min, a_max, b_min, b_max) -> float:
+        """Number of centres of a wall over extents [a_min, a_max] x [b_min, b_max] [m] (finite
+        numbers), computed without building it."""
+        for c in (const, a_min, a_max, b_min, b_max):
+            checks.number(c, "a wall coordinate", "a finite number of metres")
+        return self._count(a_min, a_max) * self._count(b_min, b_max)
+
+    def _wall_size(self, const, a_min, a_max, b_min, b_max) -> int:
+        """``_wall_count``; ValueError over ``MAX_OBSTACLE_SPHERES``."""
+        count = self._wall_count(const, a_min, a_max, b_min, b_max)
+        if count > MAX_OBSTACLE_SPHERES:
+            raise ValueError(
+                f"a wall over [{a_min:g}, {a_max:g}] x [{b_min:g}, {b_max:g}] m of spheres of "
+                f"radius {self.radius:g} m would hold {count:.3g} spheres; at most "
+                f"{MAX_OBSTACLE_SPHERES:,} in an environment"
+            )
+        return int(count)
+
+    def _count(self, lo: float, hi: float) -> float:
+        """``sphere_num`` as a number, without building anything (it may be astronomically big,
+        or infinite for extents beyond float range)."""
+        steps = abs(hi - lo) / (self.radius * 2)
+        return math.ceil(steps) + 2 if math.isfinite(steps) else math.inf
+
     def wall_x_const(self, x_const, y_min, y_max, z_min, z_max) -> list:
-        """Centres [x, y, z] of a wall at x = x_const over y and z extents [m]; y outer, z inner."""
-        return [[x_const, y, z] for y in self._axis(y_min, y_max) for z in self._axis(z_min, z_max)]
+        """Centres [x, y, z] of a wall at x = x_const over y and z extents [m]; y outer, z inner.
+
+        A wall of more than ``MAX_OBSTACLE_SPHERES`` centres is a ValueError."""
+        ys, zs = self._grid(x_const, y_min, y_max, z_min, z_max)
+        return [[x_const, y, z] for y in ys for z in zs]
 
     def wall_y_const(self, y_const, x_min, x_max, z_min, z_max) -> list:
-        """Centres [x, y, z] of a wall at y = y_const over x and z extents [m]; x outer, z inner."""
-        return [[x, y_const, z] for x in self._axis(x_min, x_max) for z in self._axis(z_min, z_max)]
+        """Centres [x, y, z] of a wall at y = y_const over x and z extents [m]; x outer, z inner.
+
+        A wall of more than ``MAX_OBSTACLE_SPHERES`` centres is a ValueError."""
+        xs, zs = self._grid(y_const, x_min, x_max, z_min, z_max)
+        return [[x, y_const, z] for x in xs for z in zs]
 
     def wall_z_const(self, z_const, x_min, x_max, y_min, y_max) -> list:
-        """Centres [x, y, z] of a face at z = z_const over x and y extents [m]; x outer, y inner."""
-        return [[x, y, z_const] for x in self._axis(x_min, x_max) for y in self._axis(y_min, y_max)]
+        """Centres [x, y, z] of a face at z = z_const over x and y extents [m]; x outer, y inner.
+
+        A face of more than ``MAX_OBSTACLE_SPHERES`` centres is a ValueError."""
+        xs, ys = self._grid(z_const, x_min, x_max, y_min, y_max)
+        return [[x, y, z_const] for x in xs for y in ys]
 
     def box(self, x, y, dx, dy, dz, obstacles: list, skip=()) -> None:
         """Append to the list ``obstacles`` the faces of a box standing on the floor.
@@ -135,6 +178,24 @@ class Environment:
         unknown = skip - set(BOX_FACES)
         if unknown:
             raise ValueError(f"skip must name faces among {list(BOX_FACES)}, got {sorted(unknown)}")
+        x, y, dx, dy, dz = (
+            checks.number(v, name, "a finite number of metres")
+            for v, name in zip((x, y, dx, dy, dz), ("x", "y", "dx", "dy", "dz"), strict=True)
+        )
+        extents = {  # the walls' arguments, checked before any is built
+            "-x": (x - dx / 2, y - dy / 2, y + dy / 2, 0, dz),
+            "+x": (x + dx / 2, y - dy / 2, y + dy / 2, 0, dz),
+            "-y": (y - dy / 2, x - dx / 2, x + dx / 2, 0, dz),
+            "+y": (y + dy / 2, x - dx / 2, x + dx / 2, 0, dz),
+            "top": (dz, x - dx / 2, x + dx / 2, y - dy / 2, y + dy / 2),
+        }
+        total = sum(self._wall_count(*extents[name]) for name in BOX_FACES if name not in skip)
+        if len(obstacles) + total > MAX_OBSTACLE_SPHERES:
+            raise ValueError(
+                f"a box of {dx:g} x {dy:g} x {dz:g} m of spheres of radius {self.radius:g} m "
+                f"would make {len(obstacles) + total:.3g} obstacle spheres; at most "
+                f"{MAX_OBSTACLE_SPHERES:,} in an environment"
+            )
         faces = {
             "-x": lambda: self.wall_x_const(x - dx / 2, y - dy / 2, y + dy / 2, 0, dz),
             "+x": lambda: self.wall_x_const(x + dx / 2, y - dy / 2, y + dy / 2, 0, dz),
@@ -148,12 +209,26 @@ class Environment:
 
     @classmethod
     def from_spheres(cls, obstacles, radius: float) -> Environment:
-        """An environment with the given obstacle centres (M, 3) [m] and ``radius`` [m]."""
-        obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 3)
-        if not np.all(np.isfinite(obstacles)):
-            raise ValueError("obstacles must be finite (M, 3) centres in metres")
-        if not (math.isfinite(radius) and radius > 0):
-            raise ValueError(f"radius must be a positive number of metres, got {radius!r}")
+        """An environment with the given obstacle centres [m], one (3,) or (M, 3) with M at most
+        ``MAX_OBSTACLE_SPHERES``, and ``radius`` [m], a positive number.
+
+        Raises
+        ------
+        ValueError
+            Naming the centres' shape or the radius given, when they are not of that kind.
+        """
+        expected = "centres [x, y, z] in metres, of shape (3,) or (M, 3)"
+        obstacles = checks.reals(obstacles, "obstacles", expected)
+        if obstacles.shape == (3,) or obstacles.size == 0:
+            obstacles = obstacles.reshape(-1, 3)
+        if obstacles.ndim != 2 or obstacles.shape[1] != 3:
+            raise ValueError(f"obstacles must be {expected}, got shape {obstacles.shape}")
+        if len(obstacles) > MAX_OBSTACLE_SPHERES:
+            raise ValueError(
+                f"obstacles holds {len(obstacles):,} centres; at most {MAX_OBSTACLE_SPHERES:,} "
+                "obstacle spheres in an environment"
+            )
+        radius = checks.positive(radius, "radius", "a positive number of metres")
         env = cls.__new__(cls)
         env.env_idx, env.obstacles, env.radius = None, obstacles, float(radius)
         return env

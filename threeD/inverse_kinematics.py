@@ -114,12 +114,16 @@ def _joint(table: np.ndarray, i: int, theta: float) -> np.ndarray:
 
 
 def _check_pose(pose) -> np.ndarray:
-    try:
-        pose = np.asarray(pose, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError("pose must be a 4x4 homogeneous transform of numbers") from None
-    if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+    """``pose`` as a (4, 4) float array when it is a homogeneous transform: finite numbers, a
+    rotation (orthonormal, determinant +1), bottom row [0, 0, 0, 1]; else ValueError."""
+    pose = checks.reals(pose, "pose", "a 4x4 homogeneous transform of numbers")
+    if pose.shape != (4, 4):
         raise ValueError(f"pose must be a finite 4x4 homogeneous transform, got shape {pose.shape}")
+    if not np.allclose(pose[3], [0.0, 0.0, 0.0, 1.0], rtol=0, atol=1e-9):
+        raise ValueError(
+            f"pose bottom row must be [0, 0, 0, 1] (a homogeneous transform), got "
+            f"{checks.shown(pose[3].tolist())}"
+        )
     rot = pose[:3, :3]
     if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6) or np.linalg.det(rot) < 0:
         raise ValueError("pose rotation must be orthonormal with determinant +1")

@@ -110,7 +110,9 @@ class UR5e_PARAMS:
         [low, high] of each link's joint, radians (the course's spelling; ``mechanical_limits``
         is the same dict and ``joint_limits`` the same numbers as a (6, 2) array).
     inflation_factor, tool_length : float
-        As given (``tool_lenght`` is the same number).
+        As given (``tool_lenght`` is the same number). The tool length is read only: the sphere
+        model (``ur_geometry``) and every ``Transform`` made from these parameters are built
+        from it, so a new length means new parameters, ``UR5e_PARAMS(tool_lenght=...)``.
     """
 
     ur_dim = 6
@@ -133,7 +135,7 @@ class UR5e_PARAMS:
             f"a number in (0, {MAX_INFLATION:g}]",
             lambda f: 0 < f <= MAX_INFLATION,
         )
-        self.tool_length = _positive(tool, "tool_length")
+        self._tool_length = _positive(tool, "tool_length")
         half_pi = np.pi / 2
         self.ur_DH = [
             [0.0, 0.0, 0.1625, 0.0],
@@ -198,13 +200,22 @@ class UR5e_PARAMS:
     # --- the same numbers under the other names ---------------------------------------------------
 
     @property
+    def tool_length(self) -> float:
+        """Length of the tool along the wrist_3 z axis, metres (read only)."""
+        return self._tool_length
+
+    @tool_length.setter
+    def tool_length(self, value) -> None:
+        _fixed_tool(value)
+
+    @property
     def tool_lenght(self) -> float:
-        """``tool_length`` under the course's spelling, metres."""
-        return self.tool_length
+        """``tool_length`` under the course's spelling, metres (read only)."""
+        return self._tool_length
 
     @tool_lenght.setter
-    def tool_lenght(self, value: float) -> None:
-        self.tool_length = value
+    def tool_lenght(self, value) -> None:
+        _fixed_tool(value)
 
     @property
     def mechanical_limits(self) -> dict:
@@ -285,6 +296,15 @@ class UR5e_PARAMS:
         out.ur_links_color.update(getattr(params, "ur_links_color", {}))
         out.check_sphere_counts()
         return out
+
+
+def _fixed_tool(value) -> None:
+    """Refuse to change a tool length: the sphere model was built from it."""
+    raise AttributeError(
+        f"the tool length is fixed when the parameters are made (their sphere model is built "
+        f"from it), so it cannot become {checks.shown(value)}; make new parameters, "
+        "UR5e_PARAMS(tool_lenght=...)"
+    )
 
 
 def _segment(entry) -> list:

@@ -29,6 +29,16 @@ CHUNK = 1024
 EDGE_CHUNK = 1024
 
 
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Finite angles (float array, radians) wrapped to [-pi, pi]: kept where already there, else
+    atan2(sin, cos), whose argument reduction is exact for every float (a turn subtracted in
+    floating point is not: at 1e17 rad, 2 pi's rounding error times 1.6e16 turns is 4 rad)."""
+    inside = np.abs(angle) <= np.pi
+    if np.all(inside):
+        return angle
+    return np.where(inside, angle, np.arctan2(np.sin(angle), np.cos(angle)))
+
+
 def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     """``q`` as a finite float (N, dof) array and whether it was one configuration
     (``checks.configurations``)."""
@@ -114,8 +124,8 @@ class BuildingBlocks2D:
     def compute_path_cost(self, path) -> float:
         """Sum of ``compute_distance`` over consecutive configurations of ``path`` (a list of
         (4,) configurations or an (m, 4) array), radians; 0 for fewer than two."""
-        if path is not None and len(path) == 0:  # None is refused by the check below
-            return 0.0
+        if isinstance(path, (list, tuple, np.ndarray)) and len(path) == 0:
+            return 0.0  # run_PRM's answer without a path
         path, _ = _as_batch(path, self.dof, "path")
         if len(path) < 2:
             return 0.0
@@ -137,16 +147,16 @@ class BuildingBlocks2D:
         """The angle link_angle + given_angle wrapped to [-pi, pi], radians (scalars or arrays).
 
         A sum already in [-pi, pi] is kept (pi stays pi); otherwise whole turns are removed,
-        which for two angles of [-pi, pi] is the course's single +-2 pi correction.
+        which for two angles of [-pi, pi] is the course's single +-2 pi correction. Angles of
+        any finite size are wrapped exactly (``wrap_angle``: 1e17 rad is -2.6585 rad), each
+        before they are added, so that a small one is not lost in a huge one's rounding.
+        Numbers only: text, bools and complex values are a ValueError.
         """
-        total = np.asarray(link_angle, dtype=float) + np.asarray(given_angle, dtype=float)
-        if not np.all(np.isfinite(total)):
-            raise ValueError(
-                f"link_angle and given_angle must be finite angles in radians, got {link_angle!r} "
-                f"and {given_angle!r}"
-            )
-        turns = np.where(np.abs(total) > np.pi, np.round(total / (2 * np.pi)), 0.0)
-        out = total - 2 * np.pi * turns
+        a = wrap_angle(checks.reals(link_angle, "link_angle", "angles in radians"))
+        b = wrap_angle(checks.reals(given_angle, "given_angle", "angles in radians"))
+        total = a + b
+        out = np.where(total > np.pi, total - 2 * np.pi, total)
+        out = np.where(out < -np.pi, out + 2 * np.pi, out)
         return float(out) if out.ndim == 0 else out
 
     def compute_ee_angle(self, given_config):
@@ -186,7 +196,7 @@ class BuildingBlocks2D:
         within ``tol`` of the previous link's line, behind the joint. All pairs of all
         configurations are tested at once (``segments.chain_self_tests``).
         """
-        pos = np.asarray(robot_positions, dtype=float)
+        pos = checks.reals(robot_positions, "robot_positions", "joint positions (numbers)")
         single = pos.ndim == 2
         if single:
             pos = pos[None]
@@ -197,8 +207,6 @@ class BuildingBlocks2D:
                 f"robot_positions must have shape ({self.dof + 1}, 2) or ({self.dof}, 2) "
                 f"(base implied), or a batch of these, got {np.shape(robot_positions)}"
             )
-        if not np.all(np.isfinite(pos)):
-            raise ValueError("robot_positions must be finite map coordinates")
         vec = np.diff(pos, axis=1)
         lengths = np.hypot(vec[..., 0], vec[..., 1])
         if np.any(lengths == 0):

@@ -1,13 +1,16 @@
 """Argument checks shared by the package: one way to say what a value must be.
 
 Every function returns the value in its canonical type, or raises ValueError naming the argument,
-the value given and what was expected. A number is a Python or numpy int or float (a bool is not,
-nor a string, a complex number or a one-element array); a number must be finite.
+the value given (``shown``: cut to about 80 characters) and what was expected. A number is a
+Python or numpy int or float (a bool is not, nor a string, a complex number, None, a dict or a
+one-element array); a number must be finite. Arrays of numbers (``reals``, ``vector``,
+``configurations``) follow the same rule entry by entry: nothing is converted from text.
 """
 
 from __future__ import annotations
 
 import math
+import reprlib
 from collections.abc import Callable
 
 import numpy as np
@@ -15,19 +18,41 @@ import numpy as np
 _REAL = (int, float, np.integer, np.floating)
 _BOOL = (bool, np.bool_)
 
+# Values in messages: nested lists, strings and other objects cut short.
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 3, 6, 6, 4
+_REPR.maxstring, _REPR.maxother, _REPR.maxlong = 60, 60, 40
+SHOWN = 80  # characters of a value shown in a message
+
+
+def shown(value, limit: int = SHOWN) -> str:
+    """``repr(value)`` for a message, cut to at most ``limit`` characters with an ellipsis (a
+    100,000-letter argument must not make a 600 KB error line)."""
+    if isinstance(value, np.ndarray):
+        text = np.array2string(value, threshold=8, edgeitems=2, separator=", ")
+    else:
+        text = _REPR.repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
 
 def is_real(value) -> bool:
-    """Whether ``value`` is a finite real number (not a bool)."""
-    return isinstance(value, _REAL) and not isinstance(value, _BOOL) and math.isfinite(float(value))
+    """Whether ``value`` is a finite real number (not a bool; an int too large for a float is
+    not finite)."""
+    if not isinstance(value, _REAL) or isinstance(value, _BOOL):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
 
 
 def number(
     value, name: str, expected: str = "a finite number", ok: Callable[[float], bool] | None = None
 ) -> float:
     """``value`` as a float when it is a finite real number and ``ok(value)`` holds; else
-    ValueError '{name} must be {expected}, got {value!r}'."""
+    ValueError '{name} must be {expected}, got {value}'."""
     if not is_real(value) or (ok is not None and not ok(float(value))):
-        raise ValueError(f"{name} must be {expected}, got {value!r}")
+        raise ValueError(f"{name} must be {expected}, got {shown(value)}")
     return float(value)
 
 
@@ -53,7 +78,7 @@ def integer(value, name: str, minimum: int | None = None, expected: str | None =
         expected = "an integer" if minimum is None else f"an integer >= {minimum}"
     whole = isinstance(value, (int, np.integer)) and not isinstance(value, _BOOL)
     if not whole or (minimum is not None and value < minimum):
-        raise ValueError(f"{name} must be {expected}, got {value!r}")
+        raise ValueError(f"{name} must be {expected}, got {shown(value)}")
     return int(value)
 
 
@@ -69,23 +94,54 @@ def _holds_bool(value) -> bool:
     return isinstance(value, _BOOL)
 
 
+def _numeric(value) -> np.ndarray | None:
+    """``value`` as a numpy array of real numbers, or None when it holds anything else (text,
+    bools, complex numbers, None, dicts, iterators, ragged lists)."""
+    if isinstance(value, (str, bytes, dict)):
+        return None
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    if arr.dtype.kind not in "iuf" or _holds_bool(value):
+        return None
+    return arr
+
+
+def reals(value, name: str, expected: str = "numbers") -> np.ndarray:
+    """``value``, a number or a (nested) list or array of numbers, as a finite float array of its
+    shape.
+
+    Raises ValueError '{name} must be {expected}, got {value}' for anything that is not real
+    numbers (text is refused, not converted), and '{name} must be finite {expected}, got ...'
+    for NaN or infinity.
+    """
+    arr = _numeric(value)
+    if arr is None:
+        raise ValueError(f"{name} must be {expected}, got {shown(value)}")
+    with np.errstate(over="ignore"):
+        out = arr.astype(float)
+    if not np.all(np.isfinite(out)):
+        bad = out[~np.isfinite(out)].flat[0]
+        raise ValueError(f"{name} must be finite {expected}, got {bad}")
+    return out
+
+
 def vector(value, name: str, length: int | None = None) -> np.ndarray:
     """``value`` as a finite float vector (of ``length`` entries when given).
 
     Its entries must be numbers: strings, bools and complex values are refused, not converted.
     """
-    try:
-        arr = np.asarray(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a list of numbers, got {value!r}") from None
-    if arr.dtype.kind not in "iuf" or _holds_bool(value):
-        raise ValueError(f"{name} must be a list of numbers, got {value!r}")
+    arr = _numeric(value)
+    if arr is None:
+        raise ValueError(f"{name} must be a list of numbers, got {shown(value)}")
     if arr.ndim != 1 or (length is not None and arr.shape[0] != length):
         want = f"{length} numbers" if length is not None else "a flat list of numbers"
-        raise ValueError(f"{name} must be {want}, got {value!r}")
-    vec = arr.astype(float)
+        raise ValueError(f"{name} must be {want}, got {shown(value)}")
+    with np.errstate(over="ignore"):
+        vec = arr.astype(float)
     if not np.all(np.isfinite(vec)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise ValueError(f"{name} must be finite, got {shown(value)}")
     return vec
 
 
@@ -103,13 +159,14 @@ def configurations(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
     bools and complex values are refused, not converted) that are finite and at most
     ``MAX_ABS_ANGLE`` radians in size.
     """
-    try:
-        arr = np.asarray(q)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers of shape ({dof},) or (N, {dof})") from None
-    if arr.dtype.kind not in "iuf" or _holds_bool(q):
-        raise ValueError(f"{name} must be real joint angles (numbers), got {arr.dtype.name} values")
-    arr = arr.astype(float)
+    arr = _numeric(q)
+    if arr is None:
+        raise ValueError(
+            f"{name} must be real joint angles (numbers) of shape ({dof},) or (N, {dof}), got "
+            f"{shown(q)}"
+        )
+    with np.errstate(over="ignore"):
+        arr = arr.astype(float)
     if dof > 1 and arr.shape == (dof, 1):
         arr = arr[:, 0]
     single = arr.ndim == 1
@@ -139,3 +196,27 @@ def configuration_pair(a, b, dof: int, names=("a", "b")) -> tuple[np.ndarray, np
             f"got {len(qa)} and {len(qb)}"
         )
     return qa, qb, single_a and single_b
+
+
+# What a planner asks of a robot (``twoD.planning.PlanningSpace``).
+SPACE_FIELDS = (
+    "dof",
+    "limits",
+    "metric_weights",
+    "config_validity_checker",
+    "edge_validity_checker",
+    "compute_distance",
+)
+
+
+def planning_space(space, name: str = "bb"):
+    """``space`` when it carries what a planner uses (``SPACE_FIELDS``) and its ``dof`` is a
+    positive integer; else ValueError naming ``name``, the value and what it lacks."""
+    missing = [field for field in SPACE_FIELDS if not hasattr(space, field)]
+    if missing:
+        raise ValueError(
+            f"{name} must be a planning space (building blocks such as BuildingBlocks2D or "
+            f"BuildingBlocks3D), got {shown(space)}, which lacks {', '.join(missing)}"
+        )
+    integer(space.dof, f"{name}.dof", 1)
+    return space

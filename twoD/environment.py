@@ -228,8 +228,14 @@ class MapEnvironment:
         return as_vector(self.data[key], f"{self.path}: {key}", length)
 
     def contains_points(self, points: np.ndarray) -> np.ndarray:
-        """True where points, shape (..., 2), lie inside the map bounds (boundary included)."""
-        points = np.asarray(points, dtype=float)
+        """True where points, shape (..., 2), lie inside the map bounds (boundary included).
+
+        A float array is taken as it is (NaN lies nowhere); anything else must be numbers
+        (``checks.reals``)."""
+        if not (isinstance(points, np.ndarray) and points.dtype.kind == "f"):
+            points = checks.reals(points, "points", "[x, y] map coordinates (numbers)")
+        if points.ndim == 0 or points.shape[-1] != 2:
+            raise ValueError(f"points must be of shape (..., 2), got shape {points.shape}")
         x, y = points[..., 0], points[..., 1]
         return (
             (x >= self.xlimit[0])

@@ -80,7 +80,7 @@ class PRMController:
     """
 
     def __init__(self, start, goal, bb: PlanningSpace, seed=None):
-        self.bb = bb
+        self.bb = bb = checks.planning_space(bb, "bb")
         self.dof = int(bb.dof)
         self.rng = make_rng(seed)
         self.start = self._query_config(start, "start")
@@ -94,9 +94,7 @@ class PRMController:
         self.reset()
 
     def _query_config(self, q, name: str) -> np.ndarray:
-        q = np.asarray(q, dtype=float)
-        if q.shape != (self.dof,) or not np.all(np.isfinite(q)):
-            raise ValueError(f"{name} must be {self.dof} finite joint values, got {q.tolist()}")
+        q = checks.vector(q, name, self.dof)
         if not bool(self.bb.config_validity_checker(q)):
             raise ValueError(
                 f"{name} configuration {q.tolist()} is not valid: it collides or leaves the "
@@ -209,11 +207,7 @@ class PRMController:
             Node ids, nearest first; k' = min(k, nodes - 1).
         """
         k = as_k(k)
-        q = np.asarray(config, dtype=float)
-        single = q.ndim == 1
-        q = np.atleast_2d(q)
-        if q.shape[1] != self.dof:
-            raise ValueError(f"config must have {self.dof} columns, got shape {q.shape}")
+        q, single = checks.configurations(config, self.dof, "config")
         kq = min(k + 1, self.nodes)
         dist, idx = self._tree.query(q * self._scale, k=kq)
         dist, idx = dist.reshape(len(q), kq), idx.reshape(len(q), kq)
