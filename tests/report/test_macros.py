@@ -88,6 +88,30 @@ def test_prm_study_per_rule_and_n(macros, results):
                 assert_shows(macros, f"{p}.max", max(found))
 
 
+def test_prm_study_times_are_the_median_and_range_over_the_seeds(tmp_path):
+    # Three seeds whose runs take 1, 2 and 4 times as long: the median, least and largest
+    # differ, so a time taken from the wrong statistic shows.
+    from tests.report.conftest import prm_study_json, standin_runs
+
+    runs = standin_runs(seeds=(0, 1, 2))
+    for run in runs:
+        run["runtime_s"] *= 2.0 ** run["seed"]
+        run["runtime_s_repeats"] = [x * 2.0 ** run["seed"] for x in run["runtime_s_repeats"]]
+    data = prm_study_json(runs)
+    (tmp_path / "prm_study.json").write_text(json.dumps(data))
+    macros = generate(tmp_path, ["prm_study.json"]).text
+    labels = data["k_rule_labels"]
+    for rule in {r["k_rule"] for r in runs}:
+        for n in data["ns"]:
+            times = [r["runtime_s"] for r in runs if r["k_rule"] == rule and r["n"] == n]
+            p = f"prm.{labels[rule]['key']}.n{n}"
+            for name, value in (("time", np.median(times)), ("tmin", min(times))):
+                shown = macros[f"{p}.{name}"]
+                scale = 1e3 if shown.endswith("ms") else 1e6 if "mu" in shown else 1.0
+                assert_shows(macros, f"{p}.{name}", value, scale)
+            assert np.median(times) == 2 * min(times)  # the two statistics apart
+
+
 def test_local_planner_rows(macros, results):
     for row in results["local_planner.json"]["rows"]:
         p = f"lp.m{row['min_configs']}.r{row['resolution']:g}"

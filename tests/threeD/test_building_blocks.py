@@ -86,6 +86,23 @@ def test_spec_local_planner_example():
     assert not bb.is_in_collision(CONF1) and not bb.is_in_collision(CONF2)
 
 
+def test_the_local_planner_checks_three_configurations_by_default():
+    # The spec's final setting: at least the two ends and the midpoint. conf1 -> conf2 in env 1
+    # is blocked in the middle only, so at a resolution coarser than the edge the default
+    # answer is False, built the course's way (no min_configs given) or by for_env.
+    params = UR5e_PARAMS(inflation_factor=1.0)
+    for bb in (
+        BuildingBlocks3D(Transform(params), params, Environment(1), resolution=1.3),
+        make_bb(1, resolution=1.3),
+    ):
+        assert bb.min_configs == 3 and bb.local_check.min_configs == 3
+        assert LocalPlannerEdges().min_configs == 3
+        assert len(bb.local_planner_configs(CONF1, CONF2)) == 3
+        assert bb.local_planner(CONF1, CONF2) is False
+        bb.certify_edges = False
+        assert bb.edge_validity_checker(CONF1, CONF2) is False
+
+
 def test_local_planner_configs_are_even_and_close():
     bb = make_bb(resolution=0.07)
     rng = np.random.default_rng(3)

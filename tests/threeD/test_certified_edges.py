@@ -402,3 +402,31 @@ def test_the_bound_follows_the_pairs_in_either_order():
         swapped.certified_edge_validity_checker(a, b), bb.certified_edge_validity_checker(a, b)
     )
     assert isinstance(swapped.certified_check.bound(swapped.checker), MotionBound)
+
+
+# A base swing of 1.5 rad of the upright arm: an obstacle sphere at the place one sphere of the
+# arm passes through in the middle of the swing (spheres of the tool and wrist 2, which travel
+# 0.29 to 0.5 m, more than the two radii). Both ends are free and the middle collides
+# deeply (the obstacle holds that sphere's centre), so no bound that covers the motion may
+# certify the edge: halving the motion bound certified it.
+SWING_A = np.array([-0.75, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
+SWING_B = SWING_A + [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("sphere", "t"),
+    [(-1, 0.5), (-1, 0.4), (-1, 0.63), (-3, 0.5), (-9, 0.5)],
+    ids=["tool-tip-middle", "tool-tip-0.4", "tool-tip-0.63", "tool-middle", "wrist-2"],
+)
+def test_an_edge_through_an_obstacle_deep_in_its_middle_is_rejected(sphere, t):
+    bb = make_bb(0)
+    centre = bb.transform.sphere_centres((1 - t) * SWING_A + t * SWING_B)[sphere]
+    bb.env = SimpleNamespace(obstacles=centre[None], radius=0.05)
+    assert bb.config_validity_checker(np.stack([SWING_A, SWING_B])).all()
+    assert bb.is_in_collision((1 - t) * SWING_A + t * SWING_B)
+    hits = dense_hits(bb, SWING_A, SWING_B, 0.0, 1.0, 2001)
+    assert hits[0] == hits[-1] == False and hits.any()  # noqa: E712  free ends, a deep middle
+    assert bb.certified_edge_validity_checker(SWING_A, SWING_B) is False
+    assert bb.edge_validity_checker(SWING_A, SWING_B) is False
+    edges = bb.certified_edge_validity_checker(np.stack([SWING_A] * 3), np.stack([SWING_B] * 3))
+    assert not edges.any()

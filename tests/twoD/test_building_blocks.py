@@ -619,3 +619,46 @@ def test_an_edge_whose_joint_dips_out_of_the_map_in_the_middle_is_invalid(empty_
     a, b = swing(70.1, 0.06)
     assert bb.compute_forward_kinematics(0.5 * (a + b))[1, 1] == pytest.approx(0.1)
     assert bb.edge_validity_checker(a, b) is True
+
+
+def border_map(tmp_path_factory, width: int, height: int) -> BuildingBlocks2D:
+    path = tmp_path_factory.mktemp("border") / f"empty_{width}x{height}.json"
+    path.write_text(json.dumps({"WIDTH": width, "HEIGHT": height, "OBSTACLES": []}))
+    return BuildingBlocks2D(MapEnvironment(path))
+
+
+def swing_through(direction: float, reach: float, half: float, away: float, side: int):
+    """An edge that holds link 1 with joint 1 at distance ``reach`` from the base along
+    ``direction`` (rad), on the ``side`` (+1 counterclockwise, -1 clockwise) of it, and swings
+    link 2 (70 long) through ``direction`` by +-``half`` rad; links 3 and 4 keep the absolute
+    angle ``away``. Returns the two end configurations."""
+    q1 = direction + side * math.acos(reach / 80)  # joint 1 projects ``reach`` on ``direction``
+    q2 = direction - q1  # link 2 along ``direction``
+    a = np.array([q1, q2 - half, away - direction, 0.0])
+    b = np.array([q1, q2 + half, away - direction, 0.0])
+    return a, b
+
+
+@pytest.mark.parametrize(
+    ("width", "height", "direction", "side", "away", "axis"),
+    [(300, 121, math.pi / 2, -1, -0.3, 1), (121, 300, 0.0, 1, math.pi / 2 + 0.3, 0)],
+    ids=["top", "right"],
+)
+def test_an_edge_whose_joint_leaves_the_top_or_right_border_in_the_middle_is_invalid(
+    tmp_path_factory, width, height, direction, side, away, axis
+):
+    # The twins of the bottom-border test: joint 2 is 120 - 0.026 from the base along the
+    # border's normal at both ends and 120.1 in the middle, beyond the border at 120; only the
+    # clearance to that border can reject the edge.
+    bb = border_map(tmp_path_factory, width, height)
+    a, b = swing_through(direction, 50.1, 0.06, away, side)
+    assert bb.config_validity_checker(a) and bb.config_validity_checker(b)
+    assert bb.compute_forward_kinematics(a)[1, axis] == pytest.approx(50.1 + 70 * math.cos(0.06))
+    middle = 0.5 * (a + b)
+    assert bb.compute_forward_kinematics(middle)[1, axis] == pytest.approx(120.1)
+    assert bb.invalidity_reasons(middle) == ["out of bounds"]
+    assert bb.edge_validity_checker(a, b) is False
+    # From 0.2 closer in, joint 2 stays inside (at 119.9): valid.
+    a, b = swing_through(direction, 49.9, 0.06, away, side)
+    assert bb.compute_forward_kinematics(0.5 * (a + b))[1, axis] == pytest.approx(119.9)
+    assert bb.edge_validity_checker(a, b) is True
