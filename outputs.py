@@ -4,14 +4,23 @@ and GIFs (``save_gif``); the output folder's checks and lock.
 An unfinished file is a temporary one in the hidden folder ``.partial/`` of its destination,
 named after the writing process; it is renamed onto its real name when whole. A temporary file
 whose process has died (killed mid-write) is removed by the next write into the same folder, so
-no fragment outlives its run for long and none ever carries a real name.
+no fragment outlives its run for long and none ever carries a real name. Nothing outside the
+destination folder is ever removed or written: a ``.partial`` that is a symbolic link, not a
+folder, or another user's is refused, never followed.
+
+An output folder's lock is the file ``.lock`` holding the running process's id, locked with
+``fcntl.flock``: the kernel releases it when the process ends however it ends, so a lock left by
+a killed run (or naming an unrelated process) never blocks, and two runs can never both hold it.
 """
 
 from __future__ import annotations
 
+import errno
+import fcntl
 import json
 import os
 import shutil
+import stat
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
@@ -32,35 +41,94 @@ def _alive(pid: int) -> bool:
         return False
     except PermissionError:  # it exists, under another user
         return True
+    except OverflowError:  # no process has such an id
+        return False
     return True
 
 
 def _owner(name: str) -> int | None:
     """The process id that names a temporary entry ``<pid>-...``, or None."""
     head = name.split("-", 1)[0]
-    return int(head) if head.isdigit() else None
+    return int(head) if head.isdigit() and len(head) <= 10 else None
+
+
+def _kind(mode: int) -> str:
+    """What a file-system entry of ``mode`` (an lstat's st_mode) is, for a message."""
+    if stat.S_ISLNK(mode):
+        return "a symbolic link"
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISREG(mode):
+        return "a file"
+    return "a special file"
+
+
+def _partial(folder: str | os.PathLike, create: bool) -> Path | None:
+    """``folder/.partial`` when it is this package's folder of unfinished files: a real folder
+    (not a link) of this user. Made when ``create`` and absent; None when absent otherwise.
+
+    Raises
+    ------
+    ValueError
+        When ``.partial`` is a link, a file or another user's folder: nothing in it, or where it
+        points, may be touched.
+    """
+    partial = Path(folder) / PARTIAL
+    for _ in range(10):  # another process may remove an empty .partial meanwhile
+        try:
+            info = os.lstat(partial)
+        except FileNotFoundError:
+            if not create:
+                return None
+            with suppress(FileExistsError):
+                os.mkdir(partial)
+            continue
+        if not stat.S_ISDIR(info.st_mode):  # lstat: a link to a folder is a link
+            raise ValueError(
+                f"{partial} is {_kind(info.st_mode)}, not the folder of unfinished files this "
+                "package makes; remove it or choose another --out"
+            )
+        if info.st_uid != os.geteuid():
+            raise ValueError(
+                f"{partial} belongs to another user, not to this run; remove it or choose "
+                "another --out"
+            )
+        return partial
+    raise OSError(f"cannot make the folder of unfinished files {partial}")
 
 
 def clear_stale(folder: str | os.PathLike) -> int:
     """Remove the temporary files and folders of dead processes from ``folder/.partial``.
 
-    Returns how many entries were removed; an empty ``.partial`` folder is removed too.
+    Returns how many entries were removed; an empty ``.partial`` folder is removed too. The
+    folder is opened without following links and its entries are removed through it, so
+    nothing outside it is touched (``_partial`` refuses a ``.partial`` that is not ours).
     """
-    partial = Path(folder) / PARTIAL
-    if not partial.is_dir():
+    partial = _partial(folder, create=False)
+    if partial is None:
+        return 0
+    try:
+        fd = os.open(partial, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except FileNotFoundError:  # removed by another process meanwhile
         return 0
     removed = 0
-    for entry in partial.iterdir():
-        pid = _owner(entry.name)
-        if pid is not None and _alive(pid):
-            continue
-        if entry.is_dir() and not entry.is_symlink():
-            shutil.rmtree(entry, ignore_errors=True)
-        else:
-            entry.unlink(missing_ok=True)
-        removed += 1
+    try:
+        with os.scandir(fd) as entries:
+            names = [(e.name, e.is_dir(follow_symlinks=False)) for e in entries]
+        for name, is_dir in names:
+            pid = _owner(name)
+            if pid is not None and _alive(pid):
+                continue
+            if is_dir:  # a real folder (a link is unlinked below); rmtree follows no link
+                shutil.rmtree(partial / name, ignore_errors=True)
+            else:
+                with suppress(FileNotFoundError):
+                    os.unlink(name, dir_fd=fd)
+            removed += 1
+    finally:
+        os.close(fd)
     with suppress(OSError):  # not empty: another process is writing
-        partial.rmdir()
+        os.rmdir(partial)
     return removed
 
 
@@ -68,8 +136,8 @@ def clear_stale(folder: str | os.PathLike) -> int:
 def partial_dir(folder: str | os.PathLike, prefix: str) -> Iterator[Path]:
     """A temporary folder ``folder/.partial/<pid>-<prefix>...`` for work files (a LaTeX build),
     removed at the end of the block, or by ``clear_stale`` after a kill."""
-    partial = Path(folder) / PARTIAL
-    partial.mkdir(parents=True, exist_ok=True)
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    partial = _partial(folder, create=True)
     tmp = Path(tempfile.mkdtemp(dir=partial, prefix=f"{os.getpid()}-{prefix}"))
     try:
         yield tmp
@@ -93,9 +161,8 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         raise IsADirectoryError(f"cannot write {path}: a folder of that name is in the way")
     path.parent.mkdir(parents=True, exist_ok=True)
     clear_stale(path.parent)
-    partial = path.parent / PARTIAL
     for _ in range(10):  # another process may remove an empty .partial between the two calls
-        partial.mkdir(exist_ok=True)
+        partial = _partial(path.parent, create=True)
         try:
             fd, tmp = tempfile.mkstemp(
                 dir=partial, prefix=f"{os.getpid()}-", suffix=f"-{path.name}"
@@ -140,6 +207,12 @@ def check_out_dir(out: str | os.PathLike, option: str = "--out") -> Path:
     path = Path(text)
     try:
         resolved = path.resolve()
+        for name in (PARTIAL, LOCK):
+            if name in path.parts or name in resolved.parts:
+                raise ValueError(
+                    f"{option} {path}: a folder named {name} is this package's own (unfinished "
+                    "files, the lock) and is cleared by the next run; choose another folder"
+                )
         if any(resolved == root or root in resolved.parents for root in SPECIAL_ROOTS):
             raise ValueError(f"{option} {path} is in a special file system; choose a normal folder")
         if path.is_symlink() and not path.exists():
@@ -162,48 +235,115 @@ def check_out_dir(out: str | os.PathLike, option: str = "--out") -> Path:
     return path
 
 
+def _take_lock(lock: Path) -> int:
+    """Open ``lock`` (made if absent) and take its ``flock``; the open descriptor.
+
+    The file must be a regular file of this user, opened without following a link. A lock
+    file removed or replaced by its last holder between the open and the lock is opened again,
+    so that two runs never hold locks of two different files.
+
+    Raises
+    ------
+    ValueError
+        If ``lock`` is not such a file, or another process holds the lock (naming it).
+    """
+    flags = os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC
+    for _ in range(100):
+        try:
+            fd = os.open(lock, flags, 0o644)
+        except OSError as exc:
+            if exc.errno not in (errno.ELOOP, errno.EISDIR, errno.ENXIO):
+                raise
+            kind = _kind(os.lstat(lock).st_mode)
+            raise ValueError(
+                f"{lock} is {kind}, not the lock file this package makes; remove it or choose "
+                "another --out"
+            ) from None
+        try:
+            info = os.fstat(fd)
+            if not stat.S_ISREG(info.st_mode) or info.st_uid != os.geteuid():
+                whose = "another user's file" if stat.S_ISREG(info.st_mode) else "a special file"
+                raise ValueError(f"{lock} is {whose}, not this run's lock; remove it")
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise ValueError(
+                    f"{lock.parent} is in use by another run{_holder(fd)}; wait for it to end "
+                    "or choose another --out"
+                ) from None
+            try:
+                same = os.stat(lock, follow_symlinks=False).st_ino == info.st_ino
+            except FileNotFoundError:
+                same = False
+        except BaseException:
+            os.close(fd)
+            raise
+        if same:
+            return fd
+        os.close(fd)  # the holder removed it as we opened it: take the new one
+    raise ValueError(f"cannot take the lock {lock}")
+
+
+def _holder(fd: int) -> str:
+    """`` (process N)`` from the lock file open at ``fd``, or '' when it names none."""
+    try:
+        text = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+    except OSError:
+        return ""
+    return f" (process {text})" if text.isdigit() and len(text) <= 10 else ""
+
+
+def _write_pid(fd: int) -> None:
+    """The lock file at ``fd`` holds this process's id and nothing else."""
+    data = f"{os.getpid()}\n".encode()
+    os.ftruncate(fd, 0)
+    if os.pwrite(fd, data, 0) != len(data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+
 @contextmanager
 def out_lock(folder: str | os.PathLike) -> Iterator[Path]:
     """Hold ``folder``'s lock while writing into it, so that two runs never mix their files.
 
     The folder is made if needed (and removed again at the end if it was made here and holds
-    nothing); the lock is the file ``.lock`` holding the process id. A lock left by a dead
-    process is taken over. Stale temporary files are cleared once the lock is held.
+    nothing). The lock is the file ``.lock``, locked with ``fcntl.flock`` (``_take_lock``) and
+    holding the process id for the message of a refused run; the kernel drops the lock when
+    the process ends, so a lock file left by a killed run is taken over, whatever it holds. The
+    lock file is removed at the end, and when its process id cannot be written (a full disk).
+    Stale temporary files are cleared once the lock is held.
 
     Raises
     ------
     ValueError
-        If another running process holds the lock.
+        If another running process holds the lock, or ``.lock`` or ``.partial`` is not this
+        package's (a link, a folder, another user's).
+    OSError
+        If the folder cannot be made or the lock file written.
     """
     folder = Path(folder)
     made = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
     lock = folder / LOCK
-    for _ in range(3):
-        try:
-            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            try:
-                pid = int(lock.read_text().strip() or "0")
-            except (OSError, ValueError):
-                pid = 0
-            if pid and _alive(pid):
-                raise ValueError(
-                    f"{folder} is in use by another run (process {pid}); wait for it to end or "
-                    "choose another --out"
-                ) from None
-            lock.unlink(missing_ok=True)  # left by a dead process
-            continue
-        with os.fdopen(fd, "w") as handle:
-            handle.write(f"{os.getpid()}\n")
-        break
-    else:
-        raise ValueError(f"cannot take the lock {lock}")
     try:
+        fd = _take_lock(lock)
+    except BaseException:
+        if made:
+            with suppress(OSError):
+                folder.rmdir()
+        raise
+    try:
+        try:
+            _write_pid(fd)
+        except OSError:
+            lock.unlink(missing_ok=True)  # held by this process: no other run is using it
+            raise
         clear_stale(folder)
         yield folder
     finally:
-        lock.unlink(missing_ok=True)
+        with suppress(OSError):
+            if os.stat(lock, follow_symlinks=False).st_ino == os.fstat(fd).st_ino:
+                lock.unlink()
+        os.close(fd)  # releases the flock, after the file is gone
         if made:
             with suppress(OSError):  # only when nothing was written
                 folder.rmdir()
@@ -278,6 +418,9 @@ def save_gif(path: str | os.PathLike, frames, duration_ms: float, loop: int = 0)
     import imageio.v3 as iio
     import numpy as np
 
+    # Encoded in memory, then written as one plain file: a write error (a full disk) is raised
+    # here once, instead of again by the encoder's handle when it is collected.
+    data = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=duration_ms, loop=loop)
     with atomic_path(path) as tmp:
-        iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=duration_ms, loop=loop)
+        tmp.write_bytes(data)
     return Path(path)

@@ -630,6 +630,31 @@ def test_an_interrupt_is_one_line_exit_130_and_leaves_no_temporary(tmp_path):
         assert_only_whole_files(out)
 
 
+@pytest.mark.parametrize(
+    ("first", "second", "status", "said"),
+    [("SIGINT", "SIGTERM", 130, "interrupted"), ("SIGTERM", "SIGINT", 143, "terminated")],
+)
+def test_two_signals_in_quick_succession_give_one_line_and_the_first_ones_status(
+    tmp_path, first, second, status, said
+):
+    # The second signal arrives while the first one's cleanup runs: it may neither print a
+    # traceback nor change the status the one line announces.
+    import signal
+    import time
+
+    out = tmp_path / "out"
+    proc = start_process(["prm-study", "--seeds", "10", "--out", str(out)])
+    wait_for_lock(out, proc)
+    time.sleep(0.5)
+    proc.send_signal(getattr(signal, first))
+    proc.send_signal(getattr(signal, second))
+    _, err = proc.communicate(timeout=60)
+    assert err.strip().splitlines() == [f"run.py prm-study: {said}; no file was left half-written"]
+    assert proc.returncode == status
+    if out.exists():
+        assert_only_whole_files(out)
+
+
 @pytest.mark.parametrize("delay", [0.3, 0.9, 1.6])
 def test_a_killed_run_leaves_only_whole_files_after_the_next_run(tmp_path, delay):
     import time
