@@ -420,7 +420,9 @@ def save_gif(path: str | os.PathLike, frames, duration_ms: float, loop: int = 0)
 
     # Encoded in memory, then written as one plain file: a write error (a full disk) is raised
     # here once, instead of again by the encoder's handle when it is collected.
-    data = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=duration_ms, loop=loop)
+    data = iio.imwrite(
+        "<bytes>", np.stack(frames), extension=".gif", duration=duration_ms, loop=loop
+    )
     with atomic_path(path) as tmp:
         tmp.write_bytes(data)
     return Path(path)

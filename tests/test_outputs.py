@@ -207,6 +207,33 @@ def test_a_held_lock_refuses_a_second_holder_naming_the_first(tmp_path):
     assert not out.exists()  # made by the run, and nothing was written
 
 
+def race_for_the_lock(out: Path, runs: int = 6) -> tuple[int, list[str]]:
+    """``runs`` threads enter ``out_lock(out)`` at once, each holding it 2 ms; the most that
+    held it at the same time, and the messages of those refused."""
+    holding, most, refused = [0], [0], []
+    guard, start = threading.Lock(), threading.Barrier(runs)
+
+    def run():
+        start.wait()
+        try:
+            with out_lock(out):
+                with guard:
+                    holding[0] += 1
+                    most[0] = max(most[0], holding[0])
+                time.sleep(0.002)
+                with guard:
+                    holding[0] -= 1
+        except ValueError as exc:
+            refused.append(str(exc))
+
+    threads = [threading.Thread(target=run) for _ in range(runs)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return most[0], refused
+
+
 def test_simultaneous_runs_over_a_stale_lock_have_one_holder(tmp_path):
     # Six runs start at once over a lock left by a dead run: at most one may hold it at a time
     # (two held it in 14 to 70 of 200 trials when a stale lock was broken by unlinking it).
@@ -215,29 +242,8 @@ def test_simultaneous_runs_over_a_stale_lock_have_one_holder(tmp_path):
         out = tmp_path / f"out{trial}"
         out.mkdir()
         (out / LOCK).write_text(stale)
-        holding, most, refused = [0], [0], []
-        guard = threading.Lock()
-        start = threading.Barrier(6)
-
-        def run():
-            start.wait()
-            try:
-                with out_lock(out):
-                    with guard:
-                        holding[0] += 1
-                        most[0] = max(most[0], holding[0])
-                    time.sleep(0.002)
-                    with guard:
-                        holding[0] -= 1
-            except ValueError as exc:
-                refused.append(str(exc))
-
-        threads = [threading.Thread(target=run) for _ in range(6)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        assert most[0] == 1, (trial, refused)
+        most, refused = race_for_the_lock(out)
+        assert most == 1, (trial, refused)
         assert all("in use by another run" in r for r in refused)
         assert not (out / LOCK).exists()
 

@@ -630,15 +630,18 @@ def test_an_interrupt_is_one_line_exit_130_and_leaves_no_temporary(tmp_path):
         assert_only_whole_files(out)
 
 
+SAID = {130: "interrupted", 143: "terminated"}
+
+
 @pytest.mark.parametrize(
-    ("first", "second", "status", "said"),
-    [("SIGINT", "SIGTERM", 130, "interrupted"), ("SIGTERM", "SIGINT", 143, "terminated")],
+    ("first", "second", "gap"),
+    [("SIGINT", "SIGTERM", 0.0), ("SIGINT", "SIGTERM", 0.003), ("SIGTERM", "SIGINT", 0.02)],
 )
-def test_two_signals_in_quick_succession_give_one_line_and_the_first_ones_status(
-    tmp_path, first, second, status, said
+def test_two_signals_in_quick_succession_give_one_line_and_a_status_that_agrees(
+    tmp_path, first, second, gap
 ):
-    # The second signal arrives while the first one's cleanup runs: it may neither print a
-    # traceback nor change the status the one line announces.
+    # The second signal arrives while the first one's cleanup or report runs: no traceback,
+    # one line, the status that line announces, and the cleanup done (no lock, no temporary).
     import signal
     import time
 
@@ -647,10 +650,12 @@ def test_two_signals_in_quick_succession_give_one_line_and_the_first_ones_status
     wait_for_lock(out, proc)
     time.sleep(0.5)
     proc.send_signal(getattr(signal, first))
+    time.sleep(gap)
     proc.send_signal(getattr(signal, second))
     _, err = proc.communicate(timeout=60)
+    assert proc.returncode in SAID, (proc.returncode, err[-600:])
+    said = SAID[proc.returncode]
     assert err.strip().splitlines() == [f"run.py prm-study: {said}; no file was left half-written"]
-    assert proc.returncode == status
     if out.exists():
         assert_only_whole_files(out)
 

@@ -65,5 +65,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    cli.install_signal_handlers()
-    sys.exit(main())
+    cli.run(main)
