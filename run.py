@@ -20,6 +20,13 @@ ROOT = Path(__file__).resolve().parent
 DEFAULT_OUT = "out"
 
 
+def _file(text: str) -> Path:
+    """A file argument as a Path; an empty one is refused (Path('') would be the folder '.')."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a file, got an empty path")
+    return Path(text)
+
+
 def _done(*paths) -> None:
     for path in paths:
         print(f"wrote {path}")
@@ -56,9 +63,10 @@ def cmd_ball_volume(args) -> int:
 def cmd_tether(args) -> int:
     """Tethered robot: G_h and a query on a map (PNG, GIF), sizes and times on a second map."""
     from exercises import tether_study
+    from exercises.bounds import CEILING
 
     say = _progress("tether")
-    max_nodes = None if args.force else tether_study.GH_MAX_NODES
+    max_nodes = tether_study.GH_MAX_NODES * (CEILING if args.force else 1)
     study = tether_study.compute(args.map, args.L, args.many, say, max_nodes)
     _done(*tether_study.save(study, args.out, progress=say))
     return 0
@@ -314,7 +322,7 @@ def build_parser() -> OneLineParser:
         p.add_argument(flag, type=kind, default=default, help=text, **kwargs)
 
     def add_map(p, name: str, text: str = "map JSON") -> None:
-        opt(p, "--map", Path, ROOT / "twoD" / name, text)
+        opt(p, "--map", _file, ROOT / "twoD" / name, text)
 
     def add_shortcut(p, more: str = "") -> None:
         text = "also shorten the path by certified shortcuts (cost, time, dense re-check in JSON)"
@@ -332,7 +340,7 @@ def build_parser() -> OneLineParser:
     add_map(p, "map_tether.json", "tether map JSON")
     opt(p, "--L", float, None, "cable length (default: the map's L)")
     text = "second map, for sizes and times (default: 12 obstacles)"
-    opt(p, "--many", Path, ROOT / "twoD" / "map_tether_many.json", text)
+    opt(p, "--many", _file, ROOT / "twoD" / "map_tether_many.json", text)
 
     p = command("arm", cmd_arm, "is a planar-arm configuration valid, and why not; PNG (4.2)")
     for i in range(1, 5):
@@ -373,8 +381,8 @@ def build_parser() -> OneLineParser:
     )
     opt(p, "--samples", int, None, "first N of the samples (default all)")
     text = "a .npy (N, 6) array of configurations [rad] (default: threeD/random_samples_100k.npy "
-    opt(p, "--samples-file", Path, None, text + "when it exists, else the stand-in)")
-    opt(p, "--envs", int, [0, 1], "environments (0 1)", nargs="+")
+    opt(p, "--samples-file", _file, None, text + "when it exists, else the stand-in)")
+    opt(p, "--envs", int, [0, 1], "environments among 0 1 2 3 (default 0 1)", nargs="+")
 
     for name, func, planner in (
         ("ur5e-prm", cmd_ur5e_prm, "PRM"),

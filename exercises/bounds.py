@@ -5,7 +5,10 @@ limit, and how a request's amount is estimated from its arguments (milestones, e
 configurations, samples, ...). ``check`` refuses, in one line with the estimate and the limit, a
 request over a limit, unless ``--force``; ``describe`` gives the bounds for ``--help``. The
 limits keep a request within a few minutes and about a gigabyte on a 2-core machine; the
-defaults are far below them.
+defaults are far below them. ``--force`` lifts a limit up to its ceiling, ``CEILING`` times the
+limit: a request beyond that could never finish (nor be held in memory), and is refused even
+so. Lists of values given on the command line (``DISTINCT``) must not repeat a value, with or
+without ``--force``.
 """
 
 from __future__ import annotations
@@ -25,14 +28,23 @@ from twoD.tether_planner import GH_MAX_NODES
 LOCAL_PLANNER_LENGTH = float(np.linalg.norm(np.deg2rad(np.subtract(CONF2_DEG, CONF1_DEG))))
 
 
+# How far --force lifts a limit.
+CEILING = 1000
+
+
 @dataclass(frozen=True)
 class Bound:
-    """One bound of a subcommand: ``what`` is counted, at most ``limit``, estimated by
-    ``amount(args)`` from the parsed arguments."""
+    """One bound of a subcommand: ``what`` is counted, at most ``limit`` (``CEILING`` times that
+    with --force), estimated by ``amount(args)`` from the parsed arguments."""
 
     what: str
     limit: float
     amount: Callable[[object], float]
+
+    @property
+    def ceiling(self) -> float:
+        """The most --force allows."""
+        return CEILING * self.limit
 
 
 def _k(args, dof: int) -> int:
@@ -63,6 +75,7 @@ BOUNDS: dict[str, tuple[Bound, ...]] = {
     ),
     "prm-study": (Bound("seeds (about 6 s each)", 20, lambda a: a.seeds),),
     "local-planner": (
+        Bound("resolutions", 100, lambda a: len(a.resolutions or ())),
         Bound(
             "configurations checked over all resolutions",
             1e6,
@@ -101,6 +114,14 @@ CHECKED_WHILE_RUNNING = {
 }
 
 
+# Options holding lists whose values must be distinct (a value twice is a mistake, and repeats
+# the work): subcommand -> (attribute, option).
+DISTINCT = {
+    "local-planner": ("resolutions", "--resolutions"),
+    "inflation-study": ("envs", "--envs"),
+}
+
+
 def describe(command: str) -> str:
     """The bounds of ``command`` as one sentence for its ``--help``, or ''."""
     parts = [f"{b.what} <= {b.limit:,.0f}" for b in BOUNDS.get(command, ())]
@@ -108,7 +129,7 @@ def describe(command: str) -> str:
         parts.append(CHECKED_WHILE_RUNNING[command])
     if not parts:
         return ""
-    return f"Work bounds: {', '.join(parts)}; --force lifts them."
+    return f"Work bounds: {', '.join(parts)}; --force lifts them (up to {CEILING:,} times)."
 
 
 def has_bounds(command: str) -> bool:
@@ -120,25 +141,52 @@ def check(command: str, args, force: bool = False) -> None:
     """Refuse a request of ``command`` (its parsed ``args``) that exceeds one of its bounds.
 
     Arguments that are not numbers of the expected kind are left to the subcommand's own
-    checks, which name them.
+    checks, which name them. A list option of ``DISTINCT`` that repeats a value is refused,
+    and so is a request over a bound's ceiling, with or without ``force``.
 
     Raises
     ------
     ValueError
-        One line: what is counted, the request's amount, the limit, and that --force lifts it.
+        One line: what is counted, the request's amount, the limit, and that --force lifts it
+        (or the ceiling, which it does not); or the option and the value it repeats.
     """
-    if force:
-        return
+    _check_distinct(command, args)
     for bound in BOUNDS.get(command, ()):
         try:
             amount = float(bound.amount(args))
-        except (TypeError, ValueError, OverflowError):
+        except OverflowError:  # an int too large for a float
+            amount = math.inf
+        except (TypeError, ValueError):
             continue
-        if amount > bound.limit:
+        request = f"the request means {bound.what} = {_count(amount)}"
+        beyond = f"{bound.ceiling:,.0f}, the most any run can do even with --force; ask for less"
+        if amount > bound.limit and not force:
+            if amount > bound.ceiling:
+                limit = f"{bound.limit:,.0f}"
+                raise ValueError(f"{request}, over the limit {limit} and beyond {beyond}")
             raise ValueError(
-                f"the request means {bound.what} = {_count(amount)}, over the limit "
-                f"{bound.limit:,.0f}; ask for less, or add --force to run it anyway"
+                f"{request}, over the limit {bound.limit:,.0f}; ask for less, or add --force to "
+                "run it anyway"
             )
+        if amount > bound.ceiling:
+            raise ValueError(f"{request}, beyond {beyond}")
+
+
+def _check_distinct(command: str, args) -> None:
+    """ValueError naming the option and the value, when a list option of ``DISTINCT`` repeats
+    one."""
+    if command not in DISTINCT:
+        return
+    attribute, option = DISTINCT[command]
+    values = list(getattr(args, attribute, None) or ())
+    seen: dict = {}
+    for value in values:
+        seen[value] = seen.get(value, 0) + 1
+    repeated = [(value, n) for value, n in seen.items() if n > 1]
+    if repeated:
+        value, n = repeated[0]
+        times = "twice" if n == 2 else f"{n:,} times"
+        raise ValueError(f"{option} gives {value:g} {times}; give each value once")
 
 
 def _count(amount: float) -> str:

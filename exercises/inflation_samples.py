@@ -97,9 +97,11 @@ def load_samples(path) -> np.ndarray:
         raise FileNotFoundError(f"samples file {path} not found ({_EXPECTED})")
     with path.open("rb") as handle:
         magic = handle.read(6)
-    if magic != b"\x93NUMPY":  # what np.save writes first; anything else would be unpickled
-        what = "an .npz archive" if magic.startswith(b"PK") else "not a .npy file"
-        raise ValueError(f"samples file {path} is {what}; {_EXPECTED}")
+        if magic != b"\x93NUMPY":  # what np.save writes first; anything else would be unpickled
+            what = "an .npz archive" if magic.startswith(b"PK") else "not a .npy file"
+            raise ValueError(f"samples file {path} is {what}; {_EXPECTED}")
+        handle.seek(0)
+        _check_header(path, handle)
     try:
         # Mapped, not read: the header's shape and type are checked before the data is loaded.
         data = np.load(path, allow_pickle=False, mmap_mode="r")
@@ -125,7 +127,42 @@ def load_samples(path) -> np.ndarray:
     bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1))
     if len(bad):
         raise ValueError(f"samples file {path} has a non-finite value in row {bad[0]}; {_EXPECTED}")
+    big = np.flatnonzero(np.any(np.abs(data) > checks.MAX_ABS_ANGLE, axis=1))
+    if len(big):
+        row = data[big[0]]
+        value = row[np.argmax(np.abs(row))]
+        raise ValueError(
+            f"samples file {path}: row {big[0]} holds {value:g}, beyond "
+            f"+-{checks.MAX_ABS_ANGLE:g} rad; {_EXPECTED}"
+        )
     return data
+
+
+def _check_header(path: Path, handle) -> None:
+    """The shape and type a .npy file's header announces, checked before numpy maps the file
+    (which multiplies the shape out and warns of overflow for an absurd one)."""
+    try:
+        version = np.lib.format.read_magic(handle)
+        read = {
+            (1, 0): np.lib.format.read_array_header_1_0,
+            (2, 0): np.lib.format.read_array_header_2_0,
+        }.get(version)
+        if read is None:
+            return  # a newer format: np.load checks it
+        shape, _, dtype = read(handle)
+    except (ValueError, OSError, EOFError, SyntaxError):
+        raise ValueError(f"samples file {path} is damaged; {_EXPECTED}") from None
+    if dtype.hasobject:
+        raise ValueError(f"samples file {path} holds Python objects (pickled data); {_EXPECTED}")
+    if dtype.kind != "f":
+        raise ValueError(f"samples file {path} holds {dtype} values; {_EXPECTED}")
+    if len(shape) != 2 or shape[1] != 6 or shape[0] == 0:
+        raise ValueError(f"samples file {path} holds an array of shape {shape}; {_EXPECTED}")
+    if shape[0] > MAX_SAMPLE_ROWS:
+        raise ValueError(
+            f"samples file {path} holds an array of shape {shape}: {shape[0]:,} "
+            f"configurations, at most {MAX_SAMPLE_ROWS:,}"
+        )
 
 
 def study_samples(n=None, samples_file=None, course_files=COURSE_SAMPLES):

@@ -59,7 +59,7 @@ def solve(map_path, L: float | None = None, progress=None, max_nodes=GH_MAX_NODE
     tmap = tether.load_tether_map(map_path)
     name = Path(map_path).name
     say = progress or (lambda line: None)
-    say(f"{name}: building G_h, L = {L or tmap.L:g} ...")
+    say(f"{name}: building G_h, L = {tmap.L if L is None else L:g} ...")
     planner, result, summary = tether.solve_map(tmap, L, max_nodes)
     summary = {**summary, **_timed(tmap, planner, L, max_nodes)}
     say(

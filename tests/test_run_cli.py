@@ -529,6 +529,37 @@ HOSTILE = [
     (["arm", "--out", "{tmp}/" + LONG_NAME], "File name too long"),
     (["arm", "--out", "{tmp}/loop_a"], "a loop of symbolic links"),
     (["arm", "--out", "{tmp}/dangling"], "is a broken symbolic link"),
+    # Round three: output folders that are this package's own.
+    (["arm", "--out", "{tmp}/x/.partial"], "a folder named .partial is this package's own"),
+    (["arm", "--out", "{tmp}/.lock/y"], "a folder named .lock is this package's own"),
+    # Requests no run could finish, even with --force: one line naming the amount.
+    (["prm-study", "--seeds", "99999999999999999999", "--force"],
+     "seeds .* = 1e\\+20, beyond 20,000, the most any run can do even with --force"),
+    (["ball-volume", "--samples", "100000000000000000000", "--force"],
+     "Monte-Carlo samples per d = 1e\\+20, beyond"),
+    # Numbers too large for a float or for Python's reading of JSON.
+    (["arm", "--map", "{tmp}/width400.json"], "WIDTH must be a finite number, got 99999"),
+    (["arm", "--map", "{tmp}/width5000.json"],
+     "WIDTH must be a finite number, got 99999.*\\.\\.\\."),
+    # Unbounded work: a map of 200,000 triangles, long or repeated lists.
+    (["arm", "--map", "{tmp}/triangles.json"], "has 30,000 obstacles; a map has at most 1,000"),
+    (["arm", "--map", "{tmp}/triangles_7mb.json"],
+     "6,400,044 bytes; a map file has at most 1,048,576"),
+    (["local-planner", "--resolutions", *[f"{1 + i / 1e4:g}" for i in range(10_000)]],
+     "resolutions = 10,000, over the limit 100"),
+    (["local-planner", "--resolutions", "0.1", "0.2", "0.1"], "--resolutions gives 0.1 twice"),
+    (["inflation-study", "--envs", *["0"] * 1000], "--envs gives 0 1,000 times"),
+    (["inflation-study", "--envs", "0", "1", "1", "--samples", "10"], "--envs gives 1 twice"),
+    # Samples files: a header of 2^62 rows (overflow warnings before), a value of 1e300.
+    (["inflation-study", "--samples-file", "{tmp}/huge_header.npy"],
+     "holds an array of shape \\(4611686018427387904, 6\\)"),
+    (["inflation-study", "--samples-file", "{tmp}/big_value.npy"],
+     "row 1 holds 1e\\+300, beyond \\+-1e\\+06 rad"),
+    # Messages that name the bad value, in one line of sane length.
+    (["arm", "--map", ""], "argument --map: must name a file, got an empty path"),
+    (["tether", "--map", "{tmp}/long_word.json"],
+     "QUERY.START_WORD has 100,001 letters \\(\\[1, 1, .*\\.\\.\\.\\]\\); "
+     "a word has at most 1,000"),
 ]  # fmt: skip
 
 
@@ -547,6 +578,26 @@ def hostile_files(tmp_path_factory) -> Path:
     (base / "loop_a").symlink_to(base / "loop_b")
     (base / "loop_b").symlink_to(base / "loop_a")
     (base / "dangling").symlink_to(base / "nowhere")
+    # Round three.
+    (base / "width400.json").write_text(
+        '{"WIDTH": ' + "9" * 400 + ', "HEIGHT": 300, "OBSTACLES": []}'
+    )
+    (base / "width5000.json").write_text(
+        '{"WIDTH": ' + "9" * 5000 + ', "HEIGHT": 300, "OBSTACLES": []}'
+    )
+    triangles = [[[10, 10], [20, 10], [10, 20]]] * 200_000
+    (base / "triangles_7mb.json").write_text(json.dumps({**good, "OBSTACLES": triangles}))
+    compact = json.dumps({**good, "OBSTACLES": triangles[:30_000]}, separators=(",", ":"))
+    (base / "triangles.json").write_text(compact)  # 780 kB, under the size bound
+    tether = json.loads((ROOT / "twoD" / "map_tether.json").read_text())
+    tether["QUERY"]["START_WORD"] = [1] * 100_000 + [0]
+    (base / "long_word.json").write_text(json.dumps(tether))
+    with open(base / "huge_header.npy", "wb") as handle:
+        header = {"descr": "<f8", "fortran_order": False, "shape": (2**62, 6)}
+        np.lib.format.write_array_header_1_0(handle, header)
+    big = np.zeros((3, 6))
+    big[1, 2] = 1e300
+    np.save(base / "big_value.npy", big)
     return base
 
 
@@ -570,9 +621,42 @@ def test_hostile_input_is_one_line_exit_2_and_changes_nothing(
     lines = err.strip().splitlines()
     assert status == 2, (status, err[-800:])
     assert len(lines) == 1 and "Traceback" not in err, err[-800:]
-    assert lines[0].startswith("run.py ") and re.search(pattern, lines[0]), lines[0]
+    assert lines[0].startswith("run.py ") and re.search(pattern, lines[0]), lines[0][:800]
+    assert len(lines[0]) <= 600, len(lines[0])  # long values are cut
     assert sorted(p.name for p in out.iterdir()) == ["sentinel.txt"]
     assert (out / "sentinel.txt").read_text() == "kept"
+
+
+def test_a_partial_folder_that_links_elsewhere_is_refused_and_nothing_there_deleted(
+    tmp_path, capsys
+):
+    # A dead run's temporaries would be removed from .partial: through a link, another
+    # folder's files would go.
+    import subprocess as sp
+
+    out, other = tmp_path / "out", tmp_path / "other"
+    out.mkdir()
+    other.mkdir()
+    child = sp.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    for name in (f"{child.pid}-abc-results.json", "thesis.tex"):
+        (other / name).write_text("precious")
+    (out / ".partial").symlink_to(other)
+    status, _, err = run_main(["arm", "--out", str(out)], capsys)
+    assert status == 2 and err.count("\n") == 1
+    assert ".partial is a symbolic link" in err
+    assert sorted(p.name for p in other.iterdir()) == sorted(
+        [f"{child.pid}-abc-results.json", "thesis.tex"]
+    )
+    assert sorted(p.name for p in out.iterdir()) == [".partial"]
+
+
+def test_a_cable_length_of_zero_is_refused_before_any_line_claims_another(tmp_path, capsys):
+    status, out, err = run_main(["tether", "--L", "0", "--out", str(tmp_path)], capsys)
+    assert status == 2 and err.strip().splitlines() == [
+        "run.py tether: error: L must be positive, got 0.0"
+    ]
+    assert "L = 100" not in out and "L = 0" in out
 
 
 # --- interrupts, kills and two runs at once -------------------------------------------------------

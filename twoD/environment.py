@@ -28,7 +28,15 @@ HERE = Path(__file__).resolve().parent
 
 
 # Largest map file read (bytes): a map is a few kilobytes; this refuses a device or a huge file.
-MAX_MAP_BYTES = 10 * 2**20
+MAX_MAP_BYTES = 2**20
+# Most obstacles and obstacle vertices of a map (the course's maps have a handful; every
+# validity check works through every obstacle edge, so 1,000 triangles already make a check of
+# 20,000 configurations take seconds).
+MAX_OBSTACLES = 1_000
+MAX_OBSTACLE_VERTICES = 10_000
+# Most digits of a whole number in a map (Python refuses to read more than 4,300; a map's
+# numbers have a few).
+MAX_DIGITS = 300
 # Largest WIDTH and HEIGHT (map units): whole numbers far below float's exact-integer range.
 MAX_MAP_SIZE = 1e9
 
@@ -52,7 +60,9 @@ def read_json(path: str | Path) -> dict:
     if size > MAX_MAP_BYTES:
         raise ValueError(f"{path} has {size:,} bytes; a map file has at most {MAX_MAP_BYTES:,}")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"), object_pairs_hook=_unique_keys)
+        data = json.loads(
+            path.read_text(encoding="utf-8"), object_pairs_hook=_unique_keys, parse_int=_whole
+        )
     except json.JSONDecodeError as exc:
         raise ValueError(
             f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
@@ -79,6 +89,19 @@ def _unique_keys(pairs: list) -> dict:
     return out
 
 
+class Digits(str):
+    """A whole number of a map too long to be read as one (``MAX_DIGITS``): kept as its text,
+    which no check takes for a number, so the key that holds it is named in the error."""
+
+    def __repr__(self) -> str:
+        return str(self)
+
+
+def _whole(text: str) -> int | Digits:
+    """A JSON integer as an int, or as ``Digits`` when it has more than ``MAX_DIGITS`` digits."""
+    return int(text) if len(text) <= MAX_DIGITS else Digits(text)
+
+
 def as_number(value, name: str, positive: bool = False) -> float:
     """``value`` as a finite float (strictly positive if asked); ValueError naming ``name``."""
     out = checks.number(value, name)
@@ -94,7 +117,7 @@ as_vector = checks.vector
 def as_points(value, name: str) -> np.ndarray:
     """``value`` as an (N, 2) array of finite points (N may be 0); ValueError naming ``name``."""
     if not isinstance(value, list):
-        raise ValueError(f"{name} must be a list of [x, y] points, got {value!r}")
+        raise ValueError(f"{name} must be a list of [x, y] points, got {checks.shown(value)}")
     if not value:
         return np.zeros((0, 2))
     return np.array([as_vector(p, f"{name}[{i}]", 2) for i, p in enumerate(value)])
@@ -200,7 +223,20 @@ class MapEnvironment:
             Naming the obstacle and its vertex outside the limits, or what is wrong with it.
         """
         if not isinstance(obstacles, (list, tuple)):
-            raise ValueError(f"{where}OBSTACLES must be a list of polygons, got {obstacles!r}")
+            raise ValueError(
+                f"{where}OBSTACLES must be a list of polygons, got {checks.shown(obstacles)}"
+            )
+        if len(obstacles) > MAX_OBSTACLES:
+            raise ValueError(
+                f"{where}OBSTACLES has {len(obstacles):,} obstacles; a map has at most "
+                f"{MAX_OBSTACLES:,}"
+            )
+        vertices = sum(len(raw) if isinstance(raw, (list, tuple)) else 0 for raw in obstacles)
+        if vertices > MAX_OBSTACLE_VERTICES:
+            raise ValueError(
+                f"{where}OBSTACLES has {vertices:,} vertices in all; a map has at most "
+                f"{MAX_OBSTACLE_VERTICES:,}"
+            )
         polygons = []
         for i, raw in enumerate(obstacles):
             name = f"{where}OBSTACLES[{i}]"

@@ -60,13 +60,25 @@ def invert(w: Word) -> Word:
     return tuple(-x for x in reversed(w))
 
 
+# Most letters of a word read from a map (a start cable's class winds a few times at most).
+MAX_WORD_LETTERS = 1_000
+
+
 def as_word(value, name: str, n_obstacles: int) -> Word:
-    """``value`` as a reduced word over obstacles ``1..n_obstacles``; ValueError naming ``name``."""
+    """``value`` as a reduced word over obstacles ``1..n_obstacles``, of at most
+    ``MAX_WORD_LETTERS`` letters; ValueError naming ``name`` and the bad letter."""
     if not isinstance(value, (list, tuple)):
-        raise ValueError(f"{name} must be a list of signed obstacle numbers, got {value!r}")
-    for x in value:
+        raise ValueError(
+            f"{name} must be a list of signed obstacle numbers, got {checks.shown(value)}"
+        )
+    if len(value) > MAX_WORD_LETTERS:
+        raise ValueError(
+            f"{name} has {len(value):,} letters ({checks.shown(value)}); a word has at most "
+            f"{MAX_WORD_LETTERS:,}"
+        )
+    for i, x in enumerate(value):
         if checks.integer(x, f"each letter of {name}", expected="a nonzero integer") == 0:
-            raise ValueError(f"each letter of {name} must be a nonzero integer, got {value!r}")
+            raise ValueError(f"each letter of {name} must be a nonzero integer, got 0 (letter {i})")
         if abs(x) > n_obstacles:
             raise ValueError(
                 f"{name} has letter {x}; expected +-1..+-{n_obstacles} (one per obstacle)"
