@@ -24,6 +24,7 @@ import numpy as np
 from outputs import write_text
 from report import ur5e_values
 from report.prm_values import prm_values
+from report.schema import validate
 from report.values import (
     Malformed,
     Source,
@@ -280,15 +281,24 @@ def generate(out_dir: Path, files: list[str] | None = None) -> Values:
     FileNotFoundError
         Listing every missing file with the subcommand that writes it.
     ValueError
-        When a file lacks a key the text needs, naming the file, key and subcommand.
+        When a file lacks a key the text needs or holds a value its schema refuses
+        (``report.schema``), naming the file, key and subcommand.
     """
     chosen = [EXTRACTORS[f] for f in (files or EXTRACTORS)]
     loaded = read_sources(Path(out_dir), [src for src, _ in chosen])
     values = Values()
     for src, fn in chosen:
         try:
+            validate(src, loaded[src.file])  # report.schema: every value read, before any is used
             fn(loaded[src.file], src, values)
-        except (TypeError, IndexError, KeyError, AttributeError, ValueError) as exc:
+        except (
+            TypeError,
+            IndexError,
+            KeyError,
+            AttributeError,
+            ValueError,
+            ArithmeticError,
+        ) as exc:
             if isinstance(exc, ValueError) and src.file in str(exc):
                 raise  # already names the file and what is missing
             raise ValueError(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import stat
 import subprocess
 import zipfile
 from pathlib import Path
@@ -52,18 +54,56 @@ def pack(out_dir: Path, root: Path = ROOT) -> tuple[Path, int, list[str]]:
     ------
     FileNotFoundError
         When ``out_dir/report.pdf`` does not exist (it is built by ``python run.py report``).
+    ValueError
+        When it is not a regular file holding a PDF (``read_pdf``).
     """
     out_dir = Path(out_dir)
-    pdf = out_dir / "report.pdf"
-    if not pdf.is_file():
-        raise FileNotFoundError(
-            f"{pdf} not found: build it with `python run.py report --out {out_dir}` "
-            f"(needs LaTeX: apt-get install {TEX_PACKAGES})"
-        )
+    content = read_pdf(out_dir)
     files = committed_files(root)
     target = out_dir / ZIP_NAME
     with atomic_path(target) as part:
         _git(["archive", "--format=zip", "-o", str(part.resolve()), "HEAD"], root)
         with zipfile.ZipFile(part, "a", zipfile.ZIP_DEFLATED) as zf:
-            zf.write(pdf, "report.pdf")
+            zf.writestr("report.pdf", content)
     return target, len(files), uncommitted_changes(root)
+
+
+PDF_MAGIC = b"%PDF-"  # the first bytes of every PDF file
+
+
+def read_pdf(out_dir: Path) -> bytes:
+    """The bytes of ``out_dir/report.pdf``: a regular file, not a link, starting like a PDF.
+
+    It is opened without following a link (a link could put any file of the system into the
+    zip) and without waiting (a FIFO), and checked through the open file, so what is checked is
+    what is packed.
+
+    Raises
+    ------
+    FileNotFoundError
+        When there is no such file, saying how to build it.
+    ValueError
+        When it is a link, a folder or a special file, or does not start with ``%PDF-``.
+    """
+    pdf = Path(out_dir) / "report.pdf"
+    how = (
+        f"build it with `python run.py report --out {out_dir}` (needs LaTeX: apt-get install "
+        f"{TEX_PACKAGES})"
+    )
+    try:
+        info = os.lstat(pdf)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{pdf} not found: {how}") from None
+    if stat.S_ISLNK(info.st_mode):
+        raise ValueError(f"{pdf} is a symbolic link; the submission packs only a PDF file: {how}")
+    if not stat.S_ISREG(info.st_mode):
+        kind = "a folder" if stat.S_ISDIR(info.st_mode) else "a special file"
+        raise ValueError(f"{pdf} is {kind}, not a PDF file: {how}")
+    fd = os.open(pdf, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+    with os.fdopen(fd, "rb") as handle:
+        if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):  # replaced meanwhile
+            raise ValueError(f"{pdf} is not a regular file; the submission packs only a PDF file")
+        content = handle.read()
+    if not content.startswith(PDF_MAGIC):
+        raise ValueError(f"{pdf} is not a PDF (it starts with {content[:9]!r}): {how}")
+    return content

@@ -189,7 +189,12 @@ def read_sources(out_dir: Path, sources: Iterable[Source]) -> dict[str, object]:
                 path.read_text(encoding="utf-8"), parse_constant=_not_a_number(path, s)
             )
         except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
-            why = f"{exc.msg} at line {exc.lineno}" if hasattr(exc, "lineno") else "not UTF-8"
+            if isinstance(exc, RecursionError):
+                why = "nested too deeply"
+            elif isinstance(exc, UnicodeDecodeError):
+                why = "not UTF-8"
+            else:
+                why = f"{exc.msg} at line {exc.lineno}"
             raise Malformed(
                 f"{path}: not JSON ({why}); rerun `python run.py {s.command}`"
             ) from None

@@ -198,9 +198,18 @@ def test_report_pdf_builds_says_the_numbers_of_the_run_and_works_inside_out(
 
 
 @NEEDS_LATEXMK
-def test_latex_error_is_one_line_and_keeps_the_log(out, capsys):
-    edit_json(out / "tether.json", lambda d: d["example"].update(map="\\nosuchmacro"))
-    assert run.main(["report", "--out", str(out)]) == 2  # a bad result file is a user error
+def test_latex_error_is_one_line_and_keeps_the_log(out, capsys, monkeypatch):
+    # A result file cannot carry TeX into the text (report.schema refuses it first), so the
+    # error is made in the values themselves.
+    made = build.generate
+
+    def with_an_undefined_macro(out_dir):
+        values = made(out_dir)
+        values.text["tether.ex.map"] = "\\nosuchmacro"
+        return values
+
+    monkeypatch.setattr(build, "generate", with_an_undefined_macro)
+    assert run.main(["report", "--out", str(out)]) == 2  # a failed build is one line
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "LaTeX failed" in err[0] and "Undefined control sequence" in err[0]
     assert (out / "report.log").is_file()
@@ -241,7 +250,7 @@ def test_submission_leaves_out_and_reports_uncommitted_work(tmp_path):
     (repo / "new.py").write_text("y = 1\n")
     out = tmp_path / "out"
     out.mkdir()
-    (out / "report.pdf").write_bytes(b"%PDF")
+    (out / "report.pdf").write_bytes(b"%PDF-1.5")
     path, count, changes = submission.pack(out, root=repo)
     with zipfile.ZipFile(path) as zf:
         assert sorted(zf.namelist()) == ["a.py", "report.pdf"]
