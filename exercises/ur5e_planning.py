@@ -22,6 +22,7 @@ from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import query
+from twoD import checks
 from twoD.prm import PRMController, resolve_k
 from twoD.rrt import RRTPlanner
 
@@ -69,9 +70,8 @@ class Query:
     def blocks(self, **kwargs) -> BuildingBlocks3D:
         """The UR5e's building blocks in ``env`` with this edge check; ``kwargs`` go to them."""
         if self.edge_check not in EDGE_CHECKS:
-            raise ValueError(
-                f"edge_check must be one of {list(EDGE_CHECKS)}, got {self.edge_check!r}"
-            )
+            given = checks.shown(self.edge_check)
+            raise ValueError(f"edge_check must be one of {list(EDGE_CHECKS)}, got {given}")
         return BuildingBlocks3D.for_env(
             self.env,
             resolution=self.resolution,

@@ -126,7 +126,7 @@ class UR5e_PARAMS:
         if tool_length is not None and tool_lenght not in (DEFAULT_TOOL_LENGTH, tool_length):
             raise ValueError(
                 "give the tool length once, as tool_lenght or as tool_length, not both "
-                f"(got {tool_lenght!r} and {tool_length!r})"
+                f"(got {checks.shown(tool_lenght)} and {checks.shown(tool_length)})"
             )
         tool = tool_lenght if tool_length is None else tool_length
         self.inflation_factor = checks.number(

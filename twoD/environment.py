@@ -84,7 +84,7 @@ def _unique_keys(pairs: list) -> dict:
     out = {}
     for key, value in pairs:
         if key in out:
-            raise ValueError(f"key {key!r} appears twice in one JSON object")
+            raise ValueError(f"key {checks.shown(key)} appears twice in one JSON object")
         out[key] = value
     return out
 
@@ -177,7 +177,9 @@ class MapEnvironment:
 
     def __init__(self, json_file: str | Path = HERE / "map_mp.json", dof: int = 4):
         if not isinstance(json_file, (str, os.PathLike)):
-            raise ValueError(f"json_file must be a path to a JSON map, got {json_file!r}")
+            raise ValueError(
+                f"json_file must be a path to a JSON map, got {checks.shown(json_file)}"
+            )
         self.path = Path(json_file)
         data = read_json(self.path)
         self.data = data

@@ -143,4 +143,6 @@ def resolve_k(rule, n: int, dof: int) -> int:
         return positive_int(int(text), "k")
     if text in K_RULE_BY_NAME:
         return K_RULE_BY_NAME[text].k(n, dof)
-    raise ValueError(f"unknown k rule {rule!r}: expected a positive integer or one of {K_RULES}")
+    raise ValueError(
+        f"unknown k rule {checks.shown(rule)}: expected a positive integer or one of {K_RULES}"
+    )

@@ -76,7 +76,9 @@ class RRTPlanner:
     def _check_conf(self, conf, name: str) -> np.ndarray:
         q = np.asarray(conf, dtype=float)
         if q.shape != (self.bb.dof,) or not np.all(np.isfinite(q)):
-            raise ValueError(f"{name} must be {self.bb.dof} finite joint angles, got {conf!r}")
+            raise ValueError(
+                f"{name} must be {self.bb.dof} finite joint angles, got {checks.shown(conf)}"
+            )
         if not self.bb.config_validity_checker(q):
             raise ValueError(f"{name} configuration {q.tolist()} is not valid (collides)")
         return q

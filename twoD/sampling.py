@@ -61,7 +61,7 @@ def make_rng(seed=None):
     if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)) and seed >= 0:
         return np.random.default_rng(int(seed))
     raise ValueError(
-        f"seed must be None, a non-negative integer or a numpy Generator, got {seed!r}"
+        f"seed must be None, a non-negative integer or a numpy Generator, got {checks.shown(seed)}"
     )
 
 
@@ -91,7 +91,9 @@ def goal_biased_sampler(limits, p_bias: float, seed=None) -> Sampler:
     """
     limits = np.asarray(limits, dtype=float)
     if limits.ndim != 2 or limits.shape[1] != 2 or not np.all(limits[:, 0] <= limits[:, 1]):
-        raise ValueError(f"limits must be a (dof, 2) array of [low, high] rows, got {limits!r}")
+        raise ValueError(
+            f"limits must be a (dof, 2) array of [low, high] rows, got {checks.shown(limits)}"
+        )
     p_bias = checks.probability(p_bias, "p_bias")
     rng = make_rng(seed)
 
