@@ -249,25 +249,42 @@ SOURCE = Text(
     what="'stand-in: ...' or 'file <path>' whose name is letters, digits, '_', '.' and '-'",
 )
 
+# A repeated time, as exercises.timing.summary writes it.
+SUMMARY = {
+    "median_s": SECONDS,
+    "min_s": SECONDS,
+    "max_s": SECONDS,
+    "repeats": POSITIVE_COUNT,
+    "spread": Num(1, 1e12),
+    "steady": Flag(),
+    "times_s": Each(SECONDS, least=1),
+}
+# What a study states of its timing, as exercises.timing.design writes it.
+DESIGN = {
+    "rule": {
+        "min_repeats": POSITIVE_COUNT,
+        "max_repeats": POSITIVE_COUNT,
+        "budget_s": NONNEGATIVE,
+        "steady_ratio": Num(1, 1e6),
+    },
+    "units": COUNT,
+    "rounds": COUNT,
+    "runs": COUNT,
+    "unsteady": COUNT,
+}
+
 SHORTCUT = {
     "cost_before": COST,
     "cost_after": COST,
-    "time_median_s": SECONDS,
-    "time_min_s": SECONDS,
-    "time_max_s": SECONDS,
-    "time_s": Each(SECONDS, least=1),
+    "time_s": SECONDS,
+    "time": SUMMARY,
     "vertices_before": POSITIVE_COUNT,
     "vertices_after": POSITIVE_COUNT,
     "dense_step_rad": POSITIVE,
     "dense_valid_after": Flag(),
 }
 
-TIMED = {  # a timed run, as exercises.timing writes it
-    "runtime_s": SECONDS,
-    "runtime_min_s": SECONDS,
-    "runtime_max_s": SECONDS,
-    "runtime_s_repeats": Each(SECONDS, least=1),
-}
+TIMED = {"runtime_s": SECONDS, "runtime": SUMMARY}  # a timed run, its median and repeats
 
 # --- the files ------------------------------------------------------------------------------------
 
@@ -307,11 +324,9 @@ TETHER_RUN = {
     "classes_at_target": COUNT,
     "L": Num(0, 1e9, above=True),
     "visibility_time_s": SECONDS,
-    "build_time_s": SECONDS,
+    "gh_time_s": SECONDS,
     "query_time_s": SECONDS,
-    "timing": Keyed(
-        {"min_s": SECONDS, "max_s": SECONDS, "repeats": POSITIVE_COUNT}, keys=r"[a-z]{1,20}"
-    ),
+    "timing": Keyed(SUMMARY, keys=r"[a-z]{1,20}"),
     "query": {
         "p_s": Each(MAP_UNITS, length=2),
         "p_t": Each(MAP_UNITS, length=2),
@@ -335,9 +350,8 @@ TETHER = {
             {
                 "L": Num(0, 1e9, above=True),
                 "gh_nodes": COUNT,
-                "build_time_s": SECONDS,
-                "build_time_min_s": SECONDS,
-                "build_time_max_s": SECONDS,
+                "gh_time_s": SECONDS,
+                "gh_time": SUMMARY,
             },
             least=1,
         ),
@@ -351,8 +365,10 @@ TETHER = {
             "doubling_L": RATIO,
             "gh_time_per_node_first_s": SECONDS,
             "gh_time_per_node_last_s": SECONDS,
+            "time_grows": Maybe(Each(Flag())),
         },
     },
+    "timing": Maybe(DESIGN),
 }
 
 ARM = {
@@ -400,6 +416,7 @@ PRM_STUDY = {
             "runtime_min": SECONDS,
             "runtime_max": SECONDS,
             "edges_mean": Maybe(NONNEGATIVE),
+            "unsteady": COUNT,
             **{f"cost_{name}": Maybe(COST) for name in ("mean", "median", "min", "max")},
             "cost_range": Maybe(NONNEGATIVE),
         }
@@ -503,16 +520,21 @@ PRM_STUDY = {
             {
                 "repeats_min": Maybe(COUNT),
                 "repeats_max": Maybe(COUNT),
-                "relative_range_median": Maybe(NONNEGATIVE),
-                "relative_range_max": Maybe(NONNEGATIVE),
+                "spread_median": Maybe(Num(1, 1e12)),
+                "spread_max": Maybe(Num(1, 1e12)),
+                "unsteady": Maybe(COUNT),
+            }
+        ),
+        "seed_agreement": Maybe(
+            {
+                "n_min": POSITIVE_COUNT,
+                "points": COUNT,
+                "ratio_median": Num(1, 1e12),
+                "ratio_max": Num(1, 1e12),
             }
         ),
     },
-    "timing_rule": {
-        "min_repeats": POSITIVE_COUNT,
-        "max_repeats": POSITIVE_COUNT,
-        "budget_s": SECONDS,
-    },
+    "timing": Maybe(DESIGN),
 }
 
 SPHERE_COVER = Keyed(
@@ -621,9 +643,8 @@ UR5E_RRT = {**UR5E_PLAN, "p_bias": FRACTION, "max_step": POSITIVE, "iterations":
 INFLATION_ENV = {
     "factor": Each(FACTOR, least=1, most=100),
     "time_s": Each(SECONDS),
-    "time_min_s": Each(SECONDS),
-    "time_max_s": Each(SECONDS),
-    "time_s_repeats": Each(Each(SECONDS, least=1), least=1),
+    "time": Each(SUMMARY, least=1),
+    "timing": Maybe(DESIGN),
     "in_collision": Each(COUNT),
     "false_negatives": Each(COUNT),
     "false_positives": Each(COUNT),

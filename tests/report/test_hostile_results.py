@@ -148,8 +148,8 @@ def test_the_labels_the_studies_write_are_taken(small_run):
         ),
         (
             "tether.json",
-            lambda d: d["many"]["timing"]["build"].update(repeats=True),
-            r"tether\.json: many\.timing\.build\.repeats must be a whole number",
+            lambda d: d["many"]["timing"]["gh"].update(repeats=True),
+            r"tether\.json: many\.timing\.gh\.repeats must be a whole number",
         ),
         (
             "sphere_cover.json",

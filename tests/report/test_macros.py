@@ -15,6 +15,7 @@ import re
 import numpy as np
 import pytest
 
+from exercises import timing
 from report.extract import generate
 
 
@@ -96,7 +97,8 @@ def test_prm_study_times_are_the_median_and_range_over_the_seeds(tmp_path):
     runs = standin_runs(seeds=(0, 1, 2))
     for run in runs:
         run["runtime_s"] *= 2.0 ** run["seed"]
-        run["runtime_s_repeats"] = [x * 2.0 ** run["seed"] for x in run["runtime_s_repeats"]]
+        times = [x * 2.0 ** run["seed"] for x in run["runtime"]["times_s"]]
+        run["runtime"] = timing.summary(times)
     data = prm_study_json(runs)
     (tmp_path / "prm_study.json").write_text(json.dumps(data))
     macros = generate(tmp_path, ["prm_study.json"]).text
