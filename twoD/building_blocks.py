@@ -224,7 +224,7 @@ class BuildingBlocks2D:
     def _within_limits(self, q: np.ndarray) -> np.ndarray:
         return np.all((q >= self.limits[:, 0]) & (q <= self.limits[:, 1]), axis=1)
 
-    def _arms_to_test(self, q: np.ndarray, valid: np.ndarray):
+    def _arms_to_test(self, q: np.ndarray, valid: np.ndarray, sampled: bool = True):
         """The cheap filters of the validity test, then the arms left for the collision tests.
 
         ``valid`` (N,) starts as the joint-limit test of the (N, 4) configurations ``q`` and is
@@ -232,12 +232,15 @@ class BuildingBlocks2D:
         (rows, pos, unit) chunks of at most CHUNK arms still valid: their indices, joints
         (n, 5, 2) and link directions (n, 4, 2). Shared by ``_valid`` and
         ``_valid_with_clearances``, which differ only in the collision test of the chunks.
+        ``sampled`` False skips the first joint's filter (for points of edges between valid
+        configurations, which it would not thin out).
         """
         self._sync_obstacles()
-        # The first joint's position costs two sines; most uniform samples fail already there
-        # (the base sits in a corner), so the full kinematics runs only for the others.
-        first = self.links[0] * np.stack([np.cos(q[:, 0]), np.sin(q[:, 0])], axis=-1)
-        valid &= self.env.contains_points(first)
+        if sampled:
+            # The first joint's position costs two sines; most uniform samples fail already
+            # there (the base sits in a corner), so the full kinematics runs only for the rest.
+            first = self.links[0] * np.stack([np.cos(q[:, 0]), np.sin(q[:, 0])], axis=-1)
+            valid &= self.env.contains_points(first)
         cand = np.flatnonzero(valid)
         for lo in range(0, len(cand), FK_CHUNK):
             rows = cand[lo : lo + FK_CHUNK]
@@ -266,14 +269,16 @@ class BuildingBlocks2D:
         ``need`` (N, 11) bool, the clearance columns wanted per row (the bisection's, see
         ``twoD.edge_bounds.bisect_edges``), or None for all: a row that wants no obstacle
         column skips the obstacle test, one that wants no pair column the self-collision test
-        (their columns stay NaN); joint limits and bounds are always tested, and the reaches
-        are computed only without ``need`` (the bisection bounds the halves of a step by its
-        own bound).
+        (their columns stay NaN); the bounds are always tested, while the joint limits and the
+        reaches are only without ``need`` (rows with ``need`` are points of an edge between
+        valid configurations, within the limits, and the bisection bounds the halves of a step
+        by its own bound).
         """
-        valid = self._within_limits(q)
+        # A point of an edge between valid configurations is within the limits (a box).
+        valid = self._within_limits(q) if need is None else np.ones(len(q), dtype=bool)
         clear = np.full((len(q), self.edge_bounds.columns), np.nan)
         n = self.dof
-        for rows, pos, unit in self._arms_to_test(q, valid):
+        for rows, pos, unit in self._arms_to_test(q, valid, sampled=need is None):
             if need is None:
                 obs = pair = None
             else:

@@ -56,8 +56,8 @@ samples hit the border with probability zero).
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -210,48 +210,58 @@ class EdgeBounds:
         return self.covers(ca, cb, self.step_motion(qa, qb, ca, cb)).all(axis=1)
 
 
-class Steps:
-    """The pending steps of the bisection, one row each: the edge it belongs to, its end
-    configurations, their clearances, its motion bound and the columns already proven.
+class Points:
+    """The configurations the bisection has checked, with their rows of ``evaluate``: a store
+    that grows (amortised doubling), so that steps refer to their ends by index.
 
-    Parameters and attributes
-    -------------------------
+    Attributes
+    ----------
+    q : (P, dof) configurations, radians; rows : (P, width) their first ``width`` columns.
+    """
+
+    def __init__(self, q: np.ndarray, rows: np.ndarray) -> None:
+        self._q, self._rows, self.size = np.array(q, dtype=float), np.array(rows), len(q)
+
+    @property
+    def q(self) -> np.ndarray:
+        return self._q[: self.size]
+
+    @property
+    def rows(self) -> np.ndarray:
+        return self._rows[: self.size]
+
+    def add(self, q: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """Store ``q`` (M, dof) with ``rows`` (M, width); returns their indices (M,)."""
+        need = self.size + len(q)
+        if need > len(self._q):
+            grow = max(need, 2 * len(self._q))
+            self._q = np.resize(self._q, (grow, self._q.shape[1]))
+            self._rows = np.resize(self._rows, (grow, self._rows.shape[1]))
+        self._q[self.size : need], self._rows[self.size : need] = q, rows
+        index = np.arange(self.size, need)
+        self.size = need
+        return index
+
+
+@dataclass
+class Steps:
+    """The pending steps of the bisection, one row each.
+
+    Attributes
+    ----------
     edge : (S,) int index of the edge.
-    qa, qb : (S, dof) start and end configurations, radians.
-    ca, cb : (S, width) the first ``width`` columns of ``evaluate``'s rows at the start and the
-        end (map units for the planar arm, metres for the UR5e): the clearances, and the
-        geometry the bound needs where it is computed anew for every step; a column an
-        earlier, longer step had proven may be NaN.
+    ia, ib : (S,) int indices of the step's start and end in the bisection's ``Points``.
     motion : (S, clearances) the step's motion bound, column by column.
     done : (S, clearances) bool, True for the clearance columns proven free all along the step:
         by this step's own ends, or by a longer step it is part of (a proof for every t of that
         step holds for every t of a part of it).
-
-    The float fields are column blocks of one array (``qa``, ..., ``motion`` are views into it,
-    read and written in place), so that selecting or splitting steps copies three arrays.
     """
 
-    def __init__(self, edge, qa, qb, ca, cb, motion, done) -> None:
-        self.edge = np.asarray(edge)
-        self.done = np.asarray(done, dtype=bool)
-        self._data = np.concatenate([qa, qb, ca, cb, motion], axis=1)
-        ends = np.cumsum([0, qa.shape[1], qb.shape[1], ca.shape[1], cb.shape[1], motion.shape[1]])
-        self._blocks = [slice(lo, hi) for lo, hi in itertools.pairwise(ends)]
-
-    def _like(self, edge, data, done) -> Steps:
-        steps = Steps.__new__(Steps)
-        steps.edge, steps._data, steps.done, steps._blocks = edge, data, done, self._blocks
-        return steps
-
-    qa, qb, ca, cb, motion = (
-        property(
-            lambda steps, i=i: steps._data[:, steps._blocks[i]],
-            lambda steps, value, i=i: steps._data.__setitem__(
-                (slice(None), steps._blocks[i]), value
-            ),
-        )
-        for i in range(5)
-    )
+    edge: np.ndarray
+    ia: np.ndarray
+    ib: np.ndarray
+    motion: np.ndarray
+    done: np.ndarray
 
     def __len__(self) -> int:
         return len(self.edge)
@@ -259,24 +269,20 @@ class Steps:
     def take(self, rows: np.ndarray) -> Steps:
         """The steps selected by ``rows`` (an (S,) bool mask or an index array), all fields
         alike."""
-        return self._like(self.edge[rows], self._data[rows], self.done[rows])
+        return Steps(*(getattr(self, f.name)[rows] for f in fields(self)))
 
-    def halves(self, qm: np.ndarray, cm: np.ndarray, rows=None) -> Steps:
-        """The steps of ``rows`` (an index array; default all) split at their midpoints qm
-        (R, dof), whose rows are cm (R, width): the first halves qa -> qm, then the second
-        halves qm -> qb. Both keep their step's proven columns and its motion bound, which
-        bounds a part of the step as well (the bisection tightens it)."""
-        if rows is None:
-            rows = np.arange(len(self))
-        n = len(rows)
-        data = np.empty((2 * n, self._data.shape[1]))
-        data[:n] = self._data[rows]
-        data[n:] = data[:n]
-        qa, qb, ca, cb, _ = self._blocks
-        data[:n, qb], data[:n, cb] = qm, cm
-        data[n:, qa], data[n:, ca] = qm, cm
-        edge, done = self.edge[rows], self.done[rows]
-        return self._like(np.concatenate([edge, edge]), data, np.concatenate([done, done]))
+    def halves(self, im: np.ndarray) -> Steps:
+        """Each step split at its midpoint, the point of index im (S,): the first halves
+        a -> m of all steps, then the second halves m -> b. Both keep their step's proven
+        columns and its motion bound, which bounds a part of the step as well (the bisection
+        tightens it)."""
+        return Steps(
+            np.concatenate([self.edge, self.edge]),
+            np.concatenate([self.ia, im]),
+            np.concatenate([im, self.ib]),
+            np.concatenate([self.motion, self.motion]),
+            np.concatenate([self.done, self.done]),
+        )
 
 
 def bisect_edges(
@@ -298,9 +304,10 @@ def bisect_edges(
         midpoints need no geometry for bounds of their own).
     evaluate : ``evaluate(q, need)`` maps (N, dof) configurations to their exact validity (N,)
         and rows (N, columns), filled for valid rows. ``need`` (N, clearances) bool names the
-        clearance columns wanted at each row, or None for all: a column not wanted has been
-        proven free at that configuration by a longer step, so its tests may be skipped, its
-        value left NaN, and the validity judged on the wanted columns only. With ``need``
+        clearance columns wanted at each row, or None for all (the edges' ends): with ``need``
+        the configurations are midpoints of steps between valid ones (within the joint box), a
+        column not wanted has been proven free there by a longer step, so its tests may be
+        skipped, its value left NaN, and the validity judged on the wanted columns only. With ``need``
         given and ``bounds.speed_bound``, the columns after the clearances are not read.
     a, b : (E, dof) the edges' end configurations.
     max_depth : the most halvings of an edge.
@@ -325,30 +332,31 @@ def bisect_edges(
         ok = np.ones(len(a), dtype=bool)
     depth = np.zeros(len(a), dtype=np.int64)
     eid = np.flatnonzero(ok)
-    qa, qb, ca, cb = a[eid], b[eid], ca[eid], cb[eid]
-    motion = bounds.step_motion(qa, qb, ca, cb)
     # With a speed bound the halves halve their step's bound: the clearances are all they need.
     width = bounds.clearances if bounds.speed_bound else ca.shape[1]
-    done = np.zeros(motion.shape, dtype=bool)
-    steps = Steps(eid, qa, qb, ca[:, :width], cb[:, :width], motion, done)
+    points = Points(np.vstack([a[eid], b[eid]]), np.vstack([ca[eid], cb[eid]])[:, :width])
+    ia, ib = np.arange(len(eid)), np.arange(len(eid), 2 * len(eid))
+    motion = bounds.step_motion(a[eid], b[eid], ca[eid], cb[eid])
+    steps = Steps(eid, ia, ib, motion, np.zeros(motion.shape, dtype=bool))
     for level in range(1, max_depth + 2):
-        steps.done |= bounds.covers(steps.ca, steps.cb, steps.motion)
-        pending = np.flatnonzero(~steps.done.all(axis=1))
-        if len(pending) == 0:
+        rows = points.rows
+        steps.done |= bounds.covers(rows[steps.ia], rows[steps.ib], steps.motion)
+        steps = steps.take(~steps.done.all(axis=1))
+        if len(steps) == 0:
             break
-        edge = steps.edge[pending]
         if level > max_depth:  # not certified after max_depth halvings
-            ok[edge] = False
+            ok[steps.edge] = False
             break
-        depth[edge] = level
-        qm = 0.5 * (steps.qa[pending] + steps.qb[pending])
-        vm, cm = evaluate(qm, ~steps.done[pending])
-        ok[edge[~vm]] = False
-        keep = ok[edge]  # drop every step of an edge just rejected
-        steps = steps.halves(qm[keep], cm[keep, :width], pending[keep])
+        depth[steps.edge] = level
+        qm = 0.5 * (points.q[steps.ia] + points.q[steps.ib])
+        vm, cm = evaluate(qm, ~steps.done)
+        ok[steps.edge[~vm]] = False
+        keep = ok[steps.edge]  # drop every step of an edge just rejected
+        steps = steps.take(keep).halves(points.add(qm[keep], cm[keep, :width]))
         if bounds.speed_bound:
             steps.motion *= 0.5
         else:  # a bound of the path length only: each half gets its own, where it is less
-            own = bounds.step_motion(steps.qa, steps.qb, steps.ca, steps.cb)
+            q, rows = points.q, points.rows
+            own = bounds.step_motion(q[steps.ia], q[steps.ib], rows[steps.ia], rows[steps.ib])
             np.minimum(steps.motion, own, out=steps.motion)
     return ok, 2**depth

@@ -10,7 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from twoD.building_blocks import LINK_LENGTHS, BuildingBlocks2D
-from twoD.edge_bounds import Steps, bisect_edges
+from twoD.edge_bounds import Points, Steps, bisect_edges
 from twoD.environment import MapEnvironment
 from twoD.segments import EdgeSet, chain_box_clearance, chain_self_tests, points_in_polygon
 
@@ -450,16 +450,14 @@ def make_steps(n):
     rng = np.random.default_rng(n)
     return Steps(
         np.arange(n) * 10,
-        rng.normal(size=(n, 4)),
-        rng.normal(size=(n, 4)),
-        rng.normal(size=(n, 17)),
-        rng.normal(size=(n, 17)),
+        rng.integers(0, 100, n),
+        rng.integers(0, 100, n),
         rng.normal(size=(n, 11)),
         rng.random((n, 11)) < 0.5,
     )
 
 
-FIELDS = ("qa", "qb", "ca", "cb", "motion", "done")
+FIELDS = ("ia", "ib", "motion", "done")
 
 
 def test_steps_take_filters_every_field_alike():
@@ -475,22 +473,29 @@ def test_steps_take_filters_every_field_alike():
 
 def test_steps_halves_split_each_step_at_its_midpoint():
     steps = make_steps(3)
-    qm = 0.5 * (steps.qa + steps.qb)
-    cm = np.full((3, 17), 7.0)
-    halves = steps.halves(qm, cm)
+    im = np.array([200, 201, 202])
+    halves = steps.halves(im)
     assert np.array_equal(halves.edge, [0, 10, 20, 0, 10, 20])
-    np.testing.assert_array_equal(halves.qa, np.vstack([steps.qa, qm]))
-    np.testing.assert_array_equal(halves.qb, np.vstack([qm, steps.qb]))
-    np.testing.assert_array_equal(halves.ca, np.vstack([steps.ca, cm]))
-    np.testing.assert_array_equal(halves.cb, np.vstack([cm, steps.cb]))
+    np.testing.assert_array_equal(halves.ia, np.concatenate([steps.ia, im]))
+    np.testing.assert_array_equal(halves.ib, np.concatenate([im, steps.ib]))
     # Both halves keep the proven columns and their step's bound (a bound of a part too).
     np.testing.assert_array_equal(halves.motion, np.vstack([steps.motion, steps.motion]))
     np.testing.assert_array_equal(halves.done, np.vstack([steps.done, steps.done]))
-    # Fields are written in place, and the parent's arrays are not shared with the halves.
-    halves.motion *= 0.5
-    np.testing.assert_array_equal(2 * halves.motion[:3], steps.motion)
-    halves.qa[:] = 0
-    assert np.all(steps.qa == make_steps(3).qa)
+    halves.motion *= 0.5  # the halves' arrays are their own
+    np.testing.assert_array_equal(steps.motion, make_steps(3).motion)
+
+
+def test_points_grow_and_keep_what_they_hold():
+    points = Points(np.zeros((2, 4)), np.ones((2, 3)))
+    rng = np.random.default_rng(0)
+    added = [rng.normal(size=(m, 4)) for m in (3, 0, 50, 7)]
+    for q in added:
+        index = points.add(q, q[:, :3] * 2)
+        np.testing.assert_array_equal(points.q[index], q)
+        np.testing.assert_array_equal(points.rows[index], q[:, :3] * 2)
+    assert points.size == len(points.q) == 2 + 60
+    np.testing.assert_array_equal(points.q[2:], np.vstack(added))
+    np.testing.assert_array_equal(points.rows[:2], np.ones((2, 3)))
 
 
 def test_bisection_evaluates_each_end_once_and_stops_at_max_depth(bb):
