@@ -96,7 +96,7 @@ def cmd_prm(args) -> int:
     from exercises import planar_prm
 
     say = _progress("prm")
-    reference = planar_prm.REFERENCE_N if args.shortcut else None
+    reference = planar_prm.REFERENCE_N if args.reference else None
     plan = planar_prm.compute(args.map, args.n, args.k, args.seed, say, args.shortcut, reference)
     result = plan.result
     if result.success:
@@ -366,7 +366,9 @@ def build_parser() -> OneLineParser:
     opt(p, "--n", int, 700, "number of milestones (default 700)")
     add_k(p, "10logn")
     opt(p, "--seed", int, 0, "seed of the milestones (default 0)")
-    add_shortcut(p, "; and a denser reference roadmap (exercises.planar_prm.REFERENCE_N)")
+    add_shortcut(p)
+    text = "also plan on a denser roadmap of the same query (exercises.planar_prm.REFERENCE_N)"
+    p.add_argument("--reference", action="store_true", help=text)
     add_map(p, "map_mp.json")
 
     p = command("prm-study", cmd_prm_study, "P1/P2: PRM cost vs n and vs runtime (section 4.3)")

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-MIN_REPEATS = 3
+MIN_REPEATS = 2
 MAX_REPEATS = 5
-BUDGET_S = 0.5  # seconds of runs after which no further run of a unit starts
+BUDGET_S = 0.1  # seconds of runs after which no further run of a unit starts
 STEADY = 2.0  # a unit whose slowest run is more than this many times its fastest is unsteady
 
 

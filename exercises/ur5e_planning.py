@@ -28,7 +28,7 @@ from twoD.rrt import RRTPlanner
 
 # About how many frames a path GIF has (rendering sets its run time), and the key frames its PNG
 # shows.
-GIF_FRAMES = 40
+GIF_FRAMES = 24
 KEY_FRAMES = 4
 EDGE_CHECKS = ("certified", "local-planner")
 

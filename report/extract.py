@@ -232,13 +232,6 @@ def _prm_path(data, src: Source, v: Values) -> None:
     v["path.waypoints"] = str(len(path))
     v["path.start"], v["path.goal"] = vector(path[0], 2), vector(path[-1], 2)
     shortcut_values(data, src, v, "path")
-    ref = need(data, "reference", src)
-    v["path.ref.n"] = integer(need(ref, "n", src))
-    v["path.ref.k"] = str(need(ref, "k", src))
-    v["path.ref.cost"] = fixed(need(ref, "cost", src), 3)
-    v["path.ref.short"] = fixed(need(ref, "shortcut_cost", src), 3)
-    after = float(need(need(data, "shortcut", src), "cost_after", src))
-    v["path.ref.above"] = percent(after / float(need(ref, "shortcut_cost", src)) - 1, 0)
     figure(v, "path", "prm_path.png", src)
 
 

@@ -392,12 +392,6 @@ PRM = {
     **TIMED,
     "path": Each(Each(ANGLE), least=2),
     "shortcut": SHORTCUT,
-    "reference": {
-        "n": POSITIVE_COUNT,
-        "k": POSITIVE_COUNT,
-        "cost": COST,
-        "shortcut_cost": COST,
-    },
 }
 
 POINT = {"rule": K_RULE, "n": POSITIVE_COUNT, "cost": COST, "runtime_s": SECONDS}

@@ -210,6 +210,10 @@ class EdgeBounds:
         return self.covers(ca, cb, self.step_motion(qa, qb, ca, cb)).all(axis=1)
 
 
+# Midpoints the store of points makes room for per edge before it grows.
+MIDPOINTS_PER_EDGE = 12
+
+
 class Points:
     """The configurations the bisection has checked, with their rows of ``evaluate``: a store
     that grows (amortised doubling), so that steps refer to their ends by index.
@@ -219,8 +223,13 @@ class Points:
     q : (P, dof) configurations, radians; rows : (P, width) their first ``width`` columns.
     """
 
-    def __init__(self, q: np.ndarray, rows: np.ndarray) -> None:
-        self._q, self._rows, self.size = np.array(q, dtype=float), np.array(rows), len(q)
+    def __init__(self, q: np.ndarray, rows: np.ndarray, room: int = 0) -> None:
+        """Start with ``q`` (P, dof) and their ``rows`` (P, width), with room for ``room``
+        more points before the store grows (room not written costs no memory)."""
+        self.size = len(q)
+        self._q = np.empty((self.size + room, q.shape[1]))
+        self._rows = np.empty((self.size + room, rows.shape[1]), dtype=rows.dtype)
+        self._q[: self.size], self._rows[: self.size] = q, rows
 
     @property
     def q(self) -> np.ndarray:
@@ -235,8 +244,11 @@ class Points:
         need = self.size + len(q)
         if need > len(self._q):
             grow = max(need, 2 * len(self._q))
-            self._q = np.resize(self._q, (grow, self._q.shape[1]))
-            self._rows = np.resize(self._rows, (grow, self._rows.shape[1]))
+            for name in ("_q", "_rows"):
+                old = getattr(self, name)
+                new = np.empty((grow, old.shape[1]), dtype=old.dtype)
+                new[: self.size] = old[: self.size]
+                setattr(self, name, new)
         self._q[self.size : need], self._rows[self.size : need] = q, rows
         index = np.arange(self.size, need)
         self.size = need
@@ -307,8 +319,9 @@ def bisect_edges(
         clearance columns wanted at each row, or None for all (the edges' ends): with ``need``
         the configurations are midpoints of steps between valid ones (within the joint box), a
         column not wanted has been proven free there by a longer step, so its tests may be
-        skipped, its value left NaN, and the validity judged on the wanted columns only. With ``need``
-        given and ``bounds.speed_bound``, the columns after the clearances are not read.
+        skipped, its value left NaN, and the validity judged on the wanted columns only. With
+        ``need`` given and ``bounds.speed_bound``, the columns after the clearances are not
+        read.
     a, b : (E, dof) the edges' end configurations.
     max_depth : the most halvings of an edge.
     ends : optional (ca, cb), the (E, columns) rows of ``evaluate(.., None)`` at a and b, which
@@ -334,7 +347,9 @@ def bisect_edges(
     eid = np.flatnonzero(ok)
     # With a speed bound the halves halve their step's bound: the clearances are all they need.
     width = bounds.clearances if bounds.speed_bound else ca.shape[1]
-    points = Points(np.vstack([a[eid], b[eid]]), np.vstack([ca[eid], cb[eid]])[:, :width])
+    ends = np.vstack([ca[eid], cb[eid]])[:, :width]
+    # Room for about as many midpoints as a roadmap's edges need (some 6 to 7 each).
+    points = Points(np.vstack([a[eid], b[eid]]), ends, room=MIDPOINTS_PER_EDGE * len(eid))
     ia, ib = np.arange(len(eid)), np.arange(len(eid), 2 * len(eid))
     motion = bounds.step_motion(a[eid], b[eid], ca[eid], cb[eid])
     steps = Steps(eid, ia, ib, motion, np.zeros(motion.shape, dtype=bool))

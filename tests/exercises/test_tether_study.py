@@ -31,7 +31,7 @@ def test_summaries_are_solve_map_and_the_sweep_is_fractions_of_L(study):
             stats = solved.summary["timing"][name]
             assert solved.summary[f"{name}_time_s"] == stats["median_s"]
             assert stats["min_s"] <= stats["median_s"] <= stats["max_s"]
-            assert len(stats["times_s"]) == stats["repeats"] >= 3
+            assert len(stats["times_s"]) == stats["repeats"] >= timing.MIN_REPEATS
     L = study.many.tmap.L
     rows = study.gh_nodes_by_L
     assert [row["L"] for row in rows] == [0.5 * L, 0.75 * L, L]

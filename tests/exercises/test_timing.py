@@ -8,12 +8,12 @@ import pytest
 from exercises import timing
 
 
-def test_a_unit_runs_five_times_or_until_the_budget_but_three_times_at_least():
-    rule = timing.Rule(min_repeats=3, max_repeats=5, budget_s=0.5)
-    assert rule.wants_more([]) and rule.wants_more([0.3, 0.3])  # fewer than three runs
-    assert not rule.wants_more([0.3, 0.3, 0.3])  # 0.9 s used: the budget is spent
-    assert rule.wants_more([0.1, 0.1, 0.1, 0.1])  # 0.4 s: a fifth run
-    assert not rule.wants_more([0.1] * 5)  # five runs
+def test_a_unit_runs_five_times_or_until_the_budget_but_twice_at_least():
+    rule = timing.Rule(min_repeats=2, max_repeats=5, budget_s=0.1)
+    assert rule.wants_more([]) and rule.wants_more([0.3])  # fewer than two runs
+    assert not rule.wants_more([0.3, 0.3])  # 0.6 s used: the budget is spent
+    assert rule.wants_more([0.02, 0.02, 0.02, 0.02])  # 0.08 s: a fifth run
+    assert not rule.wants_more([0.02] * 5)  # five runs
     assert not rule.wants_more([0.001] * 5)
     assert rule == timing.RULE  # the studies' rule
     with pytest.raises(ValueError, match="repeats"):
@@ -35,32 +35,34 @@ def fake_units(seconds: dict, calls: list):
 
 def test_every_round_runs_each_pending_unit_once_in_a_shuffled_order():
     calls = []
-    units = fake_units({"short": 0.05, "long": 0.4, "mid": 0.1}, calls)
+    units = fake_units({"short": 0.01, "long": 0.4, "mid": 0.025}, calls)
     out = timing.repeat_each(units, seconds=lambda a: a["seconds"], seed=3)
     short, long_, mid = out
-    # Three runs each at least; the short one five times (0.25 s < budget), the middle one
-    # until 0.5 s (five runs), the long one three times (1.2 s).
-    assert (len(short.times), len(long_.times), len(mid.times)) == (5, 3, 5)
-    assert short.answer == {"name": "short", "run": 1, "seconds": 0.05}  # the first answer
-    assert short.times == (0.05,) * 5 and long_.rounds == (0, 1, 2)
-    assert short.rounds == mid.rounds == (0, 1, 2, 3, 4)
-    # Rounds: the first three hold every unit once, the last two the short and middle ones.
-    rounds = [calls[0:3], calls[3:6], calls[6:9], calls[9:11], calls[11:13]]
-    for r in rounds[:3]:
+    # Two runs each at least; the short one five times (0.05 s < budget), the middle one
+    # until 0.1 s (four runs), the long one twice (0.8 s).
+    assert (len(short.times), len(long_.times), len(mid.times)) == (5, 2, 4)
+    assert short.answer == {"name": "short", "run": 1, "seconds": 0.01}  # the first answer
+    assert short.times == (0.01,) * 5 and long_.rounds == (0, 1)
+    assert short.rounds == (0, 1, 2, 3, 4) and mid.rounds == (0, 1, 2, 3)
+    # Rounds: the first two hold every unit once, the next two the short and middle ones, the
+    # last the short one alone.
+    rounds = [calls[0:3], calls[3:6], calls[6:8], calls[8:10], calls[10:11]]
+    for r in rounds[:2]:
         assert sorted(r) == ["long", "mid", "short"]
-    for r in rounds[3:]:
+    for r in rounds[2:4]:
         assert sorted(r) == ["mid", "short"]
-    orders = {tuple(r) for r in rounds[:3]}
+    assert rounds[4] == ["short"]
+    orders = {tuple(r) for r in rounds[:4]}
     assert len(orders) > 1  # shuffled anew each round, not one fixed order
     calls2 = []
     timing.repeat_each(
-        fake_units({"short": 0.05, "long": 0.4, "mid": 0.1}, calls2),
+        fake_units({"short": 0.01, "long": 0.4, "mid": 0.025}, calls2),
         seconds=lambda a: a["seconds"],
         seed=3,
     )
     assert calls2 == calls  # the order is the seed's
     one = timing.repeat(fake_units({"long": 0.4}, [])[0], seconds=lambda a: a["seconds"])
-    assert one.times == (0.4, 0.4, 0.4) and one.median == 0.4
+    assert one.times == (0.4, 0.4) and one.median == 0.4
 
 
 def test_a_slow_spell_falls_on_every_seed_alike_only_when_the_rounds_interleave():
@@ -104,7 +106,7 @@ def test_a_slow_spell_falls_on_every_seed_alike_only_when_the_rounds_interleave(
 
 def test_wall_clock_by_default_and_the_one_summary():
     timed = timing.repeat(lambda: sum(range(1000)))
-    assert 3 <= len(timed.times) <= 5 and all(t > 0 for t in timed.times)
+    assert 2 <= len(timed.times) <= 5 and all(t > 0 for t in timed.times)
     s = timing.summary([3.0, 1.0, 2.0, 10.0])
     assert (s["median_s"], s["min_s"], s["max_s"], s["repeats"]) == (2.5, 1.0, 10.0, 4)
     assert s["q1_s"] == 1.75 and s["q3_s"] == 4.75

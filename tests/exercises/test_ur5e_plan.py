@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from exercises import timing
 from exercises import ur5e_planning as up
 from threeD.environment import QUERIES_DEG, query
 
@@ -57,7 +58,7 @@ def test_progress_and_summary_line(monkeypatch):
     assert plan.success  # env 0 has no obstacles
     # A run with a path is repeated by the timing rule, and every repeat rebuilds the same
     # roadmap from the same seed (each repeat's path recorded here).
-    assert 3 <= len(plan.runtime_s_repeats) <= 5
+    assert timing.MIN_REPEATS <= len(plan.runtime_s_repeats) <= timing.MAX_REPEATS
     assert plan.runtime_s == pytest.approx(np.median(plan.runtime_s_repeats))
     paths = []
     real_plan = up.PRMController.plan

@@ -147,13 +147,6 @@ def prm_standin() -> dict:
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
         "k_rule_tex": rule_labels("10logn")["tex"],
         "shortcut": shortcut_standin(7.25, 6.5, [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]]),
-        "reference": {
-            "n": 5600,
-            "k": 87,
-            "cost": 6.3,
-            "shortcut_cost": 5.2,
-            "shortcut_dense_valid": True,
-        },
     }
 
 

@@ -133,8 +133,8 @@ def test_the_labels_the_studies_write_are_taken(small_run):
         ("ur5e_rrt.json", lambda d: d.update(runtime_s=0), r"ur5e_rrt\.json: runtime_s must be"),
         (
             "prm.json",
-            lambda d: d["reference"].update(shortcut_cost=0.0),
-            r"prm\.json: reference\.shortcut_cost must be a number above 0",
+            lambda d: d["shortcut"].update(cost_after=0.0),
+            r"prm\.json: shortcut\.cost_after must be a number above 0",
         ),
         (
             "prm_study.json",

@@ -140,11 +140,9 @@ def test_tether_planning_and_planar_path(macros, results):
         assert_shows(macros, f"tether.{tag}.classes", run["classes_at_target"])
     assert_shows(macros, "path.cost", results["prm.json"]["cost"])
     assert_shows(macros, "path.nodes", results["prm.json"]["nodes"])
-    ref = results["prm.json"]["reference"]
-    assert_shows(macros, "path.ref.cost", ref["cost"])
-    assert_shows(macros, "path.ref.short", ref["shortcut_cost"])
-    # Known answer of the stand-in: the shortened 6.5 stays 6.5 / 5.2 - 1 = 25% above 5.2.
-    assert_shows(macros, "path.ref.above", 0.25, 100)
+    # Known answer of the stand-in: its shortcut takes the cost from 7.25 to 6.5, 10% less.
+    assert_shows(macros, "path.sc.after", 6.5)
+    assert_shows(macros, "path.sc.gain", 0.10, 100)
     for file, p in (("ur5e_prm.json", "urprm"), ("ur5e_rrt.json", "urrrt")):
         assert_shows(macros, f"{p}.cost", results[file]["cost"])
         assert_shows(macros, f"{p}.nodes", results[file]["nodes"])
