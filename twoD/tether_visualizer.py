@@ -74,7 +74,7 @@ def draw_tether_query(
 
 
 def animate_tether_query(
-    planner: TetherPlanner, result: TetherQuery, path: str | Path, frames: int = 40, bounds=None
+    planner: TetherPlanner, result: TetherQuery, path: str | Path, frames: int = 24, bounds=None
 ) -> Path:
     """Save a GIF of the robot moving along ``result.path`` with its taut cable following it."""
     if not result.reachable:
@@ -100,4 +100,4 @@ def animate_tether_query(
             images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     finally:
         plt.close(fig)
-    return save_gif(path, images, duration_ms=100)
+    return save_gif(path, images, duration_ms=160)
