@@ -128,3 +128,48 @@ def _report(exc: BaseException, name: Callable[[], str]) -> int:
         print(f"{name()}: error: {exc.strerror or one_line(exc)}{where}", file=sys.stderr)
         return 2
     raise exc
+
+
+# --- what every subcommand's options and output share (``exercises.registry``'s modules) ---
+
+
+def done(*paths) -> None:
+    """Print each file written, one ``wrote <path>`` line each."""
+    for path in paths:
+        print(f"wrote {path}")
+
+
+def progress(command: str) -> Callable[[str], None]:
+    """A progress callback printing ``<command>: <line>`` at once."""
+    return lambda line: print(f"{command}: {line}", flush=True)
+
+
+def option(parser, flag: str, kind, default, text: str, **kwargs) -> None:
+    """``parser.add_argument(flag, type=kind, default=default, help=text, ...)``."""
+    parser.add_argument(flag, type=kind, default=default, help=text, **kwargs)
+
+
+def file_path(text: str):
+    """A file argument as a Path; an empty one is refused (Path('') would be the folder '.')."""
+    from pathlib import Path
+
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a file, got an empty path")
+    return Path(text)
+
+
+def map_option(parser, default, text: str = "map JSON") -> None:
+    """``--map``: a map file of twoD/ (``default``, a path)."""
+    option(parser, "--map", file_path, default, text)
+
+
+def shortcut_option(parser) -> None:
+    """``--shortcut``: shorten the planned path by certified shortcuts too."""
+    text = "also shorten the path by certified shortcuts (cost, time, dense re-check in JSON)"
+    parser.add_argument("--shortcut", action="store_true", help=text)
+
+
+def k_option(parser, default: str) -> None:
+    """``--k``: a number of neighbours or a k rule (``twoD.k_rules``)."""
+    text = f"neighbours: a number or 5, 10, logn, 10logn, n/10, kprm (default {default}; "
+    option(parser, "--k", str, default, text + "logarithms natural, rounded up)")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+import cli
 from outputs import write_json
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import HERE, MapEnvironment
@@ -96,3 +97,31 @@ def draw(check: ArmCheck, out_dir) -> list[Path]:
 def save(check: ArmCheck, out_dir) -> list[Path]:
     """The figure of :func:`draw`, then arm.json (:func:`to_json`), in ``out_dir``."""
     return [*draw(check, out_dir), write_json(Path(out_dir) / "arm.json", to_json(check))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py arm``: four joint angles or none (the map's START)."""
+    for i in range(1, 5):
+        text = f"joint {i} angle, radians (none given: the map's START)"
+        cli.option(parser, f"q{i}", float, None, text, nargs="?", metavar=f"Q{i}")
+    cli.map_option(parser, MAP)
+
+
+def main(args) -> int:
+    """Validity of one planar-arm configuration and why not; PNG of the arm on the map."""
+    q = [args.q1, args.q2, args.q3, args.q4]
+    if any(v is None for v in q) and any(v is not None for v in q):
+        missing = ", ".join(f"Q{i}" for i, v in enumerate(q, 1) if v is None)
+        raise ValueError(
+            f"give all four joint angles or none (the map's START); "
+            f"the following arguments are required: {missing}"
+        )
+    check = compute(None if q[0] is None else q, args.map)
+    print(f"arm: q = {check.q} rad on {args.map}: {check.verdict}")
+    x, y = check.joints[-1]
+    print(f"arm: end effector at ({x:.2f}, {y:.2f})")
+    cli.done(*save(check, args.out))
+    return 0

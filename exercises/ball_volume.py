@@ -52,6 +52,8 @@ from scipy.optimize import brentq  # noqa: E402
 from scipy.special import gamma as gamma_function  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
+import cli  # noqa: E402
+from exercises.bounds import Bound  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD import checks  # noqa: E402
 
@@ -376,3 +378,23 @@ def sidak_bound(z: float, count: int) -> float:
 def save(study: BallVolumeStudy, out_dir) -> list[Path]:
     """The figures of :func:`draw`, then ball_volume.json (:func:`to_json`), in ``out_dir``."""
     return [*draw(study, out_dir), write_json(Path(out_dir) / "ball_volume.json", to_json(study))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py ball-volume``."""
+    cli.option(parser, "--samples", int, 200_000, "Monte-Carlo samples per d")
+    cli.option(parser, "--seed", int, 0, "Monte-Carlo seed")
+
+
+BOUNDS = {"ball-volume": (Bound("Monte-Carlo samples per d", 2e6, lambda a: a.samples),)}
+
+
+def main(args) -> int:
+    """eta_d(eps) near the unit ball's surface, Monte-Carlo check, PRM* radius material."""
+    print(f"ball volume: formula and {args.samples} Monte-Carlo samples per d ...", flush=True)
+    study = compute(n_samples=args.samples, seed=args.seed)
+    cli.done(*save(study, args.out))
+    return 0

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+import cli
 from exercises import link_pairs
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
@@ -205,3 +206,33 @@ def draw(demo: CollisionDemo, out_dir) -> list[Path]:
 def save(demo: CollisionDemo, out_dir) -> list[Path]:
     """The snapshots of :func:`draw`, then collision_demo.json (:func:`to_json`)."""
     return [*draw(demo, out_dir), write_json(Path(out_dir) / "collision_demo.json", to_json(demo))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py ur5e`` (one configuration); ``collision-demo`` has none."""
+    if command != "ur5e":
+        return
+    parser.add_argument("q", type=float, nargs=6, metavar="Q", help="six joint angles (radians)")
+    parser.add_argument("--deg", action="store_true", help="the angles are in degrees")
+    cli.option(parser, "--env", int, 0, "environment 0..3 (default 0)")
+    cli.option(parser, "--inflation", float, 1.0, "sphere inflation (default 1)")
+
+
+def main(args) -> int:
+    """``ur5e``: the collision verdict of one configuration, what collides, and a snapshot;
+    ``collision-demo``: the snapshots of the spec's examples, verdicts in
+    collision_demo.json."""
+    if args.command == "collision-demo":
+        cli.done(*save(compute(progress=cli.progress("collision-demo")), args.out))
+        return 0
+    conf = np.deg2rad(args.q) if args.deg else args.q
+    verdict = check(conf, args.env, args.inflation)
+    shown = "[" + ", ".join(f"{x:.4g}" for x in verdict.conf) + "]"
+    print(f"ur5e: {shown} rad, env {args.env}, inflation {args.inflation:g}:")
+    for line in [verdict.text, *(f"  {contact}" for contact in verdict.contacts())]:
+        print(f"ur5e: {line}")
+    cli.done(*save_verdict(verdict, args.out))
+    return 0

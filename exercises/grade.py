@@ -11,7 +11,9 @@ grade goes to ``grade.json`` and a one-page ``grade.md``.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import time
 import zlib
 from collections.abc import Callable, Iterable
@@ -20,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+import cli
 from exercises import grade_planar, grade_ur5e
+from exercises.bounds import Bound
 from exercises.grade_checks import FP_SHARE, Check
 from exercises.grade_sandbox import Limits, Outcome, Sandbox, check_layout
 from outputs import partial_dir, write_json, write_text
@@ -266,3 +270,46 @@ def run(submission, out, quick: bool = False, progress=None, only=None) -> tuple
     with partial_dir(out, "grade-") as work:
         result = grade(submission, work, quick, only, progress, avoid=[out])
     return result, save(result, out)
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py grade``."""
+    text = "the submission's folder, laid out as the course's skeleton (twoD/, threeD/, ...)"
+    parser.add_argument("dir", type=Path, metavar="DIR", help=text)
+    text = "smaller checks, about 10 s instead of about a minute"
+    parser.add_argument("--quick", action="store_true", help=text)
+
+
+def _tree(folder) -> tuple[int, int]:
+    """Files and bytes under ``folder`` (links not followed), as ``run.py grade`` copies it."""
+    from exercises.grade_sandbox import SKIPPED
+
+    files = size = 0
+    for root, dirs, names in os.walk(folder):
+        dirs[:] = [d for d in dirs if d not in SKIPPED]
+        for name in names:
+            with contextlib.suppress(OSError):
+                size += os.lstat(os.path.join(root, name)).st_size
+        files += len(names)
+    return files, size
+
+
+BOUNDS = {
+    "grade": (
+        Bound("files in the submission folder (copied)", 2e4, lambda a: _tree(a.dir)[0]),
+        Bound("MiB in the submission folder (copied)", 1024, lambda a: _tree(a.dir)[1] / 2**20),
+    )
+}
+
+
+def main(args) -> int:
+    """A submission laid out as the course's skeleton, checked against exact answers."""
+    say = cli.progress("grade")
+    result, written = run(args.dir, args.out, args.quick, say)
+    print(table(result), flush=True)
+    say(summary(result))
+    cli.done(*written)
+    return 0

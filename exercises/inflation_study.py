@@ -37,7 +37,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+import cli  # noqa: E402
 from exercises import timing  # noqa: E402
+from exercises.bounds import Bound  # noqa: E402
 from exercises.inflation_bound import F_MIN, cover_analysis  # noqa: E402
 from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samples, re-exported)
     CACHE,
@@ -369,3 +371,34 @@ def save(study: InflationStudy, out_dir) -> list[Path]:
     """The figure of :func:`draw`, then inflation_study.json (:func:`to_json`), in ``out_dir``."""
     figures = draw(study, out_dir)
     return [*figures, write_json(Path(out_dir) / "inflation_study.json", to_json(study))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py inflation-study``."""
+    cli.option(parser, "--samples", int, None, "first N of the samples (default all)")
+    text = "a .npy (N, 6) array of configurations [rad] (default: threeD/random_samples_100k.npy "
+    cli.option(parser, "--samples-file", cli.file_path, None, text + "when it exists, else the "
+               "stand-in)")  # fmt: skip
+    shown = " ".join(map(str, ENVS))
+    text = f"environments among 0 1 2 3 (default {shown})"
+    cli.option(parser, "--envs", int, list(ENVS), text, nargs="+")
+
+
+BOUNDS = {
+    "inflation-study": (Bound("samples", 1e6, lambda a: a.samples if a.samples is not None else 0),)
+}
+DISTINCT = {"inflation-study": ("envs", "--envs")}
+
+
+def main(args) -> int:
+    """Time, false negatives and false positives of the UR5e sphere model per inflation factor."""
+    samples, source = study_samples(args.samples, args.samples_file)
+    print(f"inflation study: {describe_samples(samples, source)}", flush=True)
+    print(f"inflation study: envs {args.envs}, {len(FACTORS)} factors ...", flush=True)
+    study = compute(samples, envs=args.envs, progress=print, samples_source=source)
+    print(f"checked everything in {study.total_time_s:.1f} s", flush=True)
+    cli.done(*save(study, args.out))
+    return 0

@@ -19,12 +19,15 @@ the JSON gives them with the midpoint and spacing of every row.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+import cli
+from exercises.bounds import Bound
 from outputs import write_json
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import CONF1_DEG, CONF2_DEG
@@ -251,3 +254,40 @@ def save(
     """With ``gif``, the GIF of :func:`draw`; then local_planner.json (:func:`to_json`)."""
     figures = draw(study, out_dir, progress) if gif else []
     return [*figures, write_json(Path(out_dir) / "local_planner.json", to_json(study))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py local-planner``."""
+    shown = " ".join(f"{r:g}" for r in RESOLUTIONS)
+    text = f"resolutions to try, radians (default {shown})"
+    cli.option(parser, "--resolutions", float, None, text, nargs="+")
+    parser.add_argument("--gif", action="store_true", help="also animate conf1 -> conf2")
+
+
+# Joint-space length of section 5.2.4's conf1 -> conf2 (radians), which the study checks at
+# each resolution, for each of its two minimums.
+LENGTH = float(np.linalg.norm(np.deg2rad(np.subtract(CONF2_DEG, CONF1_DEG))))
+
+
+def _configurations(args) -> float:
+    return 2 * sum(math.ceil(LENGTH / r) + 1 if r > 0 else 0 for r in (args.resolutions or ()))
+
+
+BOUNDS = {
+    "local-planner": (
+        Bound("resolutions", 100, lambda a: len(a.resolutions or ())),
+        Bound("configurations checked over all resolutions", 1e6, _configurations),
+    )
+}
+DISTINCT = {"local-planner": ("resolutions", "--resolutions")}
+
+
+def main(args) -> int:
+    """The local planner on section 5.2.4's conf1 -> conf2 in env 1, over resolutions."""
+    say = cli.progress("local-planner")
+    study = compute(args.resolutions, progress=say)
+    cli.done(*save(study, args.out, gif=args.gif, progress=say))
+    return 0

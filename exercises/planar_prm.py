@@ -1,46 +1,45 @@
 """PRM of the planar arm between the map's START and GOAL (spec 4.3): JSON, PNG and GIF.
 
 One ``PRMController.plan`` of n milestones with k neighbours (a number or a rule of
-``twoD.prm.resolve_k``) on twoD/map_mp.json by default; the cost is the joint-space length of
-the path in radians, the run time in seconds: the median of the run's repeats (a fresh
-controller with the same seed, ``exercises.timing``), all of which ``runtime_s_repeats`` keeps.
+``twoD.prm.resolve_k``) on twoD/map_mp.json by default, its settings ``twoD.planning.PLANAR_PRM``
+unless given: a planning run of ``exercises.planning_run`` (the cost is the joint-space length
+of the path in radians, the time in seconds the median of the run's repeats). With
+``reference_n`` a denser roadmap of the same query and seed is planned too, for comparison.
 """
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-from exercises import shortcutting, timing
+import cli
+from exercises import planning_run, shortcutting
+from exercises.bounds import Bound
 from exercises.prm_analysis import rule_labels
 from outputs import write_json
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import HERE, MapEnvironment
-from twoD.prm import PlanResult, PRMController, resolve_k
+from twoD.planning import PLANAR_PRM, PRMSettings
+from twoD.prm import PRMController, resolve_k
 
 MAP = HERE / "map_mp.json"
-# The milestones of the reference roadmap that ``--shortcut`` compares with: eight times the
-# example's 700, the same k rule and seed; how close a shortened sparse path comes to a dense one.
+# The milestones of the reference roadmap ``--reference`` plans: eight times the example's 700,
+# the same k rule and seed; how close a shortened sparse path comes to a dense one.
 REFERENCE_N = 5600
 
 
 @dataclass
 class PlanarPlan:
-    """One PRM run: its settings (n, the k rule and the k it gives, seed), its result (of the
-    first repeat) and the seconds of every repeat."""
+    """One PRM run: its map, settings and the k they give, and the run
+    (``exercises.planning_run.PlanningRun``)."""
 
     map_path: Path
-    n: int
-    k_rule: str
+    settings: PRMSettings
     k: int
-    seed: int
-    result: PlanResult
+    run: planning_run.PlanningRun
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
-    shortcut: shortcutting.ShortcutRun | None = None
-    runtime_s_repeats: list | None = None
     reference: dict | None = None
 
 
@@ -62,75 +61,56 @@ def reference_plan(bb: BuildingBlocks2D, n: int, k_rule, seed: int) -> dict:
 
 def compute(
     map_path=MAP,
-    n: int = 700,
-    k_rule="10logn",
-    seed: int = 0,
+    settings: PRMSettings = PLANAR_PRM,
     progress: Callable[[str], None] | None = None,
     shortcut: bool = False,
     reference_n: int | None = None,
 ) -> PlanarPlan:
-    """A fresh PRM of ``n`` milestones from the map's START to its GOAL, its path shortened too
-    when ``shortcut`` (``exercises.shortcutting``), and with ``reference_n`` a denser roadmap's
-    path to compare with (``reference_plan``); ``progress`` is called with a line before the
-    work and one after each step."""
+    """A fresh PRM of ``settings.n`` milestones from the map's START to its GOAL, its path
+    shortened too when ``shortcut`` (``exercises.shortcutting``), and with ``reference_n`` a
+    denser roadmap's path to compare with (``reference_plan``); ``progress`` is called with a
+    line before the work and one after each step."""
     env = MapEnvironment(map_path)
     if env.start is None or env.goal is None:
         raise ValueError(f"{map_path}: the map needs START and GOAL for the PRM")
     bb = BuildingBlocks2D(env)
-    k = resolve_k(k_rule, n, bb.dof)
+    n, seed = settings.n, settings.seed
+    k = resolve_k(settings.k, n, bb.dof)
     if progress:
-        progress(f"n = {n}, k = {k} (rule {k_rule}), seed {seed} ...")
-    timed = timing.repeat(
-        lambda: PRMController(env.start, env.goal, bb, seed=seed).plan(n, k),
-        seconds=lambda plan: plan.runtime_s,
-        again=lambda plan: plan.path is not None,  # a run without a path is timed once
-    )
-    result, times = timed.answer, list(timed.times)
+        progress(f"n = {n}, k = {k} (rule {settings.k}), seed {seed} ...")
+    run = planning_run.timed(lambda: PRMController(env.start, env.goal, bb, seed=seed).plan(n, k))
     if progress:
+        result = run.result
         progress(
-            f"{result.nodes} nodes, {result.edges} edges, {float(np.median(times)):.2f} s "
-            f"(median of {len(times)})"
+            f"{result.nodes} nodes, {result.edges} edges, {run.runtime_s:.2f} s "
+            f"(median of {len(run.times)})"
         )
-    short = None
-    if shortcut and result.success:
-        short = shortcutting.run(result.path, bb, seed)
-        if progress:
-            progress(shortcutting.summary_line(short))
+    if shortcut:
+        run.shorten(bb, seed, progress)
     reference = None
     if reference_n is not None:
         if progress:
             progress(f"reference: n = {reference_n}, the same rule and seed ...")
-        reference = reference_plan(bb, reference_n, k_rule, seed)
+        reference = reference_plan(bb, reference_n, settings.k, seed)
         if progress:
             progress(
                 f"reference: k = {reference['k']}, cost {reference['cost']}, shortened "
                 f"{reference['shortcut_cost']}"
             )
-    return PlanarPlan(
-        Path(map_path), n, str(k_rule), k, seed, result, bb, short, list(times), reference
-    )
+    return PlanarPlan(Path(map_path), settings, k, run, bb, reference)
 
 
 def to_json(plan: PlanarPlan) -> dict:
-    """Content of ``prm.json``: the settings, the outcome, the path (radians), the k rule's
-    label in the writeup (``k_rule_tex``), and when computed the shortcut and the reference."""
-    result = plan.result
-    times = plan.runtime_s_repeats or [result.runtime_s]
+    """Content of ``prm.json``: the map and settings, the run (``planning_run.to_json``), the
+    k rule's label in the writeup (``k_rule_tex``), and when computed the reference."""
     return {
         "map": str(plan.map_path),
-        "n": plan.n,
-        "k_rule": plan.k_rule,
+        "n": plan.settings.n,
+        "k_rule": plan.settings.k,
         "k": plan.k,
-        "seed": plan.seed,
-        "success": result.success,
-        "cost": result.cost,
-        "nodes": result.nodes,
-        "edges": result.edges,
-        "runtime_s": float(np.median(times)),
-        "runtime": timing.summary(times),
-        "path": None if result.path is None else result.path.tolist(),
-        "k_rule_tex": rule_labels(plan.k_rule)["tex"],
-        **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),
+        "seed": plan.settings.seed,
+        **planning_run.to_json(plan.run),
+        "k_rule_tex": rule_labels(plan.settings.k)["tex"],
         **({} if plan.reference is None else {"reference": plan.reference}),
     }
 
@@ -138,7 +118,7 @@ def to_json(plan: PlanarPlan) -> dict:
 def draw(plan: PlanarPlan, out_dir, progress: Callable[[str], None] | None = None) -> list[Path]:
     """prm_path.png (the path's arm snapshots and trace) and prm_path.gif (the arm moving along
     it) in ``out_dir``; nothing without a path."""
-    path = plan.result.path
+    path = plan.run.result.path
     if path is None:
         return []
     from twoD import visualizer
@@ -156,3 +136,46 @@ def save(plan: PlanarPlan, out_dir, progress: Callable[[str], None] | None = Non
     """The figures of :func:`draw`, then prm.json (:func:`to_json`), in ``out_dir``."""
     figures = draw(plan, out_dir, progress)
     return [*figures, write_json(Path(out_dir) / "prm.json", to_json(plan))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py prm``, their defaults those of ``twoD.planning.PLANAR_PRM``."""
+    s = PLANAR_PRM
+    cli.option(parser, "--n", int, s.n, f"number of milestones (default {s.n})")
+    cli.k_option(parser, s.k)
+    cli.option(parser, "--seed", int, s.seed, f"seed of the milestones (default {s.seed})")
+    cli.shortcut_option(parser)
+    text = f"also plan on a denser roadmap of the same query (n = {REFERENCE_N})"
+    parser.add_argument("--reference", action="store_true", help=text)
+    cli.map_option(parser, MAP)
+
+
+def _edge_checks(args) -> float:
+    return args.n * resolve_k(args.k, max(int(args.n), 1), 4)
+
+
+BOUNDS = {
+    "prm": (
+        Bound("milestones n", 2e4, lambda a: a.n),
+        Bound("edge checks (n k)", 2e6, _edge_checks),
+    )
+}
+
+
+def main(args) -> int:
+    """PRM on the planar arm between the map's start and goal; PNG and GIF of the path."""
+    say = cli.progress("prm")
+    settings = PRMSettings(n=args.n, k=args.k, seed=args.seed)
+    reference = REFERENCE_N if args.reference else None
+    plan = compute(args.map, settings, say, args.shortcut, reference)
+    result = plan.run.result
+    if result.success:
+        say(f"path cost {result.cost:.4f} rad through {len(result.path)} configurations")
+    cli.done(*save(plan, args.out, progress=say))
+    if not result.success:
+        print("prm: no path found; try a larger --n or --k", file=sys.stderr)
+        return 1
+    return 0

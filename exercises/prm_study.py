@@ -24,12 +24,16 @@ from pathlib import Path
 
 import numpy as np
 
+import cli
 from exercises import timing
+from exercises.bounds import Bound
 from exercises.prm_analysis import analyse, rule_labels
 from outputs import write_json
+from twoD.environment import HERE
 from twoD.prm import K_RULE_DOC, K_RULES, PRMController, check_ns, resolve_k
 from twoD.prm_sweep import sweep_point
 
+MAP = HERE / "map_mp.json"
 NS = tuple(range(100, 701, 100))
 RULES = K_RULES
 TIMING_INCLUDES = (
@@ -251,3 +255,31 @@ def headline(study: PRMStudy, rule: str = "10logn", n: int = 700) -> str:
     median = median_cost(study.summary, rule, n)
     shown = "no path" if median is None else f"{median:.3f} rad"
     return f"median cost at n = {n}, {K_RULE_DOC.get(rule, f'k rule {rule}')}: {shown}"
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py prm-study``."""
+    cli.option(parser, "--seeds", int, 5, "number of seeds, 0.. (default 5)")
+    cli.map_option(parser, MAP)
+
+
+BOUNDS = {"prm-study": (Bound("seeds (about 10 s each)", 20, lambda a: a.seeds),)}
+
+
+def main(args) -> int:
+    """P1/P2: PRM path cost against n and against runtime, every k rule, several seeds."""
+    from twoD.building_blocks import BuildingBlocks2D
+    from twoD.environment import MapEnvironment
+
+    if args.seeds <= 0:
+        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
+    say = cli.progress("prm-study")
+    bb = BuildingBlocks2D(MapEnvironment(args.map))
+    study = compute(bb, seeds=range(args.seeds), progress=say)
+    written = save(study, args.out)
+    say(headline(study))
+    cli.done(*written)
+    return 0

@@ -61,6 +61,8 @@ import numpy as np  # noqa: E402
 from scipy.integrate import quad  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
+import cli  # noqa: E402
+from exercises.bounds import Bound  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD import checks  # noqa: E402
 
@@ -325,3 +327,23 @@ def to_json(study: SphereCoverStudy) -> dict:
 def save(study: SphereCoverStudy, out_dir) -> list[Path]:
     """The figure of :func:`draw`, then sphere_cover.json (:func:`to_json`), in ``out_dir``."""
     return [*draw(study, out_dir), write_json(Path(out_dir) / "sphere_cover.json", to_json(study))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py sphere-cover``."""
+    cli.option(parser, "--samples", int, 100_000, "random check points per k")
+    cli.option(parser, "--seed", int, 0, "seed of the checks")
+
+
+BOUNDS = {"sphere-cover": (Bound("check points per cover", 2e6, lambda a: a.samples),)}
+
+
+def main(args) -> int:
+    """Optimal covers of a cylindrical link by k = 1, 2, 5, 10 equal spheres, verified."""
+    print(f"sphere cover: k = 1, 2, 5, 10, {args.samples} check points each ...", flush=True)
+    study = compute(n_points=args.samples, seed=args.seed)
+    cli.done(*save(study, args.out))
+    return 0

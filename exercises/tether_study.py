@@ -24,7 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+import cli
 from exercises import timing
+from exercises.bounds import CEILING
 from outputs import write_json
 from twoD import tether
 from twoD.tether_planner import GH_MAX_NODES
@@ -245,3 +247,27 @@ def save(study: TetherStudy, out_dir, progress: Callable[[str], None] | None = N
     """The figures of :func:`draw`, then tether.json (:func:`to_json`), in ``out_dir``."""
     figures = draw(study, out_dir, progress)
     return [*figures, write_json(Path(out_dir) / "tether.json", to_json(study))]
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """The options of ``run.py tether``."""
+    cli.map_option(parser, EXAMPLE_MAP, "tether map JSON")
+    cli.option(parser, "--L", float, None, "cable length (default: the map's L)")
+    text = "second map, for sizes and times (default: 12 obstacles)"
+    cli.option(parser, "--many", cli.file_path, MANY_MAP, text)
+
+
+BOUNDS: dict = {}
+WHILE_RUNNING = {"tether": f"G_h nodes <= {GH_MAX_NODES:,} (checked while G_h is built)"}
+
+
+def main(args) -> int:
+    """Tethered robot: G_h and a query on a map (PNG, GIF), sizes and times on a second map."""
+    say = cli.progress("tether")
+    max_nodes = GH_MAX_NODES * (CEILING if args.force else 1)
+    study = compute(args.map, args.L, args.many, say, max_nodes)
+    cli.done(*save(study, args.out, progress=say))
+    return 0

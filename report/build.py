@@ -14,6 +14,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import cli
 from outputs import atomic_path, partial_dir
 from report.extract import EXTRACTORS, generate, write_numbers
 from report.values import Missing, Values
@@ -155,3 +156,25 @@ def _latexmk(work: Path, out_dir: Path) -> None:
         errors = [line for line in text.splitlines() if line.startswith(("!", "./"))]
         first = errors[0] if errors else f"latexmk exit status {run.returncode}"
         raise RuntimeError(f"LaTeX failed: {first} (log: {kept})")
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """``run.py report`` has no options of its own (the results are those in --out)."""
+
+
+def main(args) -> int:
+    """numbers.tex from the results in --out, and report.pdf when latexmk is installed."""
+    print(f"report: numbers and figures from {args.out}, compiling with latexmk ...", flush=True)
+    try:
+        numbers, pdf = build(args.out)
+    except RuntimeError as exc:  # LaTeX failed on the results in --out
+        raise ValueError(str(exc)) from None
+    cli.done(numbers)
+    if pdf is None:
+        print(f"report: latexmk not found; for the PDF: apt-get install {TEX_PACKAGES}")
+    else:
+        cli.done(pdf)
+    return 0

@@ -14,6 +14,7 @@ run, never a silently wrong PDF.
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections import defaultdict
 from collections.abc import Callable
@@ -21,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from exercises import registry
 from outputs import write_text
-from report import ur5e_values
 from report.prm_values import prm_values
 from report.schema import validate
 from report.values import (
@@ -241,24 +242,22 @@ def _prm_study(data, src: Source, v: Values) -> None:
     figure(v, "prmptwo", "prm_p2.png", src)
 
 
-# The reader of each result file: the file, the subcommand that writes it, its key prefix.
+# The reader of each result file: the file, the subcommand that writes it, its key prefix, and
+# the function that reads it, as ``exercises.registry`` names them.
 Extractor = Callable[[object, Source, Values], None]
-EXTRACTORS: dict[str, tuple[Source, Extractor]] = {
-    src.file: (src, fn)
-    for src, fn in (
-        (Source("ball_volume.json", "ball-volume", "ball"), _ball_volume),
-        (Source("tether.json", "tether", "tether"), _tether),
-        (Source("arm.json", "arm", "arm"), _arm),
-        (Source("prm.json", "prm --shortcut", "path"), _prm_path),
-        (Source("prm_study.json", "prm-study", "prm"), _prm_study),
-        (Source("sphere_cover.json", "sphere-cover", "cover"), ur5e_values.sphere_cover),
-        (Source("collision_demo.json", "collision-demo", "demo"), ur5e_values.collision_demo),
-        (Source("local_planner.json", "local-planner", "lp"), ur5e_values.local_planner),
-        (Source("ur5e_prm.json", "ur5e-prm --shortcut", "urprm"), ur5e_values.ur5e_prm),
-        (Source("ur5e_rrt.json", "ur5e-rrt --shortcut", "urrrt"), ur5e_values.ur5e_rrt),
-        (Source("inflation_study.json", "inflation-study", "inflation"), ur5e_values.inflation),
-    )
-}
+
+
+def _extractors() -> dict[str, tuple[Source, Extractor]]:
+    out = {}
+    for command in registry.WRITEUP:
+        module, function = command.extractor.split(":")
+        where = globals() if module == __name__ else vars(importlib.import_module(module))
+        source = Source(command.result, command.rerun, command.prefix)
+        out[command.result] = (source, where[function])
+    return out
+
+
+EXTRACTORS = _extractors()
 
 
 def generate(out_dir: Path, files: list[str] | None = None) -> Values:

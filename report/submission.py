@@ -5,9 +5,11 @@ from __future__ import annotations
 import os
 import stat
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
+import cli
 from outputs import atomic_path
 from report.build import TEX_PACKAGES
 
@@ -107,3 +109,24 @@ def read_pdf(out_dir: Path) -> bytes:
     if not content.startswith(PDF_MAGIC):
         raise ValueError(f"{pdf} is not a PDF (it starts with {content[:9]!r}): {how}")
     return content
+
+
+# --- the command line (``exercises.registry``) ----------------------------------------
+
+
+def arguments(parser, command: str) -> None:
+    """``run.py submission`` has no options of its own (the zip goes to --out)."""
+
+
+def main(args) -> int:
+    """A zip of the committed code and the PDF writeup."""
+    path, count, changes = pack(args.out)
+    print(f"submission: {count} committed files and report.pdf")
+    if changes:
+        print(
+            f"submission: warning: {len(changes)} uncommitted changes are not in the zip "
+            "(git status shows them); commit them first to include them",
+            file=sys.stderr,
+        )
+    cli.done(path)
+    return 0

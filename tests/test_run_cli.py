@@ -498,7 +498,7 @@ HOSTILE = [
     (["local-planner", "--resolutions", "1e-7"], "over the limit 1,000,000"),
     (["ball-volume", "--samples", "1000000000"], "Monte-Carlo samples per d"),
     (["sphere-cover", "--samples", "1000000000"], "check points per cover"),
-    (["prm-study", "--seeds", "1000"], "seeds \\(about 6 s each\\) = 1,000"),
+    (["prm-study", "--seeds", "1000"], "seeds \\(about 10 s each\\) = 1,000"),
     (["ur5e-prm", "--n", "100000", "--no-gif"], "milestones n = 100,000"),
     (["ur5e-rrt", "--max-iterations", "1000000000", "--no-gif"], "samples \\(--max-iterations\\)"),
     (["ur5e-rrt", "--max-iterations", "60000", "--no-gif"], "= 60,000, over the limit 50,000"),

@@ -1,5 +1,6 @@
-"""The planning interface: what a planner may ask of a robot (``PlanningSpace``), and what it
-answers (``PlanResult``).
+"""The planning interface: what a planner may ask of a robot (``PlanningSpace``), what it
+answers (``PlanResult``), and the planners' settings (``PRMSettings``, ``RRTSettings``: the one
+place of their defaults).
 
 The PRM (`twoD.prm`), the RRT (`twoD.rrt`) and the RRT's tree (`RRTTree`) know a robot only
 through ``PlanningSpace``; ``BuildingBlocks2D`` (the planar arm) and ``BuildingBlocks3D`` (the
@@ -12,6 +13,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
+
+from twoD import checks
 
 if TYPE_CHECKING:
     from RRTTree import RRTTree
@@ -93,3 +96,63 @@ class PlanResult:
     def success(self) -> bool:
         """Whether a path was found."""
         return self.path is not None
+
+
+@dataclass(frozen=True)
+class PRMSettings:
+    """What a PRM run is asked for: n milestones, each joined to its k nearest neighbours.
+
+    Attributes
+    ----------
+    n : int
+        Number of milestones (start and goal come on top), positive.
+    k : str
+        Neighbours: a k rule of ``twoD.k_rules`` ("5", "10", "logn", "10logn", "n/10", "kprm")
+        or a positive number, as text (rules use the natural logarithm and round up).
+    seed : int
+        Seed of the milestones.
+    """
+
+    n: int = 700
+    k: str = "10logn"
+    seed: int = 0
+
+    def __post_init__(self):
+        checks.positive_int(self.n, "n")
+        checks.integer(self.seed, "seed", 0)
+        if not isinstance(self.k, str) or not self.k:
+            raise ValueError(f"k must be a k rule or a number as text, got {checks.shown(self.k)}")
+
+
+@dataclass(frozen=True)
+class RRTSettings:
+    """What a goal-biased RRT run is asked for.
+
+    Attributes
+    ----------
+    p_bias : float
+        Goal bias, the probability in [0, 1] that a sample is the goal.
+    max_step : float
+        Largest extension, in the space's metric (weighted radians for the UR5e), positive.
+    max_iterations : int
+        Samples before the planner gives up, positive.
+    seed : int
+        Seed of the samples.
+    """
+
+    p_bias: float = 0.05
+    max_step: float = 0.5
+    max_iterations: int = 20000
+    seed: int = 0
+
+    def __post_init__(self):
+        checks.probability(self.p_bias, "p_bias")
+        checks.positive(self.max_step, "max_step")
+        checks.positive_int(self.max_iterations, "max_iterations")
+        checks.integer(self.seed, "seed", 0)
+
+
+# The planners' settings of the studies: the planar arm's example of 4.3 and the UR5e's PRM.
+PLANAR_PRM = PRMSettings()
+UR5E_PRM = PRMSettings(n=200, k="kprm")
+UR5E_RRT = RRTSettings()

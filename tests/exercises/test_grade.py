@@ -324,12 +324,9 @@ def test_a_submission_over_the_size_bound_is_refused_before_any_copy(tmp_path, c
 
     sub = make_submission(tmp_path / "sub")
     files = sum(1 for p in sub.rglob("*") if p.is_file())
-    small = (
-        bounds.Bound(
-            "files in the submission folder (copied)", 10, bounds.BOUNDS["grade"][0].amount
-        ),
-    )
-    monkeypatch.setitem(bounds.BOUNDS, "grade", small)
+    counted = grade.BOUNDS["grade"][0]
+    small = (bounds.Bound(counted.what, 10, counted.amount),)
+    monkeypatch.setitem(grade.BOUNDS, "grade", small)
     status = run.main(["grade", str(sub), "--out", str(tmp_path / "out")])
     _, err = capsys.readouterr()
     assert status == 2 and err.count("\n") == 1

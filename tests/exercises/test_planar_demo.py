@@ -6,6 +6,7 @@ import pytest
 
 from exercises import arm_check, planar_prm
 from twoD.environment import MapEnvironment
+from twoD.planning import PRMSettings
 from twoD.prm import PRMController
 
 
@@ -32,9 +33,9 @@ def test_arm_check_reasons_and_a_map_without_start(tmp_path):
 
 def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     lines = []
-    plan = planar_prm.compute(n=1, k_rule="1", progress=lines.append)
+    plan = planar_prm.compute(settings=PRMSettings(n=1, k="1"), progress=lines.append)
     assert lines[0] == "n = 1, k = 1 (rule 1), seed 0 ..." and len(lines) == 2
-    assert not plan.result.success
+    assert not plan.run.result.success
     written = planar_prm.save(plan, tmp_path)
     assert [p.name for p in written] == ["prm.json"]
     data = json.loads(written[0].read_text())
@@ -47,7 +48,8 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
 
 def test_the_reference_is_a_denser_plan_of_the_same_query_and_seed(tmp_path):
     lines = []
-    plan = planar_prm.compute(n=300, seed=1, progress=lines.append, reference_n=600)
+    settings = PRMSettings(n=300, seed=1)
+    plan = planar_prm.compute(settings=settings, progress=lines.append, reference_n=600)
     ref = plan.reference
     assert (ref["n"], ref["k"]) == (600, 64)  # k = ceil(10 ln 600)
     again = PRMController(plan.bb.env.start, plan.bb.env.goal, plan.bb, seed=1)
@@ -56,4 +58,4 @@ def test_the_reference_is_a_denser_plan_of_the_same_query_and_seed(tmp_path):
     assert lines[-2] == "reference: n = 600, the same rule and seed ..."
     data = planar_prm.to_json(plan)
     assert data["reference"] == ref and "shortcut" not in data
-    assert "reference" not in planar_prm.to_json(planar_prm.compute(n=300, seed=1))
+    assert "reference" not in planar_prm.to_json(planar_prm.compute(settings=settings))

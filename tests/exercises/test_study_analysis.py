@@ -8,6 +8,8 @@ import pytest
 from exercises import ball_volume as bv
 from exercises import inflation_study as inf
 from exercises import ur5e_planning as up
+from exercises.planning_run import PlanningRun
+from twoD.planning import PlanResult, PRMSettings, RRTSettings
 
 
 def made_up_inflation(false_negatives=((0, 1, 0), (0, 0, 0))) -> inf.InflationStudy:
@@ -46,17 +48,15 @@ def test_inflation_analysis_by_hand():
 def test_ur5e_straight_cost_is_the_planners_metric_by_hand():
     conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
     conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+    found = PlanResult(np.array([conf1, conf2]), 1.5, nodes=3, edges=2, runtime_s=1.0)
     plan = up.UR5ePlan(
         command="ur5e-prm",
         query=up.Query(env=1),
+        settings=PRMSettings(n=3, k="kprm"),
         start=conf1,
         goal=conf2,
-        settings={"n": 3, "k_rule": "kprm", "k": 2},
-        path=np.array([conf1, conf2]),
-        cost=1.5,
-        runtime_s=1.0,
-        nodes=3,
-        edges=2,
+        run=PlanningRun(found, [1.0]),
+        k=2,
     )
     data = up.to_json(plan)
     # sqrt(sum w_i dq_i^2) with the UR5e's weights 0.4, 0.3, 0.2, 0.1, 0.07, 0.05.
@@ -64,8 +64,11 @@ def test_ur5e_straight_cost_is_the_planners_metric_by_hand():
     assert data["straight_cost"] == pytest.approx(straight, rel=1e-12)
     assert data["detour_ratio"] == pytest.approx(1.5 / straight, rel=1e-12)
     assert data["k_rule_tex"] == r"$k$-PRM$^*$"
+    none = PlanResult(None, None, nodes=1, edges=0, runtime_s=1.0, iterations=9)
     lost = up.to_json(
-        up.UR5ePlan("ur5e-rrt", up.Query(env=1), conf1, conf2, {}, None, None, 1.0, 1, 0, 9)
+        up.UR5ePlan(
+            "ur5e-rrt", up.Query(env=1), RRTSettings(), conf1, conf2, PlanningRun(none, [1.0])
+        )
     )
     assert lost["detour_ratio"] is None and "k_rule_tex" not in lost
 

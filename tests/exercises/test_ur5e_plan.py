@@ -8,21 +8,23 @@ import pytest
 from exercises import timing
 from exercises import ur5e_planning as up
 from threeD.environment import QUERIES_DEG, query
+from twoD.planning import PRMSettings, RRTSettings
 
+RUN_KEYS = ["success", "cost", "nodes", "edges", "runtime_s", "runtime", "path"]
 PRM_KEYS = [
     "command", "env", "start", "goal", "n", "k_rule", "k", "seed", "edge_check", "resolution",
-    "success", "path_certified", "path", "cost", "runtime_s", "runtime", "nodes", "edges",
-    "k_rule_tex", "straight_cost", "detour_ratio",
+    "path_certified", *RUN_KEYS, "k_rule_tex", "straight_cost", "detour_ratio",
 ]  # fmt: skip
 RRT_KEYS = [
     "command", "env", "start", "goal", "p_bias", "max_step", "max_iterations", "seed",
-    "edge_check", "resolution", "success", "path_certified", "path", "cost", "runtime_s",
-    "runtime", "iterations", "nodes", "edges", "straight_cost", "detour_ratio",
+    "edge_check", "resolution", "path_certified", *RUN_KEYS[:4], "iterations", *RUN_KEYS[4:],
+    "straight_cost", "detour_ratio",
 ]  # fmt: skip
 
 
 def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
-    prm = up.compute_prm(up.Query(env=1), n=1, k_rule="1")  # one milestone: no way around the wall
+    # One milestone: no way around the wall.
+    prm = up.compute_prm(up.Query(env=1), PRMSettings(n=1, k="1"))
     assert prm.path is None and not prm.success
     data = up.to_json(prm)
     assert list(data) == PRM_KEYS
@@ -31,8 +33,9 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
     assert data["path_certified"] is None and data["resolution"] is None
     # A run without a path is timed once (no result reports its time).
     assert data["runtime"]["times_s"] == [data["runtime_s"]] and data["runtime"]["repeats"] == 1
-    rrt = up.compute_rrt(up.Query(env=1), max_iterations=1)
-    assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == rrt.nodes - 1
+    rrt = up.compute_rrt(up.Query(env=1), RRTSettings(max_iterations=1))
+    result = rrt.run.result
+    assert list(up.to_json(rrt)) == RRT_KEYS and up.to_json(rrt)["edges"] == result.nodes - 1
     assert up.draw(rrt, tmp_path) == []
     written = up.save(rrt, tmp_path)
     assert [p.name for p in written] == ["ur5e_rrt.json"]
@@ -41,11 +44,12 @@ def test_json_keys_of_each_planner_and_no_pictures_without_a_path(tmp_path):
 
 def test_the_query_is_the_environments_unless_given():
     start, goal = query(2)
-    plan = up.compute_rrt(up.Query(env=2), max_iterations=1)
+    plan = up.compute_rrt(up.Query(env=2), RRTSettings(max_iterations=1))
     np.testing.assert_array_equal(plan.start, start)
     np.testing.assert_array_equal(plan.goal, goal)
     swapped = up.compute_rrt(
-        up.Query(env=2, start_deg=QUERIES_DEG[2][1], goal_deg=QUERIES_DEG[2][0]), max_iterations=1
+        up.Query(env=2, start_deg=QUERIES_DEG[2][1], goal_deg=QUERIES_DEG[2][0]),
+        RRTSettings(max_iterations=1),
     )
     np.testing.assert_array_equal(swapped.start, goal)
     np.testing.assert_array_equal(swapped.goal, start)
@@ -53,13 +57,15 @@ def test_the_query_is_the_environments_unless_given():
 
 def test_progress_and_summary_line(monkeypatch):
     lines = []
-    plan = up.compute_prm(up.Query(env=0, seed=1), 60, "10", progress=lines.append)
+    settings = PRMSettings(n=60, k="10", seed=1)
+    plan = up.compute_prm(up.Query(env=0), settings, progress=lines.append)
     assert lines == ["env 0, n = 60, k = 10 (rule 10), seed 1 ..."]
     assert plan.success  # env 0 has no obstacles
     # A run with a path is repeated by the timing rule, and every repeat rebuilds the same
     # roadmap from the same seed (each repeat's path recorded here).
-    assert timing.MIN_REPEATS <= len(plan.runtime_s_repeats) <= timing.MAX_REPEATS
-    assert plan.runtime_s == pytest.approx(np.median(plan.runtime_s_repeats))
+    times = plan.run.times
+    assert timing.MIN_REPEATS <= len(times) <= timing.MAX_REPEATS
+    assert plan.run.runtime_s == pytest.approx(np.median(times))
     paths = []
     real_plan = up.PRMController.plan
 
@@ -69,12 +75,13 @@ def test_progress_and_summary_line(monkeypatch):
         return result
 
     monkeypatch.setattr(up.PRMController, "plan", recording)
-    again = up.compute_prm(up.Query(env=0, seed=1), 60, "10")
-    assert len(paths) == len(again.runtime_s_repeats) >= 2
+    again = up.compute_prm(up.Query(env=0), settings)
+    assert len(paths) == len(again.run.times) >= 2
     for path in paths:
         np.testing.assert_array_equal(path, plan.path)
+    result = plan.run.result
     assert up.summary_line(plan).startswith(
-        f"path cost {plan.cost:.4f} through {len(plan.path)} configurations, {plan.nodes} nodes"
+        f"path cost {result.cost:.4f} through {len(plan.path)} configurations, {result.nodes} nodes"
     )
 
 

@@ -22,7 +22,9 @@ import pytest
 import run
 from exercises import inflation_study as inf
 from exercises import prm_study, shortcutting, tether_study, timing, ur5e_planning
+from exercises.planning_run import PlanningRun
 from exercises.prm_analysis import rule_labels
+from twoD.planning import PlanResult, PRMSettings
 
 K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm": None}
 NS = list(range(100, 701, 100))
@@ -154,18 +156,16 @@ def ur5e_prm_standin() -> dict:
     """A UR5e PRM path conf1 -> (midpoint + 0.5) -> conf2 of cost 1.5, written by the study."""
     conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
     conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])
+    path = np.array([conf1, (conf1 + conf2) / 2 + 0.5, conf2])
+    found = PlanResult(path, 1.5, nodes=302, edges=3000, runtime_s=2.0)
     plan = ur5e_planning.UR5ePlan(
         command="ur5e-prm",
-        query=ur5e_planning.Query(env=1, seed=0, edge_check="local-planner", resolution=0.1),
+        query=ur5e_planning.Query(env=1, edge_check="local-planner", resolution=0.1),
+        settings=PRMSettings(n=300, k="kprm"),
         start=conf1,
         goal=conf2,
-        settings={"n": 300, "k_rule": "kprm", "k": 19},
-        path=np.array([conf1, (conf1 + conf2) / 2 + 0.5, conf2]),
-        cost=1.5,
-        runtime_s=2.0,
-        nodes=302,
-        edges=3000,
-        runtime_s_repeats=[2.0, 2.2],
+        run=PlanningRun(found, [2.0, 2.2]),
+        k=19,
     )
     data = ur5e_planning.to_json(plan)
     data["shortcut"] = shortcut_standin(1.5, 1.0, [conf1, conf2])

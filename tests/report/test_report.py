@@ -224,7 +224,9 @@ def test_submission_zips_the_committed_files_and_the_pdf(tmp_path):
     assert run.main(["submission", "--out", str(tmp_path)]) == 0
 
     def git(*args):
-        return subprocess.run(["git", *args], cwd=run.ROOT, capture_output=True, check=True).stdout
+        return subprocess.run(
+            ["git", *args], cwd=Path(run.__file__).resolve().parent, capture_output=True, check=True
+        ).stdout
 
     committed = set(git("ls-tree", "-r", "--name-only", "HEAD").decode().split())
     with zipfile.ZipFile(tmp_path / "submission.zip") as zf:

@@ -143,4 +143,11 @@ def test_the_report_imports_no_robot_module():
         names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
         names += [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module]
         robots = [m for m in names if m.split(".")[0] in ("twoD", "threeD", "exercises")]
+        # The list of subcommands is plain data (checked below), the one module it may read.
+        robots = [m for m in robots if m != "exercises.registry" and m != "exercises"]
         assert robots == [], f"{path.name} imports {robots}"
+    # What the report imports of exercises: the registry alone, which imports nothing else.
+    registry = (REPORT.parent / "exercises" / "registry.py").read_text(encoding="utf-8")
+    tree = ast.parse(registry)
+    imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
+    assert [getattr(n, "module", None) for n in imports] == ["__future__", "dataclasses"]
