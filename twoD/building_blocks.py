@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from twoD import checks, inspection
+from twoD import checks
 from twoD.course_map import as_map
-from twoD.edge_bounds import EdgeBounds, bisect_edges
+from twoD.edge_bounds import EdgeBounds
+from twoD.edge_checks import CertifiedEdges
 from twoD.environment import MapEnvironment
-from twoD.sampling import goal_biased_valid_sample, make_rng
+from twoD.inspection import InspectionBlocks
+from twoD.sampling import make_rng
 from twoD.segments import EdgeSet, chain_box_clearance, chain_self_tests, points_in_polygon
 
 LINK_LENGTHS = np.array([80.0, 70.0, 40.0, 40.0])  # map units
@@ -24,11 +26,9 @@ VIS_DIST = 60.0  # end-effector visibility distance, map units
 SELF_PAIRS = ((0, 2), (0, 3), (1, 3))
 
 # Batches are processed in chunks so that the work arrays stay in cache: FK and bounds over
-# FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK, the
-# bisection of edges over EDGE_CHUNK edges together.
+# FK_CHUNK configurations at a time, the (edges, N, links) obstacle tests over CHUNK.
 FK_CHUNK = 8192
 CHUNK = 4096
-EDGE_CHUNK = 32768
 
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
@@ -41,13 +41,7 @@ def wrap_angle(angle: np.ndarray) -> np.ndarray:
     return np.where(inside, angle, np.arctan2(np.sin(angle), np.cos(angle)))
 
 
-def _as_batch(q, dof: int, name: str = "q") -> tuple[np.ndarray, bool]:
-    """``q`` as a finite float (N, dof) array and whether it was one configuration
-    (``checks.configurations``)."""
-    return checks.configurations(q, dof, name)
-
-
-class BuildingBlocks2D:
+class BuildingBlocks2D(InspectionBlocks):
     """Distance, forward kinematics and validity of configurations and edges of the planar arm.
 
     Parameters
@@ -70,6 +64,10 @@ class BuildingBlocks2D:
     links : (4,) link lengths in map units.
     ee_fov, vis_dist : end-effector field of view (radians) and visibility distance (map units).
     edge_bounds : ``twoD.edge_bounds.EdgeBounds``, the motion bound behind certified edges.
+    certified_check : ``twoD.edge_checks.CertifiedEdges``, whole edges proven valid.
+    edge_check : the rule of ``edge_validity_checker`` (and so of the planners): by default
+        ``certified_check``; any object with its method ``valid(bb, a, b, records)`` may be
+        assigned, e.g. ``twoD.edge_checks.SampledEdges``.
 
     The obstacles are read from ``env`` again whenever ``env.load_obstacles`` has replaced them.
     """
@@ -88,7 +86,8 @@ class BuildingBlocks2D:
         self.metric_weights = np.ones(self.dof)
         self.ee_fov = EE_FOV
         self.vis_dist = VIS_DIST
-        self.max_depth = checks.integer(max_depth, "max_depth", 0)
+        self.certified_check = CertifiedEdges(max_depth=max_depth)
+        self.edge_check = self.certified_check
         scale = max(self.env.xlimit[1], self.env.ylimit[1], self.links.sum())
         self.tol = 1e-9 * scale  # map units; the contact tolerance of twoD.segments
         self._revision = None
@@ -132,7 +131,7 @@ class BuildingBlocks2D:
         None, ``run_PRM``'s answer when there is no path, has no cost: a ValueError."""
         if isinstance(path, (list, tuple, np.ndarray)) and len(path) == 0:
             return 0.0  # an empty list of configurations
-        path, _ = _as_batch(path, self.dof, "path")
+        path, _ = checks.configurations(path, self.dof, "path")
         if len(path) < 2:
             return 0.0
         return float(np.sum(self.compute_distance(path[1:], path[:-1])))
@@ -145,7 +144,7 @@ class BuildingBlocks2D:
         Row i is the end of link i, sum over k <= i of L_k (cos t_k, sin t_k) with absolute
         angle t_k = q_1 + ... + q_k; the last row is the end effector.
         """
-        batch, single = _as_batch(given_config, self.dof, "given_config")
+        batch, single = checks.configurations(given_config, self.dof, "given_config")
         pos = self._joints(batch)[0][:, 1:]
         return pos[0] if single else pos
 
@@ -171,7 +170,7 @@ class BuildingBlocks2D:
         (4,) -> float; (N, 4) -> (N,): the joint angles added up one by one with
         ``compute_link_angle``.
         """
-        batch, single = _as_batch(given_config, self.dof, "given_config")
+        batch, single = checks.configurations(given_config, self.dof, "given_config")
         angle = batch[:, 0]
         for i in range(1, self.dof):
             angle = self.compute_link_angle(angle, batch[:, i])
@@ -371,7 +370,7 @@ class BuildingBlocks2D:
         map (0 <= x <= WIDTH-1, 0 <= y <= HEIGHT-1; the map is convex, so the links are inside
         too); no link touching or crossing an obstacle; no self-collision (``validate_robot``).
         """
-        batch, single = _as_batch(config, self.dof, "config")
+        batch, single = checks.configurations(config, self.dof, "config")
         valid = self._valid(batch)
         return bool(valid[0]) if single else valid
 
@@ -379,7 +378,7 @@ class BuildingBlocks2D:
         """Why one (4,) configuration is invalid: a list drawn from 'joint limits',
         'out of bounds', 'obstacle', 'self-collision' (empty when valid)."""
         self._sync_obstacles()
-        batch, single = _as_batch(q, self.dof)
+        batch, single = checks.configurations(q, self.dof)
         if not single:
             raise ValueError(
                 f"q must be one configuration of shape ({self.dof},), got {np.shape(q)}"
@@ -404,96 +403,45 @@ class BuildingBlocks2D:
     def edge_validity_checker(self, config1, config2):
         """True where the whole straight joint-space segment config1 -> config2 is valid.
 
-        (4,), (4,) -> bool; (E, 4), (E, 4) -> (E,) bool. Both end points must be valid
-        (``config_validity_checker``), and every configuration between them is proven valid by
+        (4,), (4,) -> bool; (E, 4), (E, 4) -> (E,) bool, by the rule of ``edge_check``: by
+        default ``twoD.edge_checks.CertifiedEdges``, where both end points must be valid
+        (``config_validity_checker``) and every configuration between them is proven valid by
         an adaptive bisection with a certified motion bound, all edges together
         (``twoD.edge_bounds``, which states the bound, the clearances it is compared with and
-        the proof). A True answer is a proof; a False answer is a false positive only for an
-        edge that passes within about D / 2**max_depth of a collision (D: the motion bound of
-        the edge) or that leaves a configuration with a joint exactly on the map border.
+        the proof). A True answer is then a proof; a False answer is a false positive only for
+        an edge that passes within about D / 2**max_depth of a collision (D: the motion bound
+        of the edge) or that leaves a configuration with a joint exactly on the map border.
         """
         valid, _ = self.edge_check_steps(config1, config2)
         return bool(valid[0]) if np.ndim(config1) == 1 and np.ndim(config2) == 1 else valid
 
     def edge_check_steps(self, q1, q2, records=None) -> tuple[np.ndarray, np.ndarray]:
-        """``edge_validity_checker`` on (E, 4) batches, with the resolution it reached.
-
-        ``records``, optional: the rows of ``check_configs`` at q1 and at q2, (E, 17) each, for
-        end points known to be valid (they are then not checked again).
-
-        Returns valid (E,) bool and steps (E,) int: 2**d for the deepest bisection level d used
-        on each edge, so 1 / steps is the finest fraction of the edge between two checked
-        configurations.
-        """
-        a, _ = _as_batch(q1, self.dof, "q1")
-        b, _ = _as_batch(q2, self.dof, "q2")
+        """``edge_validity_checker`` on (E, 4) batches, with the resolution it reached: valid
+        (E,) bool and the ``edge_check``'s steps (E,) (certified: 2**d for the deepest
+        bisection level d used on each edge). ``records``, optional: the rows of
+        ``check_configs`` at q1 and at q2, for end points known to be valid."""
+        a, _ = checks.configurations(q1, self.dof, "q1")
+        b, _ = checks.configurations(q2, self.dof, "q2")
         if a.shape != b.shape:
             raise ValueError(f"q1 and q2 must have the same shape, got {a.shape} and {b.shape}")
-        if records is not None:
-            ra, rb = (np.asarray(r, dtype=float) for r in records)
-            width = (len(a), self.edge_bounds.columns)
-            if ra.shape != width or rb.shape != width:
-                raise ValueError(
-                    f"records must be two {width} arrays, got {ra.shape} and {rb.shape}"
-                )
-        ok = np.zeros(len(a), dtype=bool)
-        steps = np.ones(len(a), dtype=np.int64)
-        for lo in range(0, len(a), EDGE_CHUNK):
-            sl = slice(lo, lo + EDGE_CHUNK)  # bisection work grows with the number of edges
-            ends = None if records is None else (ra[sl], rb[sl])
-            ok[sl], steps[sl] = bisect_edges(
-                self.edge_bounds, self._valid_with_clearances, a[sl], b[sl], self.max_depth, ends
-            )
-        return ok, steps
+        return self.edge_check.valid(self, a, b, records)
+
+    @property
+    def max_depth(self) -> int:
+        """Halvings of an edge before the certified check rejects it."""
+        return self.certified_check.max_depth
 
     # --- the planners' records (``twoD.planning.PlanningSpace``) ---------------------------------
 
-    def check_configs(self, configs) -> tuple[np.ndarray, np.ndarray]:
+    def check_configs(self, configs, need=None) -> tuple[np.ndarray, np.ndarray]:
         """Validity (N,) of configurations (N, 4) [rad] and their clearance rows (N, 17), map
         units (NaN where invalid; columns of ``twoD.edge_bounds``): ``config_validity_checker``
-        with what ``check_edges`` reuses at an edge's end points."""
-        q, _ = _as_batch(configs, self.dof, "configs")
-        return self._valid_with_clearances(q)
+        with what ``check_edges`` reuses at an edge's end points. ``need``: the clearance
+        columns the bisection asks for at its midpoints (``_valid_with_clearances``)."""
+        q, _ = checks.configurations(configs, self.dof, "configs")
+        return self._valid_with_clearances(q, need)
 
     def check_edges(self, q1, q2, records1, records2) -> np.ndarray:
         """``edge_validity_checker`` of the edges q1[e] -> q2[e], (E, 4) each, between valid
         configurations whose ``check_configs`` rows are records1, records2 (E, 17)."""
         return self.edge_check_steps(q1, q2, (records1, records2))[0]
-
-    # --- the next homework's blocks: sampling and inspection (twoD.inspection) ----------------
-
-    def sample_random_config(self, goal_prob, goal) -> np.ndarray:
-        """``goal`` (4,) with probability ``goal_prob``, else a valid configuration uniform within
-        ``limits``, radians, from ``rng`` (``twoD.sampling.goal_biased_valid_sample``)."""
-        goal_prob = checks.probability(goal_prob, "goal_prob")
-        q = checks.vector(goal, "goal", self.dof)
-        return goal_biased_valid_sample(
-            self.rng, self.limits, goal_prob, q, self.config_validity_checker
-        )
-
-    def inspected_mask(self, config) -> np.ndarray:
-        """Which of ``env.inspection_points`` (P) the end effector inspects: (4,) -> (P,) bool,
-        (N, 4) -> (N, P) (``twoD.inspection.inspected_mask``)."""
-        return inspection.inspected_mask(self, config)
-
-    def get_inspected_points(self, config):
-        """The inspection points the end effector inspects, in the map's order: (4,) -> (M, 2);
-        (N, 4) -> a list of N such arrays (``twoD.inspection.inspected_points``)."""
-        return inspection.inspected_points(self, config)
-
-    def compute_angle_of_vector(self, vec):
-        """Direction of a vector (2,) -> float, or (N, 2) -> (N,), radians in [-pi, pi)."""
-        return inspection.angle_of_vector(vec)
-
-    def check_if_angle_in_range(self, angle, ee_range):
-        """Whether ``angle`` (radians; a number or (N,)) is on the field of view ``ee_range`` =
-        [start, end], the counterclockwise arc from start to end (ends included)."""
-        return inspection.angle_in_range(angle, ee_range)
-
-    def compute_union_of_points(self, points1, points2) -> np.ndarray:
-        """The distinct rows of two sets of points ((M, 2) or lists, may be empty), sorted."""
-        return inspection.union_of_points(points1, points2)
-
-    def compute_coverage(self, inspected_points) -> float:
-        """Share of ``env.inspection_points`` among ``inspected_points``, in [0, 1]."""
-        return inspection.coverage(inspected_points, self.env.inspection_points)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from twoD import checks
+from twoD.sampling import goal_biased_valid_sample
 
 # Candidate (end effector, point) pairs tested against all obstacle edges at once: bounds the
 # (pairs, edges) work arrays.
@@ -213,3 +214,45 @@ def coverage(inspected_points, all_points) -> float:
             f"inspected point ({x:g}, {y:g}) is not one of the map's inspection points"
         )
     return float(np.count_nonzero(match.any(axis=0)) / len(all_points))
+
+
+class InspectionBlocks:
+    """The next homework's blocks of ``BuildingBlocks2D`` (which inherits them): sampling with a
+    goal bias, and what the end effector inspects; thin calls of the functions above. They
+    read the arm's ``env``, ``dof``, ``limits``, ``rng`` and ``config_validity_checker``."""
+
+    def sample_random_config(self, goal_prob, goal) -> np.ndarray:
+        """``goal`` (4,) with probability ``goal_prob``, else a valid configuration uniform within
+        ``limits``, radians, from ``rng`` (``twoD.sampling.goal_biased_valid_sample``)."""
+        goal_prob = checks.probability(goal_prob, "goal_prob")
+        q = checks.vector(goal, "goal", self.dof)
+        return goal_biased_valid_sample(
+            self.rng, self.limits, goal_prob, q, self.config_validity_checker
+        )
+
+    def inspected_mask(self, config) -> np.ndarray:
+        """Which of ``env.inspection_points`` (P) the end effector inspects: (4,) -> (P,) bool,
+        (N, 4) -> (N, P) (``twoD.inspected_mask``)."""
+        return inspected_mask(self, config)
+
+    def get_inspected_points(self, config):
+        """The inspection points the end effector inspects, in the map's order: (4,) -> (M, 2);
+        (N, 4) -> a list of N such arrays (``twoD.inspected_points``)."""
+        return inspected_points(self, config)
+
+    def compute_angle_of_vector(self, vec):
+        """Direction of a vector (2,) -> float, or (N, 2) -> (N,), radians in [-pi, pi)."""
+        return angle_of_vector(vec)
+
+    def check_if_angle_in_range(self, angle, ee_range):
+        """Whether ``angle`` (radians; a number or (N,)) is on the field of view ``ee_range`` =
+        [start, end], the counterclockwise arc from start to end (ends included)."""
+        return angle_in_range(angle, ee_range)
+
+    def compute_union_of_points(self, points1, points2) -> np.ndarray:
+        """The distinct rows of two sets of points ((M, 2) or lists, may be empty), sorted."""
+        return union_of_points(points1, points2)
+
+    def compute_coverage(self, inspected_points) -> float:
+        """Share of ``env.inspection_points`` among ``inspected_points``, in [0, 1]."""
+        return coverage(inspected_points, self.env.inspection_points)

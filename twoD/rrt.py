@@ -22,9 +22,6 @@ from twoD.sampling import Sampler, goal_biased_sampler
 # Samples between two calls of the progress callback of RRTPlanner.plan.
 PROGRESS_EVERY = 1000
 
-# The RRT's result used to have a type of its own; it is the planners' one result type now.
-RRTResult = PlanResult
-
 
 class RRTPlanner:
     """Goal-biased RRT from ``start`` to ``goal`` in the planning space ``bb``.

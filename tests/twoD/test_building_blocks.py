@@ -18,16 +18,6 @@ PI = math.pi
 BB = BuildingBlocks2D(MapEnvironment())  # for property tests, which cannot take fixtures
 
 
-@pytest.fixture(scope="module")
-def env():
-    return MapEnvironment()
-
-
-@pytest.fixture(scope="module")
-def bb(env):
-    return BuildingBlocks2D(env)
-
-
 # --- slow exact reference: one configuration at a time, shapely objects ----------------------
 
 
@@ -744,3 +734,28 @@ def test_an_edge_whose_joint_leaves_the_top_or_right_border_in_the_middle_is_inv
     a, b = swing_through(direction, 49.9, 0.06, away, side)
     assert bb.compute_forward_kinematics(0.5 * (a + b))[1, axis] == pytest.approx(119.9)
     assert bb.edge_validity_checker(a, b) is True
+
+
+def test_the_edge_check_is_a_strategy_certified_by_default_sampled_on_request(bb):
+    # The certified check (the default) never accepts an edge that a sampled check at a fine
+    # resolution refuses; the sampled one counts the spec's local-planner configurations.
+    from twoD.edge_checks import CertifiedEdges, SampledEdges
+
+    rng = np.random.default_rng(15)
+    qa, qb = random_edges(bb, rng, 600)
+    assert isinstance(bb.edge_check, CertifiedEdges) and bb.edge_check is bb.certified_check
+    certified = bb.edge_validity_checker(qa, qb)
+    sampled = BuildingBlocks2D(bb.env)
+    sampled.edge_check = SampledEdges(resolution=0.005)
+    fine, counts = sampled.edge_check_steps(qa, qb)
+    assert not np.any(certified & ~fine)
+    assert certified.sum() >= 0.95 * fine.sum() and fine.sum() < len(qa)
+    lengths = np.linalg.norm(qb - qa, axis=1)
+    np.testing.assert_array_equal(counts, np.maximum(np.ceil(lengths / 0.005) + 1, 2))
+    # Through the ring: its middle collides, both checks see it; a coarse sampling does not.
+    a, b = np.array([[0.2, 0, 0, 0]]), np.array([[1.4, 0, 0, 0]])
+    assert not bb.edge_validity_checker(a, b)[0] and not sampled.edge_validity_checker(a, b)[0]
+    sampled.edge_check = SampledEdges(resolution=10.0)
+    assert sampled.edge_validity_checker(a, b)[0]  # two configurations only: blind between
+    with pytest.raises(ValueError, match="resolution"):
+        SampledEdges(resolution=0)

@@ -3,22 +3,10 @@
 import imageio.v3 as iio
 import matplotlib
 import numpy as np
-import pytest
 
 from twoD import visualizer
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import HERE, MapEnvironment
-
-
-@pytest.fixture(scope="module")
-def env():
-    return MapEnvironment()
-
-
-@pytest.fixture(scope="module")
-def bb(env):
-    return BuildingBlocks2D(env)
-
 
 PATH = np.array([[0.78, -0.78, 0.0, 0.0], [0.3, 0.2, 0.5, 0.4], [1.2, 0.2, 0.3, 0.5]])
 
