@@ -16,8 +16,6 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from pathlib import Path
 
 import networkx as nx
 import numpy as np
@@ -27,6 +25,7 @@ from twoD import checks
 from twoD.graph import roadmap_path
 from twoD.k_rules import SPEC_K_RULES, as_k
 from twoD.k_rules import positive_int as _positive_int
+from twoD.milestones import Milestones, SampleStream, draw
 from twoD.planning import PlanningSpace, PlanResult
 from twoD.sampling import make_rng
 
@@ -39,55 +38,8 @@ from twoD.k_rules import K_RULE_DOC, K_RULE_TABLE, K_RULES, KRule, resolve_k  # 
 EDGE_BATCH = 50_000
 # The most milestones one request samples: 10 million configurations, hundreds of MB.
 MAX_MILESTONES = 10_000_000
-# The batches of random configurations gen_coords draws: the first of this many, each next one
-# twice as large, up to SAMPLE_BATCH.
-FIRST_BATCH = 1024
-SAMPLE_BATCH = 200_000
 # Node ids of the query end points; milestones get ids 2, 3, ...
 START, GOAL = 0, 1
-
-
-@dataclass(frozen=True)
-class Milestones:
-    """Valid configurations and what the space recorded when it checked them.
-
-    Attributes
-    ----------
-    configs : (n, dof) array, radians.
-    records : (n, W) array or None: the rows of ``PlanningSpace.check_configs`` (for the planar
-        arm and the UR5e, the clearances their certified edge checks start from), None for a
-        space that keeps none.
-    """
-
-    configs: np.ndarray
-    records: np.ndarray | None = None
-
-    def __len__(self) -> int:
-        return len(self.configs)
-
-    def first(self, n: int) -> Milestones:
-        """The first n milestones."""
-        return self.rows(slice(0, n))
-
-    def rows(self, rows) -> Milestones:
-        """The milestones selected by ``rows`` (a slice, mask or index array)."""
-        return Milestones(self.configs[rows], _rows(self.records, rows))
-
-    @staticmethod
-    def concatenate(parts: Sequence[Milestones]) -> Milestones:
-        """The milestones of ``parts``, in order."""
-        records = None if parts[0].records is None else np.concatenate([p.records for p in parts])
-        return Milestones(np.concatenate([p.configs for p in parts]), records)
-
-
-@dataclass
-class SampleStream:
-    """What ``PRMController.sample`` carries from one call to the next of one stream: the valid
-    samples drawn but not handed out yet, and the number of batches drawn (the next batch's
-    size follows from it)."""
-
-    pool: Milestones | None = None
-    batches: int = 0
 
 
 class PRMController:
@@ -220,45 +172,16 @@ class PRMController:
         return self.sample(n).configs
 
     def sample(self, n, stream: SampleStream | None = None) -> Milestones:
-        """``gen_coords(n)`` with the records the space keeps for its edge checks.
-
-        Batches of a fixed sequence of sizes (``FIRST_BATCH``, doubling up to ``SAMPLE_BATCH``)
-        are drawn from the controller's generator and checked. With ``stream`` (a
-        ``SampleStream``) the valid configurations left over from one call begin the next,
-        checked again in case the map changed, and the batch sizes go on: the first n
-        milestones are then the same however they are asked for, 700 at once or 100 at a
-        time as the spec's TIP suggests (``sample_milestones``). Without one, the call starts
-        a stream of its own.
-        """
+        """``gen_coords(n)`` with the records the space keeps for its edge checks
+        (``twoD.milestones.draw``: with ``stream``, the first n milestones are the same however
+        they are asked for, 700 at once or 100 at a time as the spec's TIP suggests)."""
         n = _positive_int(n, "n")
         if n > MAX_MILESTONES:
             raise ValueError(f"n must be at most {MAX_MILESTONES:,} milestones, got {n:,}")
         limits = np.asarray(self.bb.limits, dtype=float)
         if limits.shape != (self.dof, 2) or not np.all(limits[:, 0] <= limits[:, 1]):
             raise ValueError(f"limits must be {self.dof} rows [low, high], got {limits.tolist()}")
-        stream = SampleStream() if stream is None else stream
-        parts = []
-        if stream.pool is not None and len(stream.pool):
-            valid, rows = self._check(stream.pool.configs)
-            parts.append(Milestones(stream.pool.configs[valid], _rows(rows, valid)))
-        have, drawn = sum(len(p) for p in parts), 0
-        max_draws = 1000 * n + 10**6
-        while have < n:
-            if drawn >= max_draws:
-                raise ValueError(
-                    f"only {have} of {n} valid configurations among {drawn} samples: "
-                    "the free space is (nearly) empty"
-                )
-            batch = min(FIRST_BATCH << min(stream.batches, 20), SAMPLE_BATCH)
-            stream.batches += 1
-            q = self.rng.uniform(limits[:, 0], limits[:, 1], size=(batch, self.dof))
-            valid, rows = self._check(q)
-            parts.append(Milestones(q[valid], _rows(rows, valid)))
-            have += int(valid.sum())
-            drawn += batch
-        drawn_all = Milestones.concatenate(parts)
-        stream.pool = drawn_all.rows(slice(n, None))
-        return drawn_all.rows(slice(0, n))
+        return draw(self.rng, limits, self._check, n, stream)
 
     def sample_milestones(self, ns: Sequence[int]) -> tuple[Milestones, np.ndarray]:
         """Milestones drawn in advance, as the spec's TIP suggests, in timed chunks ending at ns.
@@ -485,7 +408,7 @@ class PRMController:
         self, base_number=100, how_many_to_add=100, num_searches=7, out_dir=None
     ) -> dict:
         """The course's P1/P2 helper: PRM cost and runtime for each spec k rule and n, and their
-        figures.
+        figures (``twoD.prm_sweep.create_graph``).
 
         Runs ``sweep`` for n = base_number, base_number + how_many_to_add, ... (num_searches
         values; by default the spec's n = 100, 200, ..., 700) and the five k rules of the spec
@@ -503,29 +426,7 @@ class PRMController:
         """
         from twoD import prm_sweep
 
-        base_number = _positive_int(base_number, "base_number")
-        how_many_to_add = _positive_int(how_many_to_add, "how_many_to_add")
-        num_searches = _positive_int(num_searches, "num_searches")
-        if base_number + (num_searches - 1) * how_many_to_add > MAX_MILESTONES:
-            raise ValueError(
-                f"create_graph({base_number}, {how_many_to_add}, {num_searches}) would need more "
-                f"than {MAX_MILESTONES:,} milestones"
-            )
-        ns = [base_number + i * how_many_to_add for i in range(num_searches)]
-        runs = self.sweep(ns, SPEC_K_RULES)
-        for path in self._save_sweep_figures(runs, out_dir):
-            print(f"saved {path}")
-        return prm_sweep.by_rule(runs, SPEC_K_RULES)
-
-    def _save_sweep_figures(self, runs: list[dict], out_dir) -> list:
-        """P1 and P2 of ``sweep``'s runs (``twoD.prm_figures``) under timestamped names in
-        ``out_dir`` (default: the working directory); returns their paths."""
-        from outputs import timestamped_path
-        from twoD import prm_figures  # drawn with matplotlib: imported only here
-
-        folder = Path.cwd() if out_dir is None else Path(out_dir)
-        p1, p2 = (timestamped_path(folder, f"prm_{name}", ".png") for name in ("p1", "p2"))
-        return prm_figures.draw(runs, p1, p2)
+        return prm_sweep.create_graph(self, base_number, how_many_to_add, num_searches, out_dir)
 
 
 def check_ns(ns: Sequence[int]) -> list[int]:
@@ -534,11 +435,6 @@ def check_ns(ns: Sequence[int]) -> list[int]:
     if not ns or any(b <= a for a, b in itertools.pairwise(ns)):
         raise ValueError(f"ns must be increasing positive integers, got {ns}")
     return ns
-
-
-def _rows(records: np.ndarray | None, rows) -> np.ndarray | None:
-    """``records[rows]``, or None for a space without records."""
-    return None if records is None else records[rows]
 
 
 def _as_list(path: np.ndarray | None) -> list | None:

@@ -15,9 +15,10 @@ controller per repeat (a seed's milestones are the same however they are drawn,
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
-from twoD.k_rules import SPEC_K_RULES, resolve_k
-from twoD.prm import PRMController, check_ns
+from twoD.k_rules import SPEC_K_RULES, positive_int, resolve_k
+from twoD.prm import MAX_MILESTONES, PRMController, check_ns
 
 
 def sweep_point(
@@ -100,3 +101,28 @@ def by_rule(runs: list[dict], rules: Sequence = SPEC_K_RULES) -> dict:
         for key in ("n", "k", "cost", "runtime_s"):
             out[run["k_rule"]][key].append(run[key])
     return out
+
+
+def create_graph(prm: PRMController, base_number, how_many_to_add, num_searches, out_dir=None):
+    """``PRMController.create_graph``: the sweep of n = base_number, base_number +
+    how_many_to_add, ... (num_searches values) over the spec's five k rules on ``prm``'s
+    milestones, its P1 and P2 saved under timestamped names in ``out_dir`` (default: the working
+    directory, paths printed), and ``by_rule`` of its runs."""
+    from outputs import timestamped_path
+    from twoD import prm_figures  # drawn with matplotlib: imported only here
+
+    base_number = positive_int(base_number, "base_number")
+    how_many_to_add = positive_int(how_many_to_add, "how_many_to_add")
+    num_searches = positive_int(num_searches, "num_searches")
+    if base_number + (num_searches - 1) * how_many_to_add > MAX_MILESTONES:
+        raise ValueError(
+            f"create_graph({base_number}, {how_many_to_add}, {num_searches}) would need more "
+            f"than {MAX_MILESTONES:,} milestones"
+        )
+    ns = [base_number + i * how_many_to_add for i in range(num_searches)]
+    runs = sweep(prm, ns, SPEC_K_RULES)
+    folder = Path.cwd() if out_dir is None else Path(out_dir)
+    p1, p2 = (timestamped_path(folder, f"prm_{name}", ".png") for name in ("p1", "p2"))
+    for path in prm_figures.draw(runs, p1, p2):
+        print(f"saved {path}")
+    return by_rule(runs, SPEC_K_RULES)
