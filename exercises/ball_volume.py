@@ -52,6 +52,7 @@ from scipy.optimize import brentq  # noqa: E402
 from scipy.special import gamma as gamma_function  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD import checks  # noqa: E402
 
@@ -61,6 +62,7 @@ WARMUP_DIMENSIONS = (2, 9)
 WARMUP_EPS = 0.1
 WARMUP_OPTIONS = {"a": 0.01, "b": 0.10, "c": 0.20, "d": 0.60}
 SAMPLE_COUNTS = (10**3, 10**4, 10**5, 10**6)
+PRINT_WIDTH = 0.62  # of the text width: both figures are drawn at their print size
 
 
 def _check_dimension(d) -> np.ndarray:
@@ -271,58 +273,76 @@ def compute(
 
 
 def _draw_eta(study: BallVolumeStudy, path) -> Path:
-    """Plot eta_d(eps) against d, one curve per eps, with the Monte-Carlo estimates (95 % bars)."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    with figure_saved(fig, path, dpi=150):
-        for i, e in enumerate(study.eps):
-            (line,) = ax.plot(study.d, study.eta[i], "-", label=rf"formula, $\varepsilon$ = {e:g}")
-            ax.errorbar(
-                study.d,
-                study.mc_eta[i],
-                yerr=1.96 * study.mc_stderr[i],
-                fmt="o",
-                mfc="none",
-                color=line.get_color(),
-                capsize=3,
-                label=rf"Monte Carlo, $\varepsilon$ = {e:g}",
-            )
-        ax.set_xlabel("dimension d")
-        ax.set_ylabel(r"$\eta_d(\varepsilon)$")
-        ax.set_title(
-            rf"Volume within $\varepsilon$ of the unit ball's surface "
-            f"(MC: {study.n_samples:,} samples per d)",
-            fontsize=10,
+    """Plot eta_d(eps) against d, one curve per eps, with the Monte-Carlo estimates (markers),
+    and under it each estimate's deviation from the formula in standard errors, with the band
+    of +-1.96 (95 %) shaded."""
+    with plt.rc_context(print_size.RC):
+        fig, (top, bottom) = plt.subplots(
+            2,
+            1,
+            figsize=(print_size.width(PRINT_WIDTH), 3.7),
+            sharex=True,
+            gridspec_kw={"height_ratios": [2.6, 1]},
         )
-        ax.set_ylim(0, 1)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, ncol=2)
-        fig.tight_layout()
+        with figure_saved(fig, path, dpi=200):
+            z = (study.mc_eta - study.eta) / np.maximum(study.mc_stderr, 1e-300)
+            markers = ("o", "s", "^", "D")
+            for i, e in enumerate(study.eps):
+                colour, marker = f"C{i}", markers[i % len(markers)]
+                top.plot(study.d, study.eta[i], "-", color=colour, lw=1.4)
+                top.plot(study.d, study.mc_eta[i], marker, color=colour, ms=4.5, mfc="none",
+                         mew=1.0)  # fmt: skip
+                # Each curve named above its right end, where the curves are far apart.
+                top.annotate(rf"$\varepsilon$ = {e:g}", (study.d[-1], study.eta[i, -1]),
+                             xytext=(-4, 5), textcoords="offset points", ha="right",
+                             va="bottom", color=colour)  # fmt: skip
+                dodge = (i - (len(study.eps) - 1) / 2) * 0.16
+                bottom.plot(study.d + dodge, z[i], marker, color=colour, ms=3.5)
+            top.plot([], [], "-", color="0.3", lw=1.4, label="formula")
+            top.plot([], [], "o", color="0.3", ms=4.5, mfc="none",
+                     label=f"Monte Carlo, {study.n_samples:,} per d")  # fmt: skip
+            top.set_ylabel(r"$\eta_d(\varepsilon)$")
+            top.set_ylim(0, 1)
+            top.grid(alpha=0.3)
+            top.legend(loc="upper left", handlelength=1.6, handletextpad=0.5)
+            bound = max(3.0, float(np.ceil(np.abs(z).max() * 2) / 2))
+            bottom.axhspan(-1.96, 1.96, color="0.88", lw=0, zorder=0)
+            bottom.axhline(0.0, color="0.4", lw=0.8, zorder=1)
+            bottom.text(1.0, 1.96, "95 % ", transform=bottom.get_yaxis_transform(), ha="right",
+                        va="bottom", fontsize=print_size.SMALL, color="0.3")  # fmt: skip
+            bottom.set_ylim(-bound, bound)
+            bottom.set_yticks([-2, 0, 2])
+            bottom.set_ylabel("MC $-$ formula\n(std. errors)")
+            bottom.set_xlabel("dimension d")
+            bottom.set_xticks(study.d)
+            bottom.grid(alpha=0.3, axis="x")
+            fig.tight_layout(h_pad=0.4)
+            fig.align_ylabels()
     return Path(path)
 
 
 def _draw_connection(study: BallVolumeStudy, path) -> Path:
     """Plot the PRM* radius against d for several n, with the half-volume shell thickness."""
     c = study.connection
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    with figure_saved(fig, path, dpi=150):
-        for n in c["n"]:
-            exponent = int(round(np.log10(n)))
-            ax.plot(
-                study.d,
-                c["prm_star_radius"][str(n)],
-                "o-",
-                label=rf"PRM$^*$ radius $r_n$, $n = 10^{{{exponent}}}$",
-            )
-        ax.plot(study.d, c["shell_thickness_50"], "k--", label="shell holding 50 % of the volume")
-        ax.plot(study.d, c["shell_thickness_90"], "k:", label="shell holding 90 % of the volume")
-        ax.axhline(1.0, color="gray", lw=0.8)
-        ax.set_yscale("log")
-        ax.set_xlabel("dimension d")
-        ax.set_ylabel("length (unit-ball radii)")
-        ax.set_title(r"PRM$^*$ radius $\gamma^*(\log n/n)^{1/d}$, free space = unit ball")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
+    with plt.rc_context(print_size.RC):
+        fig, ax = plt.subplots(figsize=(print_size.width(PRINT_WIDTH), 3.3))
+        with figure_saved(fig, path, dpi=200):
+            for n in c["n"]:
+                exponent = int(round(np.log10(n)))
+                ax.plot(study.d, c["prm_star_radius"][str(n)], "o-", ms=3.5,
+                        label=rf"$r_n$, $n = 10^{{{exponent}}}$")  # fmt: skip
+            ax.plot(study.d, c["shell_thickness_50"], "k--", label="shell holding 50 %")
+            ax.plot(study.d, c["shell_thickness_90"], "k:", label="shell holding 90 %")
+            ax.axhline(1.0, color="gray", lw=0.8)
+            ax.set_yscale("log")
+            ax.set_xlabel("dimension d")
+            ax.set_ylabel("length (unit-ball radii)")
+            ax.set_title(r"PRM$^*$ radius $\gamma^*(\log n/n)^{1/d}$, free space = unit ball")
+            ax.grid(alpha=0.3, which="both")
+            fig.tight_layout(rect=(0, 0.12, 1, 1))
+            handles, labels = ax.get_legend_handles_labels()
+            fig.legend(handles, labels, loc="lower center", ncol=3, frameon=False,
+                       handlelength=1.8, columnspacing=1.0)  # fmt: skip
     return Path(path)
 
 
