@@ -10,22 +10,28 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved, save_gif  # noqa: E402
 from twoD.tether import TetherPlanner, TetherQuery  # noqa: E402
 
 START_COLOUR, TARGET_COLOUR, PATH_COLOUR, CABLE_COLOUR = "tab:blue", "tab:green", "k", "tab:orange"
+RETRACT_COLOUR, RAY_COLOUR = "tab:red", "0.4"
+PRINT_WIDTH = 0.55  # of the text width: the PNG is drawn at its print size
 
 
 def _scene(ax, planner: TetherPlanner, xlim, ylim) -> None:
     """Obstacles with their numbers (the letters of words), reference rays and the base."""
     for i, (pts, ref) in enumerate(zip(planner.obstacles, planner.refs, strict=True)):
-        ax.fill(pts[:, 0], pts[:, 1], color="0.75", ec="0.35", lw=0.8, zorder=1)
-        ax.plot([ref[0], ref[0]], [ref[1], ylim[1]], ls=":", lw=0.8, color="tab:red", zorder=2)
-        ax.annotate(str(i + 1), ref, ha="center", va="top", fontsize=7, color="tab:red")
-    ax.plot(*planner.base, marker="s", ms=7, color="tab:purple", zorder=6, label="base $p_b$")
+        ax.fill(pts[:, 0], pts[:, 1], color="0.8", ec="0.35", lw=0.8, zorder=1)
+        ax.plot([ref[0], ref[0]], [ref[1], ylim[1]], ls=":", lw=0.8, color=RAY_COLOUR, zorder=2)
+        ax.annotate(str(i + 1), ref, ha="center", va="top", fontsize=print_size.SMALL,
+                    color=RAY_COLOUR, zorder=2)  # fmt: skip
+    ax.plot(*planner.base, marker="s", ms=6, color="tab:purple", ls="none", zorder=6)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
     ax.set_aspect("equal")
+    ax.set_xlabel("x (map units)")
+    ax.set_ylabel("y (map units)")
 
 
 def _limits(planner: TetherPlanner, bounds, extra) -> tuple[tuple, tuple]:
@@ -41,35 +47,65 @@ def _word(word) -> str:
     return "(" + ", ".join(f"{x:+d}" for x in word) + ")"
 
 
+def _length(points: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
+def motion_parts(result: TetherQuery) -> tuple[np.ndarray, np.ndarray]:
+    """The robot's motion in its two parts, (a, 2) and (b, 2) points in map units: the
+    retraction back along the start cable (``path[: retract + 1]``; a single point when there is
+    none) and the taut path from its end to p_t."""
+    if not result.reachable:
+        raise ValueError(f"an unreachable query has no motion: {result.reason}")
+    return result.path[: result.retract + 1], result.path[result.retract :]
+
+
 def draw_tether_query(
     planner: TetherPlanner, result: TetherQuery, path: str | Path, bounds=None
 ) -> Path:
     """Save a PNG of a query: obstacles, rays, base, start cable, robot path, target cable.
 
-    ``bounds`` is ((xmin, xmax), (ymin, ymax)) in map units, or None to fit the scene.
+    The motion's two parts (``motion_parts``) are drawn apart: the retraction solid in
+    ``RETRACT_COLOUR`` on the start cable (drawn wide and light under it), the taut path to p_t
+    dashed in ``PATH_COLOUR``; the legend gives each cable's word and length and each part's
+    length. ``bounds`` is ((xmin, xmax), (ymin, ymax)) in map units, or None to fit the scene.
+    The figure is drawn at its print size (``PRINT_WIDTH`` of the text width).
     """
     xlim, ylim = _limits(planner, bounds, [result.start_cable])
-    fig, ax = plt.subplots(figsize=(6.4, 6.4))
-    with figure_saved(fig, path, dpi=120, bbox_inches="tight"):
-        _scene(ax, planner, xlim, ylim)
-        s = result.start
-        ax.plot(*s.cable.T, color=START_COLOUR, lw=2, zorder=3,
-                label=f"start cable {_word(s.word)}, {s.length:.1f}")  # fmt: skip
-        if result.reachable:
-            t = result.target
-            ax.plot(*t.cable.T, color=TARGET_COLOUR, lw=2, zorder=3,
-                    label=f"target cable {_word(t.word)}, {t.length:.1f}")  # fmt: skip
-            back = result.path[: result.retract + 1]
-            ax.plot(*result.path.T, color=PATH_COLOUR, lw=1.6, ls="--", zorder=4,
-                    label=f"robot path, {result.length:.1f}")  # fmt: skip
-            if result.retract:
-                ax.plot(*back.T, color=PATH_COLOUR, lw=3.5, alpha=0.35, zorder=4,
-                        label="retraction along the cable")  # fmt: skip
-        ax.plot(*result.p_s, "o", color=START_COLOUR, ms=7, zorder=6, label="$p_s$")
-        ax.plot(*result.p_t, "*", color=TARGET_COLOUR, ms=11, zorder=6, label="$p_t$")
-        verdict = "" if result.reachable else " (unreachable)"
-        ax.set_title(f"Tethered robot, L = {planner.L:g}{verdict}")
-        ax.legend(loc="best", fontsize=7, framealpha=0.9)
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(PRINT_WIDTH)
+        fig, ax = plt.subplots(figsize=(width, width + 0.95), layout="constrained")
+        with figure_saved(fig, path, dpi=200):
+            _scene(ax, planner, xlim, ylim)
+            s = result.start
+            ax.plot(*s.cable.T, color=START_COLOUR, lw=4.0, alpha=0.45, zorder=3,
+                    solid_capstyle="round",
+                    label=f"start cable {_word(s.word)}, {s.length:.1f}")  # fmt: skip
+            if result.reachable:
+                t = result.target
+                ax.plot(*t.cable.T, color=TARGET_COLOUR, lw=2, zorder=3,
+                        label=f"target cable {_word(t.word)}, {t.length:.1f}")  # fmt: skip
+                back, onward = motion_parts(result)
+                if len(back) > 1:
+                    label = f"motion, 1: retraction along the start cable, {_length(back):.1f}"
+                    ax.plot(*back.T, color=RETRACT_COLOUR, lw=1.8, zorder=5, label=label)
+                ax.plot(*onward.T, color=PATH_COLOUR, lw=1.5, ls=(0, (4, 2)), zorder=4,
+                        label=f"motion{', 2' if len(back) > 1 else ''}: taut path to $p_t$, "
+                        f"{_length(onward):.1f}")  # fmt: skip
+            ax.plot(*result.p_s, "o", color=START_COLOUR, ms=6, zorder=6)
+            ax.plot(*result.p_t, "*", color=TARGET_COLOUR, ms=10, zorder=6)
+            for point, name in ((planner.base, "$p_b$"), (result.p_s, "$p_s$"),
+                                (result.p_t, "$p_t$")):  # fmt: skip
+                right = point[0] > xlim[0] + 0.85 * (xlim[1] - xlim[0])  # label on its left
+                ax.annotate(name, point, xytext=(-4 if right else 4, 4), zorder=7,
+                            textcoords="offset points", ha="right" if right else "left",
+                            fontsize=print_size.FONT)  # fmt: skip
+            if result.reachable:
+                title = f"L = {planner.L:g}; motion {result.length:.1f} (map units)"
+            else:
+                title = f"L = {planner.L:g}: $p_t$ unreachable"
+            ax.set_title(title)
+            fig.legend(loc="outside lower center", frameon=False, handlelength=2.4)
     return Path(path)
 
 
