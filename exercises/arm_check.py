@@ -1,8 +1,9 @@
 """Is one configuration of the planar arm valid, and if not why (spec 4.2): verdict, JSON, PNG.
 
 The configuration is four joint angles in radians, the map's START when none is given
-(twoD/map_mp.json by default). The reasons are those of
-``BuildingBlocks2D.invalidity_reasons``: joint limits, out of bounds, obstacle, self-collision.
+(twoD/map_mp.json by default). The reasons are those of ``BuildingBlocks2D.invalidity_reasons``:
+joint limits, out of bounds, obstacle, self-collision. The picture shows the configuration with
+the map's START and GOAL.
 """
 
 from __future__ import annotations
@@ -36,6 +37,10 @@ class ArmCheck:
         Positions of the joints after the base and of the end effector, map units.
     bb : BuildingBlocks2D
         The arm on its map (for the picture).
+    shown : list of dict
+        The configurations the picture draws, each {"name", "q_rad", "valid", "reasons"}: the
+        map's START and GOAL (those it has) and ``q`` when it is neither, named "checked"
+        (the one that is ``q`` gets " (checked)" after its name).
     """
 
     map_path: Path
@@ -43,6 +48,7 @@ class ArmCheck:
     reasons: list[str]
     joints: np.ndarray
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
+    shown: list[dict] = field(default_factory=list)
 
     @property
     def valid(self) -> bool:
@@ -67,12 +73,35 @@ def compute(q=None, map_path=MAP) -> ArmCheck:
         q = env.start.tolist()
     bb = BuildingBlocks2D(env)
     return ArmCheck(
-        Path(map_path), q, bb.invalidity_reasons(q), bb.compute_forward_kinematics(q), bb
+        Path(map_path),
+        q,
+        bb.invalidity_reasons(q),
+        bb.compute_forward_kinematics(q),
+        bb,
+        shown_configurations(bb, env, q),
     )
 
 
+def shown_configurations(bb: BuildingBlocks2D, env: MapEnvironment, q: list) -> list[dict]:
+    """The configurations of the picture (``ArmCheck.shown``) and their verdicts."""
+    named = [(name, ends) for name, ends in (("START", env.start), ("GOAL", env.goal))]
+    named = [(name, ends.tolist()) for name, ends in named if ends is not None]
+    if not any(ends == q for _, ends in named):
+        named.append(("checked", q))
+    return [
+        {
+            "name": name + (" (checked)" if name != "checked" and ends == q else ""),
+            "q_rad": ends,
+            "valid": not (reasons := bb.invalidity_reasons(ends)),
+            "reasons": reasons,
+        }
+        for name, ends in named
+    ]
+
+
 def to_json(check: ArmCheck) -> dict:
-    """Content of ``arm.json``: the map, the configuration, the verdict, the joints, the PNG."""
+    """Content of ``arm.json``: the map, the configuration, the verdict, the joints, the PNG
+    and the configurations it shows with their verdicts (``ArmCheck.shown``)."""
     return {
         "map": str(check.map_path),
         "q_rad": check.q,
@@ -80,17 +109,24 @@ def to_json(check: ArmCheck) -> dict:
         "reasons": check.reasons,
         "joints": check.joints.tolist(),
         "file": "arm.png",
+        "shown": check.shown,
     }
 
 
 def draw(check: ArmCheck, out_dir) -> list[Path]:
-    """arm.png in ``out_dir``: the map and the arm, titled with the angles and the verdict."""
+    """arm.png in ``out_dir``: the map and the arm at each configuration of ``check.shown``
+    (the map's START and GOAL, and the checked one), each named with its angles and verdict."""
     from twoD import visualizer
 
-    shown = ", ".join(f"{v:.3f}" for v in check.q)
+    def label(row):
+        angles = ", ".join(f"{v:.2f}" for v in row["q_rad"])
+        verdict = "valid" if row["valid"] else "invalid: " + ", ".join(row["reasons"])
+        return f"{row['name']} [{angles}]: {verdict}"
+
     png = Path(out_dir) / "arm.png"
     bb = check.bb
-    return [visualizer.plot_arm(bb.env, bb, check.q, png, title=f"q = [{shown}]: {check.verdict}")]
+    arms = [(label(row), row["q_rad"]) for row in check.shown]
+    return [visualizer.plot_arms(bb.env, bb, arms, png)]
 
 
 def save(check: ArmCheck, out_dir) -> list[Path]:

@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle, Wedge  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved, save_figure, save_gif, timestamped_path  # noqa: E402
 
 PYPLOT = plt  # the module, for methods whose argument ``plt`` may be None
@@ -120,6 +121,44 @@ def plot_arm(env, bb, q, out_png: str | os.PathLike, title: str | None = None) -
     return Path(out_png)
 
 
+ARM_STYLES = (("tab:green", "o"), ("tab:red", "*"), ("tab:purple", "D"))  # colour, end marker
+ARMS_WIDTH = 0.5  # of the text width: ``plot_arms`` and ``plot_path`` draw at their print size
+
+
+def plot_arms(env, bb, arms, out_png: str | os.PathLike, title: str | None = None) -> Path:
+    """Save a PNG of the map with the arm at several configurations, told apart by colour and
+    by the marker of the end effector (``ARM_STYLES`` in turn), named in a legend under the map.
+
+    ``arms`` is a sequence of (label, q (4,) [rad]); the first is drawn on top. The figure is
+    drawn at its print size (``ARMS_WIDTH`` of the text width). Returns the PNG's path.
+    """
+    arms = list(arms)
+    if not 1 <= len(arms) <= len(ARM_STYLES):
+        raise ValueError(f"arms must hold 1 to {len(ARM_STYLES)} configurations, got {len(arms)}")
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(ARMS_WIDTH)
+        height = width - 0.05 + 0.17 * len(arms) + 0.2 * bool(title)  # a legend row per arm
+        fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
+        with figure_saved(fig, out_png, dpi=200):
+            draw_map(ax, env)
+            ax.set_xlabel("x (map units)")
+            ax.set_ylabel("y (map units)")
+            for i, (label, q) in reversed(list(enumerate(arms))):
+                colour, marker = ARM_STYLES[i]
+                pts = arm_points(bb, q)
+                z = 5 + 2 * (len(arms) - i)  # the first on top
+                ax.plot(pts[:, 0], pts[:, 1], "-", color=colour, lw=2.2, alpha=0.9, zorder=z)
+                ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color="black", ms=3, zorder=z + 1)
+                ax.plot(pts[-1, 0], pts[-1, 1], marker, color=colour, mec="black", mew=0.6,
+                        ms=9 if marker == "*" else 6, zorder=z + 1, label=label)  # fmt: skip
+            handles, labels = ax.get_legend_handles_labels()
+            fig.legend(handles[::-1], labels[::-1], loc="outside lower center", frameon=False,
+                       handlelength=1.2)  # fmt: skip
+            if title:
+                ax.set_title(title)
+    return Path(out_png)
+
+
 def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
     """A (m, 4) path on ``ax``: the end effector's trace (``color``) and arm snapshots along
     the path (light to dark, the start and goal drawn fully; none if ``snapshots`` is 0)."""
@@ -137,8 +176,11 @@ def draw_path(ax, bb, path, snapshots: int = 8, color=TRACE_COLOR) -> None:
         draw_arm(ax, bb, dense[idx], color=cmap(frac), alpha=1.0 if ends else 0.45, lw=2.5)
 
 
-def draw_ends(ax, bb, path) -> None:
-    """Mark the end effector at the path's start (circle) and goal (star), with a legend;
+def draw_ends(
+    ax, bb, path, marker_size: float = 15, font_size: float = 11, legend: bool = True
+) -> None:
+    """Mark the end effector at the path's start (circle) and goal (star), ``marker_size``
+    points, named in ``font_size`` bold and, with ``legend``, in a legend at the upper right;
     nothing for an empty path."""
     if len(path) == 0:
         return
@@ -147,10 +189,11 @@ def draw_ends(ax, bb, path) -> None:
         (ends[0, -1], "o", "tab:green", "start"),
         (ends[1, -1], "*", "tab:red", "goal"),
     ):
-        ax.plot(x, y, marker, ms=15, mfc=colour, mec="black", zorder=9, label=name)
-        ax.annotate(name, (x, y), xytext=(8, 8), textcoords="offset points", fontsize=11,
+        ax.plot(x, y, marker, ms=marker_size, mfc=colour, mec="black", zorder=9, label=name)
+        ax.annotate(name, (x, y), xytext=(8, 8), textcoords="offset points", fontsize=font_size,
                     fontweight="bold", zorder=9)  # fmt: skip
-    ax.legend(loc="upper right", fontsize=10)
+    if legend:
+        ax.legend(loc="upper right", fontsize=10)
 
 
 def plan_rows(plan, dof: int) -> tuple[np.ndarray, bool]:
@@ -172,14 +215,20 @@ def plan_rows(plan, dof: int) -> tuple[np.ndarray, bool]:
 def plot_path(env, bb, path, out_png: str | os.PathLike, snapshots: int = 8) -> Path:
     """Save a PNG of a (m, 4) path: the map, arm snapshots along the path (light to dark, the
     start and goal drawn fully), the end effector's trace and its start and goal marked;
-    return its path."""
+    drawn at its print size (``ARMS_WIDTH`` of the text width). Returns its path."""
     path = np.atleast_2d(np.asarray(path, dtype=float))
-    fig, ax = plt.subplots(figsize=(6, 6))
-    with figure_saved(fig, out_png, dpi=130, bbox_inches="tight"):
-        draw_map(ax, env)
-        draw_path(ax, bb, path, snapshots)
-        draw_ends(ax, bb, path)
-        ax.set_title(f"path of {len(path)} configurations, cost {bb.compute_path_cost(path):.3f}")
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(ARMS_WIDTH)
+        fig, ax = plt.subplots(figsize=(width, width + 0.3), layout="constrained")
+        with figure_saved(fig, out_png, dpi=200):
+            draw_map(ax, env)
+            ax.set_xlabel("x (map units)")
+            ax.set_ylabel("y (map units)")
+            draw_path(ax, bb, path, snapshots)
+            draw_ends(ax, bb, path, marker_size=10, font_size=print_size.FONT, legend=False)
+            fig.legend(loc="outside lower center", ncol=3, frameon=False)
+            cost = bb.compute_path_cost(path)
+            ax.set_title(f"path of {len(path)} configurations, cost {cost:.3f} rad")
     return Path(out_png)
 
 

@@ -16,18 +16,33 @@ def test_arm_check_defaults_to_the_maps_start(tmp_path):
     written = arm_check.save(check, tmp_path)
     assert [p.name for p in written] == ["arm.png", "arm.json"]
     data = json.loads(written[1].read_text())
-    assert list(data) == ["map", "q_rad", "valid", "reasons", "joints", "file"]
+    assert list(data) == ["map", "q_rad", "valid", "reasons", "joints", "file", "shown"]
     assert data == arm_check.to_json(check) and data["map"] == str(arm_check.MAP)
+    # The picture shows the map's START (the checked configuration) and GOAL, both valid.
+    assert data["shown"] == [
+        {"name": "START (checked)", "q_rad": [0.78, -0.78, 0.0, 0.0], "valid": True, "reasons": []},
+        {"name": "GOAL", "q_rad": [0.8, 0.8, 0.3, 0.5], "valid": True, "reasons": []},
+    ]
 
 
 def test_arm_check_reasons_and_a_map_without_start(tmp_path):
     check = arm_check.compute([0.78, 0, 0, 0])
     assert check.verdict == "invalid: obstacle" and not check.valid
+    # Neither START nor GOAL: the picture shows it third, with its reasons.
+    assert [row["name"] for row in check.shown] == ["START", "GOAL", "checked"]
+    assert check.shown[2] == {
+        "name": "checked",
+        "q_rad": [0.78, 0, 0, 0],
+        "valid": False,
+        "reasons": ["obstacle"],
+    }
     bare = tmp_path / "bare.json"
     bare.write_text('{"WIDTH": 300, "HEIGHT": 300, "OBSTACLES": []}')
     with pytest.raises(ValueError, match="the map has no START"):
         arm_check.compute(map_path=bare)
-    assert arm_check.compute([0.5, 0, 0, 0], bare).valid
+    bare_check = arm_check.compute([0.5, 0, 0, 0], bare)
+    assert bare_check.valid
+    assert [row["name"] for row in bare_check.shown] == ["checked"]  # no START, no GOAL
 
 
 def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
