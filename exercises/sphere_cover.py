@@ -61,10 +61,12 @@ import numpy as np  # noqa: E402
 from scipy.integrate import quad  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved, write_json  # noqa: E402
 from twoD import checks  # noqa: E402
 
 LENGTH = 10.0  # cylinder length in units of its radius r
+PRINT_WIDTH = 0.85  # of the text width: the figure is drawn at its print size
 SPHERE_COUNTS = (1, 2, 5, 10)
 CYLINDER_VOLUME = np.pi * LENGTH  # pi r^2 * 10 r, in units of r^3
 
@@ -271,11 +273,26 @@ def compute(
 
 def draw(study: SphereCoverStudy, out_dir) -> list[Path]:
     """sphere_cover.png in ``out_dir``: a side view (plane y = 0) of each cover, the cylinder's
-    section and the spheres' great circles."""
+    section and the spheres' great circles; drawn at its print size (``PRINT_WIDTH`` of the
+    text width)."""
     path = Path(out_dir) / "sphere_cover.png"
-    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5))
-    with figure_saved(fig, path, dpi=150):
-        _draw_covers(fig, axes, study.covers)
+    covers = study.covers
+    rows = [covers[i : i + 2] for i in range(0, len(covers), 2)]
+    # Each row as tall as its largest sphere: every panel at one scale.
+    heights = [2 * max(res.radius for res in row) + 0.6 for row in rows]
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(PRINT_WIDTH)
+        panel = (width - 0.9) / 2 / (LENGTH + 1.6)  # inches per unit of r
+        fig, axes = plt.subplots(
+            len(rows),
+            2,
+            figsize=(width, panel * sum(heights) + 0.75 * len(rows) + 0.3),
+            gridspec_kw={"height_ratios": heights},
+            squeeze=False,
+            layout="constrained",
+        )
+        with figure_saved(fig, path, dpi=200):
+            _draw_covers(fig, axes, covers)
     return [path]
 
 
@@ -284,21 +301,21 @@ def _draw_covers(fig, axes, results: list[CoverResult]) -> None:
         ax.add_patch(plt.Rectangle((0, -1), LENGTH, 2, color="tab:gray", alpha=0.5, lw=0))
         for c in res.centres:
             ax.add_patch(plt.Circle((c[0], c[2]), res.radius, fill=False, color="tab:blue"))
-            ax.plot(c[0], c[2], "+", color="tab:blue")
+            ax.plot(c[0], c[2], "+", color="tab:blue", ms=4)
         ax.set_xlim(-0.8, LENGTH + 0.8)
         ax.set_ylim(-res.radius - 0.3, res.radius + 0.3)
         ax.set_aspect("equal")
         ax.set_title(
-            f"k = {res.k}: R = {res.radius:.4f} r, excess volume = "
-            f"{res.excess_volume_ratio_exact:.4g} cylinder volumes",
-            fontsize=9,
+            f"k = {res.k}: R = {res.radius:.4f} r\n"
+            f"excess volume {res.excess_volume_ratio_exact:.4g} $V_{{cyl}}$"
         )
         ax.set_xlabel("x / r")
         ax.set_ylabel("z / r")
     for ax in axes.ravel()[len(results) :]:
         ax.set_visible(False)
-    fig.suptitle("Covering a cylinder (radius r, length 10 r) with k equal spheres")
-    fig.tight_layout()
+    fig.suptitle(
+        "Covering a cylinder (radius r, length 10 r, volume $V_{cyl}$) with k equal spheres"
+    )
 
 
 def to_json(study: SphereCoverStudy) -> dict:
