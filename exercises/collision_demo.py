@@ -28,6 +28,9 @@ CASES = [
     ("env1_free", [1.9, -1.2, 1.4, -1.8, -1.5708, 0.0], 1, 1.0),
     ("env1_wall", [0.872665, -1.413717, 1.666789, -1.832596, -1.570796, -0.174533], 1, 1.0),
 ]
+# The snapshots shown together, each pair drawn at one scale (one box of axis limits).
+TOGETHER = (("inflation_1", "inflation_3"), ("self_free", "self_collision"),
+            ("env1_free", "env1_wall"))  # fmt: skip
 
 
 @dataclass
@@ -136,13 +139,48 @@ def verdict_json(verdict: Verdict) -> dict:
     }
 
 
-def draw_verdict(verdict: Verdict, out_dir) -> Path:
-    """The snapshot of the verdict's configuration, ``out_dir / verdict.file``."""
+def contacts(verdict: Verdict) -> dict:
+    """``threeD.contacts.sphere_contacts`` of the verdict's configuration: the spheres in
+    collision and the least gap to the obstacles, by the building blocks' rules."""
+    from threeD.contacts import sphere_contacts
+
+    bb = verdict.bb
+    return sphere_contacts(bb.transform, bb.checker, bb.possible_link_collisions, verdict.conf)
+
+
+def scene(verdict: Verdict):
+    """The verdict's ``threeD.scene.Scene``: its colliding spheres marked, its least gap to
+    the obstacles drawn when it clears them."""
+    from threeD.scene import arm_scene
+
+    bb = verdict.bb
+    return arm_scene(bb.transform, bb.env, verdict.conf, contacts(verdict))
+
+
+def draw_verdict(verdict: Verdict, out_dir, limits=None) -> Path:
+    """The snapshot of the verdict's configuration, ``out_dir / verdict.file``, its colliding
+    spheres marked (``contacts``); ``limits`` ((x0, x1), (y0, y1), (z0, z1)) [m] sets the
+    drawn box, by default the one that fits the arm and obstacles."""
     from threeD import visualizer
 
     bb = verdict.bb
     path = Path(out_dir) / verdict.file
-    return visualizer.save_snapshot(path, bb.transform, bb.env, verdict.conf, verdict.title)
+    return visualizer.save_snapshot(
+        path, bb.transform, bb.env, verdict.conf, verdict.title, limits=limits,
+        contacts=contacts(verdict),
+    )  # fmt: skip
+
+
+def shared_limits(verdicts: list[Verdict]) -> tuple:
+    """One box of axis limits [m] that holds the scenes of all ``verdicts`` (``scene``)."""
+    from threeD.scene import Scene, scene_limits
+
+    together = Scene()
+    for verdict in verdicts:
+        shown = scene(verdict)
+        for centres, radii in zip(shown.centres, shown.radii, strict=True):
+            together.add_spheres(centres, radii, "gray")
+    return scene_limits(together)
 
 
 def save_verdict(verdict: Verdict, out_dir) -> list[Path]:
@@ -198,8 +236,16 @@ def to_json(demo: CollisionDemo) -> dict:
 
 
 def draw(demo: CollisionDemo, out_dir) -> list[Path]:
-    """The snapshot of every example, ``collision_<name>.png`` in ``out_dir``."""
-    return [draw_verdict(verdict, out_dir) for verdict in demo.snapshots]
+    """The snapshot of every example, ``collision_<name>.png`` in ``out_dir``; the examples of
+    one group of ``TOGETHER`` share one box of axis limits (``shared_limits``)."""
+    by_name = {v.name: v for v in demo.snapshots}
+    limits = {}
+    for group in TOGETHER:
+        present = [by_name[name] for name in group if name in by_name]
+        if present:
+            box = shared_limits(present)
+            limits.update({v.name: box for v in present})
+    return [draw_verdict(v, out_dir, limits.get(v.name)) for v in demo.snapshots]
 
 
 def save(demo: CollisionDemo, out_dir) -> list[Path]:

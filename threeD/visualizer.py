@@ -13,6 +13,7 @@ if not __package__:  # imported as a plain module from inside threeD/, as the co
 
     _flat.adopt(__name__)
 
+import re
 from pathlib import Path
 
 import matplotlib
@@ -23,12 +24,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved, save_gif, timestamped_path  # noqa: E402
 from threeD.building_blocks import BuildingBlocks3D  # noqa: E402
 from threeD.kinematics import Transform, UR5e_PARAMS, as_conf_batch  # noqa: E402
 from threeD.scene import (  # noqa: E402, F401  (Scene and render are part of this module's face)
     BEHIND_VIEW,
     LABEL_SIZE,
+    TICK_SIZE,
     TITLE_SIZE,
     TOP_VIEW,
     VIEW,
@@ -37,56 +40,109 @@ from threeD.scene import (  # noqa: E402, F401  (Scene and render are part of th
     arm_scene,
     draw_scene,
     link_label,
+    projection_plane,
     render,
+    render_projection,
     scene_limits,
 )
 
-SNAPSHOT_DPI = 150
-KEY_FRAME_FONT = 1.2  # key frames print at a page's width, four panels in a row
+SNAPSHOT_DPI = 200
+SNAPSHOT_WIDTH = 0.72  # of the text width: the snapshots are drawn at their print size
+SNAPSHOT_FONT = print_size.SMALL / TICK_SIZE  # render's font scale: ticks of 8 pt
+KEY_FRAMES_WIDTH = 1.0  # of the text width: the key frames are drawn at their print size
 
 
-def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT_DPI):
-    """Write a PNG of ``scene``: two views side by side, a legend of the colours below: a
-    perspective and, among obstacles (which may hide links behind them), the perspective from
-    the opposite side, else the view from above. Returns the path."""
-    fig = plt.figure(figsize=(8.2, 4.7))
-    limits = scene_limits(scene)
-    other = (BEHIND_VIEW, "from behind") if "obstacle" in scene.legend else (TOP_VIEW, "from above")
-    with figure_saved(fig, path, dpi=dpi):
-        for i, (view, name) in enumerate(((VIEW, "perspective"), other)):
-            ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-            render(ax, scene, name, view, limits)
-            ax.patch.set_alpha(0.0)  # neither view's background hides the other's labels
-            if view is TOP_VIEW:
-                ax.set_zticks([])
-                ax.set_zlabel("")
-                ax.yaxis.labelpad = 10  # clear of the tick labels
-        if title:
-            fig.suptitle(title, fontsize=TITLE_SIZE + 1)
-        add_legend(fig, scene.legend)
-        fig.subplots_adjust(left=0.0, right=0.95, bottom=0.12, top=0.9, wspace=0.12)
+def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT_DPI, limits=None):
+    """Write a PNG of ``scene``: a perspective and an orthographic view side by side, a
+    legend of the colours below. The orthographic view (``projection_plane``) looks along a
+    wall of obstacles, where the gap between the arm and the wall shows, else down from
+    above; it marks ``scene.gaps``, whose labels follow the title. Both views share
+    ``limits`` ((x0, x1), (y0, y1), (z0, z1)) [m], by default ``scene_limits(scene)``; pass
+    one box to several pictures to draw them at one scale. Drawn at its print size
+    (``SNAPSHOT_WIDTH`` of the text width). Returns the path."""
+    limits = scene_limits(scene) if limits is None else limits
+    title = "; ".join([*([title] if title else []), *(label for _, _, label in scene.gaps)])
+    lines = wrap_title(title, 76)
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(SNAPSHOT_WIDTH)
+        head, body = 0.17 * len(lines) + 0.08, 2.75
+        height = head + body
+        fig = plt.figure(figsize=(width, height))
+        with figure_saved(fig, path, dpi=dpi):
+            # Left the perspective, its tick labels clear of the foot; right the orthographic
+            # view over the legend.
+            box = [0.0, 0.55 / height, 0.53, (body - 0.5) / height]
+            ax = fig.add_axes(box, projection="3d")
+            render(ax, scene, None, VIEW, limits, font_scale=SNAPSHOT_FONT)
+            ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=0.95)  # room for the labels
+            _ticks_clear_of_the_corner(ax, limits)
+            flat = fig.add_axes([0.62, 1.3 / height, 0.25, (body - 1.6) / height])
+            render_projection(flat, scene, projection_plane(scene), limits)
+            for axis in (flat.xaxis, flat.yaxis):
+                axis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+            flat.yaxis.tick_right()  # clear of the perspective's z labels
+            flat.yaxis.set_label_position("right")
+            if lines:
+                fig.suptitle("\n".join(lines), y=1 - 0.04 / height, va="top")
+            add_legend(fig, scene.legend, columns=2, fontsize=print_size.SMALL,
+                       loc="lower left", bbox_to_anchor=(0.57, 0.0))  # fmt: skip
     return path
 
 
-def save_snapshot(path, transform, env, conf, title: str | None = None, dpi: int = SNAPSHOT_DPI):
-    """Write a PNG of the arm at ``conf`` (6,) [rad] in ``env``: perspective and top views.
+def _ticks_clear_of_the_corner(ax, limits, share: float = 0.3) -> None:
+    """At most three ticks per axis of the 3-D axes ``ax`` (drawn in ``VIEW``), none of x or y
+    in the ``share`` of the axis next to the corner nearest the viewer (x high, y low), where
+    the two axes' tick labels would run into each other; the x label clear of its ticks."""
+    locator = matplotlib.ticker.MaxNLocator(3)
+    (x0, x1), (y0, y1), (z0, z1) = limits
+    ax.set_xticks([t for t in locator.tick_values(x0, x1) if x0 <= t <= x1 - share * (x1 - x0)])
+    ax.set_yticks([t for t in locator.tick_values(y0, y1) if y0 + share * (y1 - y0) <= t <= y1])
+    ax.set_zticks([t for t in locator.tick_values(z0, z1) if z0 <= t <= z1])
+    ax.xaxis.labelpad = 7
 
-    Returns the path.
+
+def wrap_title(title: str, width: int) -> list[str]:
+    """``title`` in lines of at most ``width`` characters where it can, broken only after
+    "; ", ", " or "(" (so that no link's name is split)."""
+    lines: list[str] = []
+    for piece in re.split(r"(?<=[;,(]) ", title) if title else []:
+        if lines and len(lines[-1]) + 1 + len(piece) <= width:
+            lines[-1] += " " + piece
+        else:
+            lines.append(piece)
+    return lines
+
+
+def save_snapshot(
+    path,
+    transform,
+    env,
+    conf,
+    title: str | None = None,
+    dpi: int = SNAPSHOT_DPI,
+    limits=None,
+    contacts: dict | None = None,
+):
+    """Write a PNG of the arm at ``conf`` (6,) [rad] in ``env``: perspective and orthographic
+    views (``save_views``, with its ``limits``); ``contacts``
+    (``threeD.contacts.sphere_contacts`` of ``conf``) marks the colliding spheres and the
+    least gap to the obstacles. Returns the path.
     """
-    return save_views(path, arm_scene(transform, env, conf), title, dpi)
+    scene = arm_scene(transform, env, conf, contacts)
+    return save_views(path, scene, title, dpi, limits)
 
 
 def save_key_frames(
-    path, transform, env, conf_path, title: str | None = None, frames: int = 4, dpi: int = 150
+    path, transform, env, conf_path, title: str | None = None, frames: int = 4, dpi: int = 200
 ):
     """Write a PNG of the arm at ``frames`` configurations evenly spaced (by joint-space arc
-    length) along ``conf_path`` (m, 6) [rad], in one row with a legend of the colours below,
-    lettered for a page-wide print; return the path."""
+    length) along ``conf_path`` (m, 6) [rad], in one row at one scale (the first panel's axes
+    labelled, the others' the same), a legend of the colours below; drawn at its print size
+    (``KEY_FRAMES_WIDTH`` of the text width). Returns the path."""
     dense = interpolate_path(conf_path, 0.02)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
     picks = np.minimum(np.searchsorted(arc, np.linspace(0, arc[-1], frames)), len(dense) - 1)
     cols = len(picks)
-    rows = 1
     scenes = [arm_scene(transform, env, dense[j]) for j in picks]
     # One zoomed box for every frame: the union of what the frames show.
     together = Scene()
@@ -94,21 +150,33 @@ def save_key_frames(
         for centres, radii in zip(scene.centres, scene.radii, strict=True):
             together.add_spheres(centres, radii, "gray")
     limits = scene_limits(together)
-    fig = plt.figure(figsize=(3.5 * cols, 4.3))
-    with figure_saved(fig, path, dpi=dpi):
-        legend = {}
-        for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
-            ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
-            share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
-            render(ax, scene, f"{share:.0%} of the way", limits=limits, font_scale=KEY_FRAME_FONT)
-            ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.0)  # room for the labels
-            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-                axis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
-            legend.update(scene.legend)
-        if title:
-            fig.suptitle(title, fontsize=KEY_FRAME_FONT * (TITLE_SIZE + 1))
-        add_legend(fig, legend, fontsize=KEY_FRAME_FONT * LABEL_SIZE)
-        fig.subplots_adjust(left=0.01, right=0.96, bottom=0.17, top=0.85, wspace=0.2)
+    with plt.rc_context(print_size.RC):
+        width = print_size.width(KEY_FRAMES_WIDTH)
+        fig = plt.figure(figsize=(width, 2.3))
+        with figure_saved(fig, path, dpi=dpi):
+            legend = {}
+            for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
+                ax = fig.add_subplot(1, cols, i + 1, projection="3d")
+                share = arc[j] / arc[-1] if arc[-1] > 0 else 0.0
+                render(ax, scene, f"{share:.0%} of the way", limits=limits,
+                       font_scale=SNAPSHOT_FONT)  # fmt: skip
+                ax.title.set_fontsize(print_size.FONT)
+                ax.patch.set_alpha(0.0)  # no panel's background hides its neighbour's labels
+                ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.05)
+                _ticks_clear_of_the_corner(ax, limits)
+                # Axis names in the title, the first panel's ticks for every panel (one box).
+                ax.set_xlabel("")
+                ax.set_ylabel("")
+                ax.set_zlabel("")
+                if i:
+                    ax.set_xticklabels([])
+                    ax.set_yticklabels([])
+                    ax.set_zticklabels([])
+                legend.update(scene.legend)
+            note = "x, y, z in m, the first frame's ticks for all"
+            fig.suptitle(f"{title} ({note})" if title else note)
+            add_legend(fig, legend, fontsize=print_size.SMALL)
+            fig.subplots_adjust(left=0.01, right=0.99, bottom=0.17, top=0.88, wspace=0.22)
     return path
 
 
