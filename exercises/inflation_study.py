@@ -37,6 +37,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+import print_size  # noqa: E402
 from exercises import timing  # noqa: E402
 from exercises.inflation_bound import F_MIN, cover_analysis  # noqa: E402
 from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samples, re-exported)
@@ -63,6 +64,7 @@ TIMING_INCLUDES = (
     "unit's repeats"
 )
 ENVS = (0, 1)
+PRINT_WIDTH = 1.0  # of the text width: the figure is drawn at its print size
 TOOL_LENGTH = 0.135  # metres, the gripper
 
 
@@ -217,44 +219,84 @@ def compute(
     )
 
 
+def link_radii(factor) -> dict[str, np.ndarray]:
+    """The sphere radius [m] of each link at inflation ``factor`` (scalar or array): the link's
+    minimum radius (``UR5e_PARAMS.min_sphere_radius``) times the factor."""
+    from threeD.kinematics import UR5e_PARAMS
+
+    base = UR5e_PARAMS().min_sphere_radius
+    return {link: r * np.asarray(factor, dtype=float) for link, r in base.items()}
+
+
+def radius_rows() -> list[tuple[str, float]]:
+    """The links grouped by their minimum sphere radius, largest first: (names, radius [m])."""
+    from threeD.kinematics import UR5e_PARAMS
+    from threeD.scene import link_label
+
+    groups: dict[float, list[str]] = {}
+    for link, r in UR5e_PARAMS().min_sphere_radius.items():
+        groups.setdefault(r, []).append(link_label(link))
+    return [(", ".join(names), r) for r, names in sorted(groups.items(), reverse=True)]
+
+
 def draw(study: InflationStudy, out_dir) -> list[Path]:
-    """inflation_study.png in ``out_dir``, three panels against the factor, both environments
-    in each: the checking time (median, bars min-max of the repeats), the false positives in %
-    of the samples free at factor 1.0, and the false negatives (counts), with the factors from
-    which ``exercises.inflation_bound`` rules them out shaded."""
+    """inflation_study.png in ``out_dir``, three panels against the inflation factor, both
+    environments in each: the checking time (median, bars min-max of the repeats), the false
+    positives in % of the samples free at factor 1.0, and the false negatives (counts), with
+    the factors from which ``exercises.inflation_bound`` rules them out shaded. Each panel's
+    top axis gives the sphere radius of the links at the factor (``radius_rows``, one row of
+    tick labels per radius group). Drawn at its print size (``PRINT_WIDTH`` of the text
+    width)."""
     path = Path(out_dir) / "inflation_study.png"
-    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.9))
     markers = ("o", "s", "^", "D")
-    with figure_saved(fig, path, dpi=150):
-        t_ax, fp_ax, fn_ax = axes
-        for i, env in enumerate(study.envs):
-            style = {"marker": markers[i % 4], "color": f"C{i}", "label": f"env {env.env_idx}"}
-            times = [1e3 * np.asarray(t) for t in env.time_s_repeats]
-            med = 1e3 * np.asarray(env.time_s)
-            bars = np.array([med - [t.min() for t in times], [t.max() for t in times] - med])
-            t_ax.errorbar(env.factor, med, yerr=bars, capsize=3, **style)
-            free = max(study.n_samples - int(env.in_collision[0]), 1)
-            fp_ax.plot(env.factor, 100 * env.false_positives / free, **style)
-            fn_ax.plot(env.factor, env.false_negatives, **style)
-        t_ax.set_ylabel(f"time to check {study.n_samples:,} samples (ms)", fontsize=10)
-        t_ax.set_title("checking time (median, min-max)", fontsize=11)
-        t_ax.set_ylim(bottom=0)
-        fp_ax.set_ylabel("% of the samples free at factor 1.0", fontsize=10)
-        fp_ax.set_title("false positives", fontsize=11)
-        fp_ax.set_ylim(0, 105)
-        fn_ax.set_ylabel("samples", fontsize=10)
-        fn_ax.set_title("false negatives (none if shaded)", fontsize=11)
-        top = max(1, max(int(e.false_negatives.max()) for e in study.envs))
-        fn_ax.set_ylim(-0.05 * top, 1.15 * top)
-        fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-        fmax = max(float(e.factor.max()) for e in study.envs)
-        fn_ax.axvspan(F_MIN, fmax + 0.05, color="0.9", zorder=0)
-        for ax in axes:
-            ax.set_xlabel("inflation factor f", fontsize=10)
-            ax.tick_params(labelsize=9)
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=9)
-        fig.tight_layout()
+    rows = radius_rows()
+    with plt.rc_context(print_size.RC):
+        fig, axes = plt.subplots(
+            1, 3, figsize=(print_size.width(PRINT_WIDTH), 3.3), layout="constrained"
+        )
+        with figure_saved(fig, path, dpi=200):
+            t_ax, fp_ax, fn_ax = axes
+            for i, env in enumerate(study.envs):
+                style = {"marker": markers[i % 4], "color": f"C{i}", "label": f"env {env.env_idx}",
+                         "ms": 4, "lw": 1.2}  # fmt: skip
+                times = [1e3 * np.asarray(t) for t in env.time_s_repeats]
+                med = 1e3 * np.asarray(env.time_s)
+                bars = np.array([med - [t.min() for t in times], [t.max() for t in times] - med])
+                t_ax.errorbar(env.factor, med, yerr=bars, capsize=2, **style)
+                free = max(study.n_samples - int(env.in_collision[0]), 1)
+                fp_ax.plot(env.factor, 100 * env.false_positives / free, **style)
+                fn_ax.plot(env.factor, env.false_negatives, **style)
+            t_ax.set_ylabel(f"ms for {study.n_samples:,} samples (median, min-max)")
+            t_ax.set_title("checking time")
+            t_ax.set_ylim(bottom=0)
+            fp_ax.set_ylabel("% of the samples free at f = 1.0")
+            fp_ax.set_title("false positives")
+            fp_ax.set_ylim(0, 105)
+            fn_ax.set_ylabel("samples")
+            fn_ax.set_title("false negatives")
+            top = max(1, max(int(e.false_negatives.max()) for e in study.envs))
+            fn_ax.set_ylim(-0.05 * top, 1.15 * top)
+            fn_ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+            factors = np.unique(np.concatenate([e.factor for e in study.envs]))
+            xlim = (factors.min() - 0.04, factors.max() + 0.04)
+            fn_ax.axvspan(F_MIN, xlim[1], color="0.9", zorder=0)
+            note = f"none possible\nfor f $\\geq$ {F_MIN:.3f}"
+            fn_ax.text((F_MIN + factors.max()) / 2, 0.5 * top, note, ha="center", va="center")
+            ticks = factors[::2] if len(factors) > 5 else factors
+            for ax in axes:
+                ax.set_xlabel("inflation factor f")
+                ax.set_xticks(ticks)
+                ax.set_xlim(*xlim)
+                ax.grid(alpha=0.3)
+                ax.legend(loc="upper left" if ax is fp_ax else "best")
+                radius = ax.secondary_xaxis("top")
+                radius.set_xticks(
+                    ticks, ["\n".join(f"{r * f:.3f}" for _, r in rows) for f in ticks]
+                )
+                radius.tick_params(labelsize=print_size.SMALL, pad=1)
+            names = "; ".join(f"row {k + 1}: {name}" for k, (name, _) in enumerate(rows))
+            fig.supxlabel(f"top axes: sphere radius [m] at f ({names})",
+                          fontsize=print_size.SMALL)  # fmt: skip
     return [path]
 
 
