@@ -47,6 +47,21 @@ def _word(word) -> str:
     return "(" + ", ".join(f"{x:+d}" for x in word) + ")"
 
 
+def _label_away(ax, point, near: np.ndarray, name: str) -> None:
+    """Write ``name`` next to ``point`` (2,), on the side away from the lines that leave it
+    towards the points ``near`` (k, 2), so that the label stays off them."""
+    point = np.asarray(point, dtype=float)
+    ways = near - point
+    ways = ways[np.linalg.norm(ways, axis=1) > 0]
+    way = (ways / np.linalg.norm(ways, axis=1, keepdims=True)).sum(axis=0) if len(ways) else 0
+    away = -np.asarray(way, dtype=float) if np.linalg.norm(way) > 1e-9 else np.array([1.0, 1.0])
+    away /= np.linalg.norm(away)
+    ha = "left" if away[0] > 0.3 else "right" if away[0] < -0.3 else "center"
+    va = "bottom" if away[1] > 0.3 else "top" if away[1] < -0.3 else "center"
+    ax.annotate(name, point, xytext=tuple(7 * away), textcoords="offset points", ha=ha, va=va,
+                fontsize=print_size.FONT, zorder=7)  # fmt: skip
+
+
 def _length(points: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
 
@@ -94,12 +109,15 @@ def draw_tether_query(
                         f"{_length(onward):.1f}")  # fmt: skip
             ax.plot(*result.p_s, "o", color=START_COLOUR, ms=6, zorder=6)
             ax.plot(*result.p_t, "*", color=TARGET_COLOUR, ms=10, zorder=6)
-            for point, name in ((planner.base, "$p_b$"), (result.p_s, "$p_s$"),
-                                (result.p_t, "$p_t$")):  # fmt: skip
-                right = point[0] > xlim[0] + 0.85 * (xlim[1] - xlim[0])  # label on its left
-                ax.annotate(name, point, xytext=(-4 if right else 4, 4), zorder=7,
-                            textcoords="offset points", ha="right" if right else "left",
-                            fontsize=print_size.FONT)  # fmt: skip
+            s_cable = result.start.cable
+            t_cable = result.target.cable if result.reachable else s_cable[:1]
+            motion = result.path if result.reachable else np.vstack([result.p_s, result.p_t])
+            for point, name, near in (
+                (planner.base, "$p_b$", [s_cable[1:2], t_cable[1:2]]),
+                (result.p_s, "$p_s$", [s_cable[-2:-1], motion[1:2]]),
+                (result.p_t, "$p_t$", [t_cable[-2:-1], motion[-2:-1]]),
+            ):
+                _label_away(ax, point, np.vstack(near), name)
             if result.reachable:
                 title = f"L = {planner.L:g}; motion {result.length:.1f} (map units)"
             else:
