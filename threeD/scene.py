@@ -330,8 +330,8 @@ def render_projection(ax, scene: Scene, plane: str, limits=LIMITS, title: str | 
     """Draw ``scene`` on the 2-D axes ``ax`` as seen orthographically (``PLANES[plane]``):
     each sphere a disc, the nearer drawn over the farther, except that obstacles lie under the
     arm and those in collision over the other obstacles; the floor (in side views) as a band
-    under z = 0; each of ``scene.gaps`` as a black segment (its label is the caller's to
-    place). ``limits`` are the
+    under z = 0; the polylines of ``scene.lines``; each of ``scene.gaps`` as a black segment
+    (its label is the caller's to place). ``limits`` are the
     scene's ((x0, x1), (y0, y1), (z0, z1)) [m]; the axes have equal scale."""
     if plane not in PLANES:
         raise ValueError(f"plane must be one of {sorted(PLANES)}, got {plane!r}")
@@ -353,6 +353,8 @@ def render_projection(ax, scene: Scene, plane: str, limits=LIMITS, title: str | 
     if v == 2:  # a side view: the floor, a band under z = 0 (and what lies on it shows)
         low = limits[2][0] - 0.08
         ax.axhspan(low, 0.0, color=FLOOR_COLOUR, zorder=0)
+    for line in scene.lines:
+        ax.plot(line[:, u], line[:, v], "-o", color=LINE_COLOUR, lw=1.5, ms=2.5, zorder=4)
     for a, b, _ in scene.gaps:
         ax.plot([a[u], b[u]], [a[v], b[v]], "-", color="black", lw=1.5, zorder=5)
         ax.plot([a[u], b[u]], [a[v], b[v]], "o", color="black", ms=2.5, zorder=5)
