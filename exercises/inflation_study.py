@@ -38,6 +38,7 @@ import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from exercises import timing  # noqa: E402
+from exercises.fits import line_fit  # noqa: E402
 from exercises.inflation_bound import F_MIN, cover_analysis  # noqa: E402
 from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samples, re-exported)
     CACHE,
@@ -73,6 +74,15 @@ def make_checker(env_idx: int, factor: float):
     return BuildingBlocks3D.for_env(env_idx, factor, TOOL_LENGTH)
 
 
+def sphere_radii(factor: float) -> dict[str, float]:
+    """The sphere radius of each link at ``factor``, metres: the link's minimum radius times the
+    factor (``UR5e_PARAMS.sphere_radius``); the radius 5.2.5 plots against."""
+    from threeD.kinematics import UR5e_PARAMS
+
+    ur = UR5e_PARAMS(inflation_factor=factor, tool_length=TOOL_LENGTH)
+    return {link: float(r) for link, r in ur.sphere_radius.items()}
+
+
 def spheres_per_link(factor: float) -> dict[str, int]:
     """Number of spheres of each link at ``factor``: the model changes shape, not only size."""
     from threeD.kinematics import Transform, UR5e_PARAMS
@@ -105,8 +115,9 @@ class EnvStudy:
 @dataclass
 class InflationStudy:
     """The whole study: one :class:`EnvStudy` per environment, the sample count, total time,
-    spheres per link per factor, where the samples came from and ``timing.design`` of the
-    repeats (None when not timed by the rule)."""
+    spheres per link per factor, where the samples came from, ``timing.design`` of the
+    repeats (None when not timed by the rule) and the sphere radius of each link per factor
+    (metres; ``sphere_radii``)."""
 
     envs: list[EnvStudy]
     n_samples: int
@@ -114,6 +125,7 @@ class InflationStudy:
     spheres: dict = field(default_factory=dict)
     samples_source: str = STAND_IN
     timing: dict | None = None
+    radii: dict = field(default_factory=dict)
 
 
 def compare(truth: np.ndarray, hit: np.ndarray) -> tuple[int, int]:
@@ -214,6 +226,7 @@ def compute(
         spheres={f"{f:.1f}": spheres_per_link(float(f)) for f in factors},
         samples_source=samples_source,
         timing=design,
+        radii={f"{f:.1f}": sphere_radii(float(f)) for f in factors},
     )
 
 
@@ -259,17 +272,16 @@ def draw(study: InflationStudy, out_dir) -> list[Path]:
 
 
 def trend(env: EnvStudy) -> dict:
-    """How the checking time changes from the first factor to the last: the medians [s], their
-    ratio minus 1, whether the two factors' ranges of repeats are apart (the change exceeds
-    the spread), how many steps between neighbouring factors fall, and Kendall's tau of the
-    medians against the factor with its two-sided p-value (no trend: tau near 0, p large;
-    None with fewer than three factors) and whether that p is below 5 %."""
-    from scipy.stats import kendalltau
-
+    """How the checking time changes with the factor: the medians [s] at the first and the last
+    factor, their ratio minus 1, whether the two factors' ranges of repeats are apart (the
+    change exceeds the spread), how many steps between neighbouring factors fall, and the
+    least-squares line of the medians against the factor (``exercises.fits.line_fit``: seconds
+    per unit of factor and R^2, near 1 for a steady trend, near 0 for none; None with a single
+    factor)."""
     med = np.asarray(env.time_s, dtype=float)
-    tau, p_value = kendalltau(env.factor, med) if len(med) >= 3 else (None, None)
     first, last = env.time_s_repeats[0], env.time_s_repeats[-1]
     apart = max(first) < min(last) or max(last) < min(first)
+    fit = line_fit(env.factor, med)
     return {
         "time_first_s": float(med[0]),
         "time_last_s": float(med[-1]),
@@ -278,9 +290,8 @@ def trend(env: EnvStudy) -> dict:
         "time_ranges_apart": bool(apart),
         "falling_steps": int(np.sum(np.diff(med) < 0)),
         "steps": len(med) - 1,
-        "kendall_tau": None if tau is None else float(tau),
-        "kendall_p": None if p_value is None else float(p_value),
-        "trend_at_5pct": bool(p_value is not None and p_value < 0.05),
+        "time_slope_s_per_factor": None if fit is None else fit["slope"],
+        "time_r2": None if fit is None else fit["r2"],
     }
 
 
@@ -289,20 +300,21 @@ def obstacle_stage(env: EnvStudy, study: InflationStudy) -> dict | None:
     ``env`` is 0 or the study lacks environment 0): per factor the samples that reach the
     obstacle check (those free of the floor and of self-collision: free in environment 0), the
     extra median time [s], and the least-squares line extra = fixed + per_sample * reaching over
-    the factors (seconds; None when fewer than two factors differ in reaching samples)."""
+    the factors (seconds, with its R^2; None when fewer than two factors differ in reaching
+    samples)."""
     empty = next((e for e in study.envs if e.env_idx == 0), None)
     if env.env_idx == 0 or empty is None:
         return None
     reach = study.n_samples - np.asarray(empty.in_collision, dtype=float)
     extra = np.asarray(env.time_s) - np.asarray(empty.time_s)
-    fit = len(np.unique(reach)) > 1
-    per_sample, fixed = np.polyfit(reach, extra, 1) if fit else (None, None)
+    fit = line_fit(reach, extra)
     return {
         "reaching_obstacle_check": reach.astype(int).tolist(),
         "reaching_fraction": (reach / study.n_samples).tolist(),
         "extra_time_s": extra.tolist(),
-        "extra_time_per_reaching_sample_s": None if per_sample is None else float(per_sample),
-        "extra_time_fixed_s": None if fixed is None else float(fixed),
+        "extra_time_per_reaching_sample_s": None if fit is None else fit["slope"],
+        "extra_time_fixed_s": None if fit is None else fit["intercept"],
+        "extra_time_r2": None if fit is None else fit["r2"],
     }
 
 
@@ -356,6 +368,7 @@ def to_json(study: InflationStudy) -> dict:
             "false_positives": env.false_positives.tolist(),
             "n_samples": study.n_samples,
             "spheres_per_link": study.spheres,
+            "sphere_radius_m": study.radii,
             "total_time_s": study.total_time_s,
             "samples_source": study.samples_source,
             "timing": study.timing,

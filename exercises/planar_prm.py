@@ -4,6 +4,8 @@ One ``PRMController.plan`` of n milestones with k neighbours (a number or a rule
 ``twoD.prm.resolve_k``) on twoD/map_mp.json by default; the cost is the joint-space length of
 the path in radians, the run time in seconds: the median of the run's repeats (a fresh
 controller with the same seed, ``exercises.timing``), all of which ``runtime_s_repeats`` keeps.
+The JSON also states the share of the joint box that is valid (``valid_share``): the reason the
+milestones are drawn in batches several times the number still needed.
 """
 
 from __future__ import annotations
@@ -25,6 +27,10 @@ MAP = HERE / "map_mp.json"
 # The milestones of the reference roadmap that ``--shortcut`` compares with: eight times the
 # example's 700, the same k rule and seed; how close a shortened sparse path comes to a dense one.
 REFERENCE_N = 5600
+# Uniform configurations of the joint box whose share of valid ones the JSON states, and their
+# seed (a stream of their own: the PRM's milestones are not touched).
+VALID_SAMPLES = 100_000
+VALID_SEED = 0
 
 
 @dataclass
@@ -42,6 +48,34 @@ class PlanarPlan:
     shortcut: shortcutting.ShortcutRun | None = None
     runtime_s_repeats: list | None = None
     reference: dict | None = None
+    valid_share: dict | None = None
+
+
+def valid_share(bb: BuildingBlocks2D, samples: int = VALID_SAMPLES, seed: int = VALID_SEED):
+    """The share of the joint box ``bb.limits`` that is valid (``config_validity_checker``),
+    estimated from ``samples`` uniform configurations of generator ``seed``: the count, the
+    share and its standard error sqrt(p (1 - p) / samples).
+
+    Raises
+    ------
+    ValueError
+        When ``samples`` is not a positive whole number.
+    """
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+        raise ValueError(f"samples must be a positive whole number, got {samples!r}")
+    limits = np.asarray(bb.limits, dtype=float)
+    configs = np.random.default_rng(seed).uniform(
+        limits[:, 0], limits[:, 1], size=(int(samples), len(limits))
+    )
+    valid = int(np.count_nonzero(bb.config_validity_checker(configs)))
+    share = valid / samples
+    return {
+        "samples": int(samples),
+        "seed": int(seed),
+        "valid": valid,
+        "share": share,
+        "stderr": float(np.sqrt(share * (1 - share) / samples)),
+    }
 
 
 def reference_plan(bb: BuildingBlocks2D, n: int, k_rule, seed: int) -> dict:
@@ -107,13 +141,24 @@ def compute(
                 f"{reference['shortcut_cost']}"
             )
     return PlanarPlan(
-        Path(map_path), n, str(k_rule), k, seed, result, bb, short, list(times), reference
+        Path(map_path),
+        n,
+        str(k_rule),
+        k,
+        seed,
+        result,
+        bb,
+        short,
+        list(times),
+        reference,
+        valid_share(bb),
     )
 
 
 def to_json(plan: PlanarPlan) -> dict:
     """Content of ``prm.json``: the settings, the outcome, the path (radians), the k rule's
-    label in the writeup (``k_rule_tex``), and when computed the shortcut and the reference."""
+    label in the writeup (``k_rule_tex``), the valid share of the joint box (``valid_share``),
+    and when computed the shortcut and the reference."""
     result = plan.result
     times = plan.runtime_s_repeats or [result.runtime_s]
     return {
@@ -130,6 +175,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "runtime": timing.summary(times),
         "path": None if result.path is None else result.path.tolist(),
         "k_rule_tex": rule_labels(plan.k_rule)["tex"],
+        **({} if plan.valid_share is None else {"valid_share": plan.valid_share}),
         **({} if plan.shortcut is None else {"shortcut": shortcutting.to_json(plan.shortcut)}),
         **({} if plan.reference is None else {"reference": plan.reference}),
     }

@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from exercises.prm_runtime import repeat_spread, runtime_fit, seed_agreement
 from twoD.k_rules import K_RULE_BY_NAME
 
 # A change of cost smaller than this (radians) is no change: costs are sums of float distances.
@@ -331,49 +332,6 @@ def kprm_constant(dof: int) -> float:
     return math.e * (1 + 1 / dof)
 
 
-def repeat_spread(runs: list[dict]) -> dict | None:
-    """How the repeats of the runs (``runtime``, ``exercises.timing.summary``) agree: the
-    fewest and most repeats of a run, the median and largest spread (slowest / fastest repeat)
-    and the number of unsteady runs; None without repeats."""
-    timed = [r["runtime"] for r in runs if r.get("runtime")]
-    if not timed:
-        return None
-    spread = [t["spread"] for t in timed]
-    return {
-        "repeats_min": min(t["repeats"] for t in timed),
-        "repeats_max": max(t["repeats"] for t in timed),
-        "spread_median": float(np.median(spread)),
-        "spread_max": float(np.max(spread)),
-        "unsteady": sum(not t["steady"] for t in timed),
-    }
-
-
-def seed_agreement(g: Grid, n_min: int = 300) -> dict | None:
-    """How the seeds' runs of one (rule, n) agree in time per checked edge (``runtime_s`` over
-    ``checked_edges``), n >= ``n_min``: per point the ratio of the slowest seed's to the
-    fastest's, and its median and largest over the points (1 is perfect agreement). The work
-    of a run is nearly proportional to its candidate edges, so a machine's slow spell shows
-    here as a ratio far above 1. None when the runs do not record their checked edges."""
-    ratios = []
-    for rule in g.rules:
-        for n in g.ns:
-            group = g.group(rule, n)
-            if n < n_min or len(group) < 2:
-                continue
-            if not all(r.get("checked_edges") for r in group):
-                return None
-            per_edge = [r["runtime_s"] / r["checked_edges"] for r in group]
-            ratios.append(max(per_edge) / min(per_edge))
-    if not ratios:
-        return None
-    return {
-        "n_min": n_min,
-        "points": len(ratios),
-        "ratio_median": float(np.median(ratios)),
-        "ratio_max": float(np.max(ratios)),
-    }
-
-
 def analyse(runs: list[dict], dof: int = 4) -> dict:
     """The ``analysis`` object of prm_study.json: every derived number the writeup states
     (``dof``: the C-space dimension d of the k-PRM* constant)."""
@@ -397,5 +355,6 @@ def analyse(runs: list[dict], dof: int = 4) -> dict:
         "coinciding": coinciding(g),
         "kprm_constant": kprm_constant(dof),
         "repeats": repeat_spread(runs),
-        "seed_agreement": seed_agreement(g),
+        "seed_agreement": seed_agreement(runs),
+        "runtime_fit": runtime_fit(runs),
     }

@@ -29,6 +29,8 @@ from report.values import (
     Malformed,
     Source,
     Values,
+    count,
+    design_values,
     figure,
     fixed,
     flag,
@@ -73,8 +75,6 @@ def _ball_volume(data, src: Source, v: Values) -> None:
     v["ball.mc.samples"] = integer(need(mc, "n_samples_per_d", src))
     v["ball.mc.maxz"] = fixed(need(mc, "max_abs_z", src), 1)
     v["ball.mc.count"] = integer(need(mc, "comparisons", src))
-    v["ball.mc.groups"] = integer(need(mc, "independent_groups", src))
-    v["ball.mc.bound"] = percent(need(mc, "max_abs_z_chance_bound", src), 0)
     _connection(need(data, "connection", src), d, src, v)
     v["ball.dmin"], v["ball.dmax"] = str(d.min()), str(d.max())
     v["ball.eps.list"] = ", ".join(f"{e:g}" for e in eps_list)
@@ -169,6 +169,7 @@ def _tether(data, src: Source, v: Values) -> None:
         v[f"{p}.targetcable"] = fixed(need(run, "target_cable_length", src), 1)
         v[f"{p}.retract"] = integer(need(run, "retract_vertices", src))
     _tether_growth(need(data, "many", src), src, v)
+    design_values(need(data, "timing", src), "tether.timing", v)
     figure(v, "tether", "tether.png", src)
 
 
@@ -198,6 +199,9 @@ def _tether_growth(many: dict, src: Source, v: Values) -> None:
     v["tether.growth.doubling"] = sig(need(g, "doubling_L", src), 2)
     v["tether.growth.pernode.first"] = seconds(need(g, "gh_time_per_node_first_s", src))
     v["tether.growth.pernode.last"] = seconds(need(g, "gh_time_per_node_last_s", src))
+    grows = need(g, "time_grows", src) or []  # None: a sweep timed without repeats
+    v["tether.growth.timegrows"] = count(sum(bool(x) for x in grows))
+    v["tether.growth.timesteps"] = count(len(grows))
 
 
 # --- section 4 -----------------------------------------------------------------------------------
@@ -228,6 +232,15 @@ def _prm_path(data, src: Source, v: Values) -> None:
     v["path.tmin"] = seconds(need(runtime, "min_s", src))
     v["path.tmax"] = seconds(need(runtime, "max_s", src))
     v["path.repeats"] = str(need(runtime, "repeats", src))
+    share = need(data, "valid_share", src)
+    v["path.valid.share"] = percent(need(share, "share", src), 1)
+    v["path.valid.se"] = percent(need(share, "stderr", src), 2)
+    v["path.valid.samples"] = integer(need(share, "samples", src))
+    # The point of the P1/P2 study this run is (its rule, seed and n), for _combine.
+    v.raw["path.point"] = (str(need(data, "k_rule", src)), int(data["seed"]), int(data["n"]))
+    v.raw["path.time"] = float(need(data, "runtime_s", src))
+    v.raw["path.cost"] = float(need(data, "cost", src))
+    v.raw["path.edges"] = int(need(data, "edges", src))
     path = np.asarray(need(data, "path", src), dtype=float)
     v["path.waypoints"] = str(len(path))
     v["path.start"], v["path.goal"] = vector(path[0], 2), vector(path[-1], 2)
@@ -305,11 +318,28 @@ def generate(out_dir: Path, files: list[str] | None = None) -> Values:
 
 
 def _combine(v: Values) -> None:
-    """The two UR5e planners side by side (when both files were read): the ratios of their costs
-    and times, the one comparison of two result files, which no single study can write."""
+    """The comparisons of two result files, which no single study can write (when both were
+    read): the two UR5e planners' costs and times, and the example PRM run of 4.3 against the
+    P1/P2 study's run of the same point (rule, seed, n): the study's time, cost and edges,
+    whether the two built the same roadmap (1/0: equal edges and cost) and the ratio of the
+    slower time to the faster (``path.study.found`` 0 when the study has no such point)."""
     if {"urprm.cost", "urrrt.cost"} <= v.raw.keys():
+        prm, rrt = v.raw["urprm.time"], v.raw["urrrt.time"]
         v["plan.costratio"] = sig(v.raw["urrrt.cost"] / v.raw["urprm.cost"], 2)
-        v["plan.timeratio"] = sig(v.raw["urprm.time"] / v.raw["urrrt.time"], 2)
+        v["plan.timeratio"] = sig(max(prm, rrt) / min(prm, rrt), 2)  # the slower over the faster
+        v["plan.rrtfaster"] = flag(rrt < prm)
+    if "path.point" in v.raw and "prm.runs" in v.raw:
+        study = v.raw["prm.runs"].get(v.raw["path.point"])
+        v["path.study.found"] = flag(study is not None)
+        if study is None:
+            return
+        t0, t1 = v.raw["path.time"], study["runtime_s"]
+        same = study["edges"] == v.raw["path.edges"] and study["cost"] == v.raw["path.cost"]
+        v["path.study.same"] = flag(same)
+        v["path.study.time"] = seconds(t1)
+        v["path.study.cost"] = fixed(study["cost"], 2) if study["cost"] is not None else "--"
+        v["path.study.edges"] = integer(study["edges"]) if study["edges"] is not None else "--"
+        v["path.study.ratio"] = sig(max(t0, t1) / min(t0, t1), 2)
 
 
 def render(values: Values) -> str:

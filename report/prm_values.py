@@ -14,6 +14,7 @@ from report.values import (
     Source,
     Values,
     count,
+    design_values,
     fixed,
     flag,
     integer,
@@ -59,24 +60,37 @@ def prm_values(data, src: Source, v: Values) -> None:
     agree = need(a, "seed_agreement", src) or {}
     v["prm.seeds.agree"] = or_dash(agree.get("ratio_median"), lambda x: sig(x, 3))
     v["prm.seeds.agreemax"] = or_dash(agree.get("ratio_max"), lambda x: sig(x, 3))
-    design = need(data, "timing", src) or {}  # None: runs timed once
-    rule = design.get("rule", {})
-    v["prm.timing.min"] = or_dash(rule.get("min_repeats"), str)
-    v["prm.timing.max"] = or_dash(rule.get("max_repeats"), str)
-    v["prm.timing.budget"] = or_dash(rule.get("budget_s"), lambda b: f"{float(b):g}")
-    v["prm.timing.steady"] = or_dash(rule.get("steady_ratio"), lambda b: f"{float(b):g}")
-    v["prm.timing.rounds"] = or_dash(design.get("rounds"), str)
-    v["prm.timing.runs"] = or_dash(design.get("runs"), integer)
-    v["prm.timing.unsteady"] = or_dash(design.get("unsteady"), str)
+    v["prm.seeds.agree.nmin"] = or_dash(agree.get("n_min"), str)
+    design_values(need(data, "timing", src), "prm.timing", v)
+    fit = need(a, "runtime_fit", src)
+    v["prm.fit.found"] = flag(fit is not None)
+    if fit:
+        v["prm.fit.peredge"] = seconds(need(fit, "per_checked_edge_s", src))
+        v["prm.fit.fixed"] = seconds(need(fit, "fixed_s", src))
+        v["prm.fit.r2"] = fixed(need(fit, "r2", src), 3)
+        v["prm.fit.runs"] = integer(need(fit, "runs", src))
+        v["prm.fit.edgesmin"] = integer(need(fit, "checked_edges_min", src))
+        v["prm.fit.edgesmax"] = integer(need(fit, "checked_edges_max", src))
+    # Every run by its point (rule, seed, n), for the example run's comparison (extract._combine).
+    v.raw["prm.runs"] = {
+        (str(need(r, "k_rule", src)), int(need(r, "seed", src)), int(need(r, "n", src))): {
+            "runtime_s": float(need(r, "runtime_s", src)),
+            "cost": r.get("cost"),
+            "edges": r.get("edges"),
+        }
+        for r in need(data, "runs", src)
+    }
 
 
 def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> None:
-    """Per (rule, n) values and the cost and time tables (one row per rule, one column per n)."""
+    """Per (rule, n) values and the table of P1/P2: one row per rule, one column per n, each
+    cell the mean cost and the median runtime (a superscript: the successes when some seed
+    found no path; a dagger: some seed's repeats unsteady)."""
     ns = sorted(int(n) for n in need(data, "ns", src))
     rows = {(r["k_rule"], int(r["n"])): r for r in need(data, "summary", src)}
-    cost_rows, time_rows = [], []
+    body = []
     for rule in rules:
-        cells, tcells, rcells = [], [], []
+        cells = []
         for n in ns:
             row = need(rows, (rule, n), src)
             p = f"prm.{key[rule]}.n{n}"
@@ -94,19 +108,15 @@ def _table(data, rules: list, key: dict, tex: dict, src: Source, v: Values) -> N
                         need(row, f"cost_{name}", src), 2
                     )
             mark = "" if ok == runs else f"$^{{{ok}/{runs}}}$"
-            cells.append((v.text[f"{p}.cost"] if ok else "--") + mark)
-            tcells.append(sig(row["runtime_median"], 2))
-            rcells.append(
-                rf"{{\scriptsize {sig(row['runtime_min'], 2)}--{sig(row['runtime_max'], 2)}}}"
-            )
+            shaky = r"$^\dagger$" if int(need(row, "unsteady", src)) else ""
+            cost = (v.text[f"{p}.cost"] if ok else "--") + mark
+            cells.append(rf"{cost}\,/\,{sig(row['runtime_median'], 2)}{shaky}")
         v[f"prm.{key[rule]}.label"] = tex[rule]
-        cost_rows.append(f"{tex[rule]} & " + " & ".join(cells) + r" \\")
-        time_rows.append(f"{tex[rule]} & " + " & ".join(tcells) + r" \\")
-        time_rows.append(" & " + " & ".join(rcells) + r" \\[2pt]")
+        body.append(f"{tex[rule]} & " + " & ".join(cells) + r" \\")
     v["prm.table.cols"] = "r" * len(ns)
     v["prm.table.head"] = " & ".join(f"$n={n}$" for n in ns)
-    v["prm.table.cost.body"] = " ".join(cost_rows)
-    v["prm.table.time.body"] = " ".join(time_rows)
+    v["prm.table.body"] = " ".join(body)
+    v["prm.table.unsteady"] = count(sum(int(need(r, "unsteady", src)) > 0 for r in rows.values()))
 
 
 def _coinciding(rows: list, tex: dict, src: Source, v: Values) -> None:

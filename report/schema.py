@@ -298,8 +298,6 @@ BALL_VOLUME = {
         "n_samples_per_d": POSITIVE_COUNT,
         "max_abs_z": NONNEGATIVE,
         "comparisons": COUNT,
-        "independent_groups": COUNT,
-        "max_abs_z_chance_bound": FRACTION,
     },
     "connection": {
         "n": Each(POSITIVE_COUNT, least=1),
@@ -392,6 +390,7 @@ PRM = {
     **TIMED,
     "path": Each(Each(ANGLE), least=2),
     "shortcut": SHORTCUT,
+    "valid_share": {"samples": POSITIVE_COUNT, "share": FRACTION, "stderr": FRACTION},
 }
 
 POINT = {"rule": K_RULE, "n": POSITIVE_COUNT, "cost": COST, "runtime_s": SECONDS}
@@ -399,6 +398,16 @@ POINT = {"rule": K_RULE, "n": POSITIVE_COUNT, "cost": COST, "runtime_s": SECONDS
 PRM_STUDY = {
     "k_rule_labels": Keyed({"tex": TEX_LABEL, "key": KEY}, keys=r"[A-Za-z0-9/]{1,32}", most=100),
     "ns": Each(POSITIVE_COUNT, least=1),
+    "runs": Each(
+        {
+            "k_rule": K_RULE,
+            "seed": SEED,
+            "n": POSITIVE_COUNT,
+            "runtime_s": SECONDS,
+            "cost": Maybe(COST),
+            "edges": Maybe(COUNT),
+        }
+    ),
     "summary": Each(
         {
             "k_rule": K_RULE,
@@ -527,6 +536,16 @@ PRM_STUDY = {
                 "ratio_max": Num(1, 1e12),
             }
         ),
+        "runtime_fit": Maybe(
+            {
+                "per_checked_edge_s": SIGNED_SECONDS,
+                "fixed_s": SIGNED_SECONDS,
+                "r2": Num(-1e6, 1),
+                "runs": POSITIVE_COUNT,
+                "checked_edges_min": COUNT,
+                "checked_edges_max": COUNT,
+            }
+        ),
     },
     "timing": Maybe(DESIGN),
 }
@@ -646,6 +665,7 @@ INFLATION_ENV = {
     "total_time_s": SECONDS,
     "samples_source": SOURCE,
     "spheres_per_link": Keyed(Keyed(COUNT, keys=LINK_KEY), keys=FACTOR_KEY),
+    "sphere_radius_m": Keyed(Keyed(Num(0, 100, above=True), keys=LINK_KEY), keys=FACTOR_KEY),
     "cover": {
         "f_min": POSITIVE,
         "not_contained": Each(FACTOR),
@@ -677,9 +697,8 @@ INFLATION_ENV = {
         "time_ranges_apart": Flag(),
         "falling_steps": COUNT,
         "steps": COUNT,
-        "kendall_tau": Maybe(Num(-1, 1)),
-        "kendall_p": Maybe(FRACTION),
-        "trend_at_5pct": Flag(),
+        "time_slope_s_per_factor": Maybe(SIGNED_SECONDS),
+        "time_r2": Maybe(Num(-1e6, 1)),
         "obstacle_stage": Maybe(
             {
                 "reaching_obstacle_check": Each(COUNT, least=1),
@@ -687,6 +706,7 @@ INFLATION_ENV = {
                 "extra_time_s": Each(SIGNED_SECONDS, least=1),
                 "extra_time_per_reaching_sample_s": Maybe(SIGNED_SECONDS),
                 "extra_time_fixed_s": Maybe(SIGNED_SECONDS),
+                "extra_time_r2": Maybe(Num(-1e6, 1)),
             }
         ),
         "free_first": COUNT,

@@ -16,6 +16,7 @@ from report.values import (
     Source,
     Values,
     count,
+    design_values,
     figure,
     fixed,
     flag,
@@ -24,7 +25,6 @@ from report.values import (
     need,
     or_dash,
     percent,
-    sci,
     seconds,
     shortcut_values,
     sig,
@@ -300,10 +300,17 @@ def inflation(data, src: Source, v: Values) -> None:
         v[f"{p}.time.apart"] = flag(need(a, "time_ranges_apart", src))
         v[f"{p}.time.fallsteps"] = count(need(a, "falling_steps", src))
         v[f"{p}.time.steps"] = count(need(a, "steps", src))
-        tau, pv = need(a, "kendall_tau", src), need(a, "kendall_p", src)
-        v[f"{p}.time.tau"] = or_dash(tau, lambda x: fixed(x, 2))
-        v[f"{p}.time.p"] = or_dash(pv, lambda x: sci(x, 1) if x < 1e-3 else sig(x, 1))
-        v[f"{p}.time.trend"] = flag(need(a, "trend_at_5pct", src))
+        slope, r2 = need(a, "time_slope_s_per_factor", src), need(a, "time_r2", src)
+        # The line's change of time per 0.1 of factor, and its R^2 (two decimals).
+        v[f"{p}.time.slope"] = or_dash(slope, lambda x: seconds(abs(x) / 10))
+        v[f"{p}.time.slope.neg"] = flag(slope is not None and slope < 0)
+        v[f"{p}.time.r2"] = or_dash(r2, lambda x: fixed(x, 2))
+        # 1 when the line explains at least half of the medians' variation (R^2 >= 0.5).
+        v[f"{p}.time.fits"] = flag(r2 is not None and r2 >= 0.5)
+        v[f"{p}.time.monotone"] = flag(need(a, "falling_steps", src) in (0, need(a, "steps", src)))
+        spreads = [float(need(t, "spread", src)) for t in need(study, "time", src)]
+        v[f"{p}.spread.max"] = sig(max(spreads), 2)
+        design_values(need(study, "timing", src), "inflation.timing", v)
         _obstacle_stage(need(a, "obstacle_stage", src), factors, p, src, v)
         v["inflation.samples"] = integer(n)
         v[f"{p}.hits.base"] = integer(cols[1][0])
@@ -321,8 +328,18 @@ def inflation(data, src: Source, v: Values) -> None:
             link.removesuffix("_link").replace("_", r"\_") for link in first
         )
         v["inflation.links.cols"] = "r" * len(first)
+        radii = need(study, "sphere_radius_m", src)
+        for f in factors:
+            for link, r in need(radii, f, src).items():
+                mm = round(1e3 * float(r), 1)
+                v[f"inflation.radius.{_key(link)}.f{f}"] = f"{mm:g}"
         v["inflation.links.body"] = " ".join(
-            f"{f} & " + " & ".join(str(c) for c in need(spheres, f, src).values()) + r" \\"
+            f"{f} & "
+            + " & ".join(
+                f"{round(1e3 * float(need(need(radii, f, src), link, src)), 1):g} ({c})"
+                for link, c in need(spheres, f, src).items()
+            )
+            + r" \\"
             for f in factors
         )
         v["inflation.fn.all"] = count(need(a, "false_negatives_all_envs", src))
@@ -359,6 +376,9 @@ def _obstacle_stage(stage, factors: list, p: str, src: Source, v: Values) -> Non
     fixed_s = need(stage, "extra_time_fixed_s", src)
     v[f"{p}.obst.fixed"] = or_dash(fixed_s, lambda x: seconds(abs(x)))
     v[f"{p}.obst.fixed.neg"] = flag(fixed_s is not None and fixed_s < 0)
+    r2 = need(stage, "extra_time_r2", src)
+    v[f"{p}.obst.r2"] = or_dash(r2, lambda x: fixed(x, 2))
+    v[f"{p}.obst.fits"] = flag(r2 is not None and r2 >= 0.5)  # the line explains half or more
     v[f"{p}.obst.fmin"], v[f"{p}.obst.fmax"] = factors[0], factors[-1]
 
 

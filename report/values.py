@@ -26,8 +26,9 @@ class Values:
 
     text: dict[str, str] = field(default_factory=dict)
     figures: dict[str, Source] = field(default_factory=dict)
-    # Unformatted numbers that values combining several files are computed from.
-    raw: dict[str, float] = field(default_factory=dict)
+    # Unformatted values (numbers, the P1/P2 study's runs by point) that values combining
+    # several files are computed from (report.extract._combine).
+    raw: dict[str, object] = field(default_factory=dict)
 
     def __setitem__(self, key: str, value: str) -> None:
         if not all(c.isalnum() or c in ".-" for c in key):
@@ -209,6 +210,22 @@ def _not_a_number(path: Path, src: Source):
         raise Malformed(f"{path}: holds {name}, not a number; rerun `python run.py {src.command}`")
 
     return refuse
+
+
+def design_values(design, p: str, v: Values) -> None:
+    """A study's ``timing`` (``exercises.timing.design``, None for runs timed once) under ``p``:
+    the rule's fewest and most repeats, its budget [s] and steady ratio, the units, rounds,
+    runs and unsteady units ("--" where absent)."""
+    design = design or {}
+    rule = design.get("rule", {})
+    v[f"{p}.min"] = or_dash(rule.get("min_repeats"), str)
+    v[f"{p}.max"] = or_dash(rule.get("max_repeats"), str)
+    v[f"{p}.budget"] = or_dash(rule.get("budget_s"), lambda b: f"{float(b):g}")
+    v[f"{p}.steady"] = or_dash(rule.get("steady_ratio"), lambda b: f"{float(b):g}")
+    v[f"{p}.units"] = or_dash(design.get("units"), integer)
+    v[f"{p}.rounds"] = or_dash(design.get("rounds"), str)
+    v[f"{p}.runs"] = or_dash(design.get("runs"), integer)
+    v[f"{p}.unsteady"] = or_dash(design.get("unsteady"), str)
 
 
 def shortcut_values(data, src: Source, v: Values, p: str) -> None:

@@ -2,9 +2,11 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from exercises import arm_check, planar_prm
+from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import MapEnvironment
 from twoD.prm import PRMController
 
@@ -39,7 +41,8 @@ def test_planar_prm_json_and_no_pictures_without_a_path(tmp_path):
     assert [p.name for p in written] == ["prm.json"]
     data = json.loads(written[0].read_text())
     keys = ["map", "n", "k_rule", "k", "seed", "success", "cost", "nodes", "edges", "runtime_s"]
-    assert list(data) == [*keys, "runtime", "path", "k_rule_tex"] and data["path"] is None
+    assert list(data) == [*keys, "runtime", "path", "k_rule_tex", "valid_share"]
+    assert data["path"] is None
     # A run without a path is timed once: no result reports its time.
     assert data["runtime"]["times_s"] == [data["runtime_s"]] == [data["runtime"]["min_s"]]
     assert data["k_rule_tex"] == r"\texttt{1}"  # a plain number, not a rule of the table
@@ -57,3 +60,21 @@ def test_the_reference_is_a_denser_plan_of_the_same_query_and_seed(tmp_path):
     data = planar_prm.to_json(plan)
     assert data["reference"] == ref and "shortcut" not in data
     assert "reference" not in planar_prm.to_json(planar_prm.compute(n=300, seed=1))
+
+
+def test_the_valid_share_counts_what_single_checks_accept():
+    bb = BuildingBlocks2D(MapEnvironment())
+    share = planar_prm.valid_share(bb, samples=3000, seed=3)
+    configs = np.random.default_rng(3).uniform(-np.pi, np.pi, size=(3000, 4))
+    single = sum(bool(bb.config_validity_checker(q)) for q in configs)
+    assert single > 0 and share["valid"] == single and share["share"] == single / 3000
+    assert share["stderr"] == pytest.approx(np.sqrt(single / 3000 * (1 - single / 3000) / 3000))
+    # The start configuration alone, as a box of one point: every sample valid, no error.
+    pinned = BuildingBlocks2D(MapEnvironment())
+    pinned.limits = np.repeat(np.array(MapEnvironment().start)[:, None], 2, axis=1)
+    assert planar_prm.valid_share(pinned, samples=10) | {"seed": 0} == {
+        "samples": 10, "seed": 0, "valid": 10, "share": 1.0, "stderr": 0.0
+    }  # fmt: skip
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="samples must be a positive whole number"):
+            planar_prm.valid_share(bb, samples=bad)

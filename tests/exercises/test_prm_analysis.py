@@ -155,3 +155,40 @@ def test_rule_labels_come_from_the_one_table():
     assert pa.rule_labels("10logn") == {"tex": r"$k=\lceil 10\ln n\rceil$", "key": "tenlogn"}
     assert pa.rule_labels("n/10")["key"] == "ntenth"
     assert pa.rule_labels("7") == {"tex": r"\texttt{7}", "key": "7"}
+
+
+def timed_run(rule, seed, n, runtime_s, checked_edges):
+    return {**run(rule, seed, n, 1.0, runtime_s), "checked_edges": checked_edges}
+
+
+def test_runtime_against_checked_edges_by_hand():
+    from exercises.prm_runtime import runtime_fit
+
+    # 10 ms plus 2 us per checked edge, exactly: the line and R^2 = 1.
+    runs = [timed_run("5", s, 100, 0.01 + 2e-6 * e, e) for s, e in enumerate((500, 1000, 4000))]
+    fit = runtime_fit(runs)
+    assert fit["per_checked_edge_s"] == pytest.approx(2e-6)
+    assert fit["fixed_s"] == pytest.approx(0.01)
+    assert fit["r2"] == pytest.approx(1.0)
+    assert (fit["runs"], fit["checked_edges_min"], fit["checked_edges_max"]) == (3, 500, 4000)
+    # Times that do not follow the edges: (1, 0), (2, 2), (3, 1) in units of 1000 edges and s.
+    loose = [timed_run("5", s, 100, t, 1000 * (s + 1)) for s, t in enumerate((0.0, 2.0, 1.0))]
+    assert runtime_fit(loose)["r2"] == pytest.approx(0.25)
+    assert runtime_fit([run("5", 0, 100, 1.0)]) is None  # no checked edges recorded
+
+
+def test_seed_agreement_is_the_ratio_of_times_per_edge():
+    from exercises.prm_runtime import seed_agreement
+
+    # At n = 300 the seeds take 1 and 1.5 us per edge, at n = 400 1 and 1.2; n = 200 is left out.
+    runs = [
+        timed_run("5", 0, 300, 1e-3, 1000),
+        timed_run("5", 1, 300, 3e-3, 2000),
+        timed_run("5", 0, 400, 1e-3, 1000),
+        timed_run("5", 1, 400, 1.2e-3, 1000),
+        timed_run("5", 0, 200, 1e-3, 1000),
+        timed_run("5", 1, 200, 9e-3, 1000),
+    ]
+    agree = seed_agreement(runs)
+    assert agree["points"] == 2
+    assert agree["ratio_median"] == pytest.approx(1.35) and agree["ratio_max"] == pytest.approx(1.5)

@@ -43,6 +43,39 @@ def test_inflation_analysis_by_hand():
     assert none["1"]["analysis"]["false_negatives_all_envs"] == 0
 
 
+def test_inflation_time_trends_are_lines_with_r2_by_hand():
+    a0, a1 = (entry["analysis"] for entry in inf.to_json(made_up_inflation()).values())
+    # Environment 0, times 0.2, 0.1, 0.4 s at factors 1.0, 1.1, 1.2: slope 1 s per unit of
+    # factor; residuals 1/15, -2/15, 1/15 s: 6/225 against a total of 7/150, R^2 = 3/7.
+    assert a0["time_slope_s_per_factor"] == pytest.approx(1.0)
+    assert a0["time_r2"] == pytest.approx(3 / 7)
+    assert (a0["falling_steps"], a0["steps"], a0["time_falls"]) == (1, 2, False)
+    # Environment 1 takes 0.3 s at every factor: a flat line that explains everything.
+    assert a1["time_slope_s_per_factor"] == pytest.approx(0.0, abs=1e-12) and a1["time_r2"] == 1
+    # What the obstacles add: 0.1, 0.2, -0.1 s over environment 0 for the 6, 4, 0 samples that
+    # environment 0 leaves free; the line through them has slope 11/280 s per sample.
+    stage = a1["obstacle_stage"]
+    assert stage["reaching_obstacle_check"] == [6, 4, 0]
+    assert stage["extra_time_s"] == pytest.approx([0.1, 0.2, -0.1])
+    assert stage["extra_time_per_reaching_sample_s"] == pytest.approx(11 / 280)
+    assert stage["extra_time_fixed_s"] == pytest.approx(0.2 / 3 - 11 / 280 * 10 / 3)
+    assert stage["extra_time_r2"] == pytest.approx(1 - 0.0178571 / (0.14 / 3), rel=1e-4)
+    assert a0["obstacle_stage"] is None
+
+
+def test_sphere_radii_are_the_minimum_radii_times_the_factor():
+    # The course's minimum radii (metres): shoulder 0.06, upper arm and forearm 0.05, wrists 0.04.
+    minimum = {"shoulder_link": 0.06, "upper_arm_link": 0.05, "forearm_link": 0.05}
+    minimum |= {f"wrist_{i}_link": 0.04 for i in (1, 2, 3)}
+    for factor in (1.0, 1.5, 1.8):
+        assert inf.sphere_radii(factor) == pytest.approx(
+            {k: factor * r for k, r in minimum.items()}
+        )
+    study = made_up_inflation()
+    study.radii = {"1.0": inf.sphere_radii(1.0)}
+    assert inf.to_json(study)["1"]["sphere_radius_m"] == {"1.0": inf.sphere_radii(1.0)}
+
+
 def test_ur5e_straight_cost_is_the_planners_metric_by_hand():
     conf1 = np.deg2rad([80, -72, 101, -120, -90, -10])
     conf2 = np.deg2rad([20, -90, 90, -90, -90, -10])

@@ -28,9 +28,23 @@ K_RULES = {"5": 5, "10": 10, "logn": None, "10logn": None, "n/10": None, "kprm":
 NS = list(range(100, 701, 100))
 
 
+# The shape (height, width) of each stand-in figure: a tenth of the real figure's pixels, so
+# that the stand-ins take the real figures' room on the page.
+STAND_IN_SHAPES = {
+    "prm_p1.png": (81, 102),
+    "prm_p2.png": (81, 102),
+    "prm_path.png": (71, 70),
+    "inflation_study.png": (59, 158),
+    "tether.png": (67, 68),
+    "ur5e_prm.png": (65, 210),
+    "ur5e_rrt.png": (65, 210),
+}
+
+
 def png(path: Path, shade: int = 128) -> None:
-    """A small grey PNG standing in for a figure."""
-    iio.imwrite(path, np.full((24, 32, 3), shade, dtype=np.uint8))
+    """A small grey PNG standing in for a figure, of the real figure's aspect."""
+    height, width = STAND_IN_SHAPES.get(path.name, (24, 32))
+    iio.imwrite(path, np.full((height, width, 3), shade, dtype=np.uint8))
 
 
 def k_of(rule: str, n: int) -> int:
@@ -87,9 +101,10 @@ def prm_study_standin() -> dict:
     return prm_study_json(standin_runs())
 
 
-def inflation_json(false_negatives=(0, 0, 1, 0, 2, 0, 0, 0, 0), envs=(0, 1)) -> dict:
+def inflation_json(false_negatives=(0, 0, 1, 0, 2, 0, 0, 0, 0), envs=(0, 1), times=None) -> dict:
     """inflation_study.json as the study writes it: 100,000 samples, factors 1.0, ..., 1.8,
-    60,000 + 5,000 i in collision and 5,000 i false positives at the i-th factor."""
+    60,000 + 5,000 i in collision and 5,000 i false positives at the i-th factor, four links of
+    10 - i spheres of radius 50 f mm; times 0.5 - 0.01 i s, or ``times[env]`` (nine seconds)."""
     factors = np.round(1 + 0.1 * np.arange(9), 1)
     links = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link"]
     i = np.arange(9)
@@ -98,7 +113,7 @@ def inflation_json(false_negatives=(0, 0, 1, 0, 2, 0, 0, 0, 0), envs=(0, 1)) -> 
             inf.EnvStudy(
                 env_idx=env,
                 factor=factors,
-                time_s=0.5 - 0.01 * i,
+                time_s=np.asarray(times[env]) if times else 0.5 - 0.01 * i,
                 in_collision=60_000 + 5000 * i,
                 false_negatives=np.array(false_negatives),
                 false_positives=5000 * i,
@@ -108,6 +123,7 @@ def inflation_json(false_negatives=(0, 0, 1, 0, 2, 0, 0, 0, 0), envs=(0, 1)) -> 
         n_samples=100_000,
         total_time_s=4.0,
         spheres={f"{f:.1f}": {ln: 10 - j for ln in links} for j, f in enumerate(factors)},
+        radii={f"{f:.1f}": {ln: 0.05 * f for ln in links} for f in factors},
     )
     return inf.to_json(study)
 
@@ -146,6 +162,7 @@ def prm_standin() -> dict:
         "runtime": timing.summary([0.8, 0.85, 0.8]),
         "path": [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]],
         "k_rule_tex": rule_labels("10logn")["tex"],
+        "valid_share": {"samples": 1000, "seed": 0, "valid": 47, "share": 0.047, "stderr": 0.0067},
         "shortcut": shortcut_standin(7.25, 6.5, [[0.78, -0.78, 0.0, 0.0], [0.8, 0.8, 0.3, 0.5]]),
     }
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import zipfile
@@ -19,6 +20,27 @@ from report.extract import generate, write_numbers
 from report.values import fixed, integer, percent, sci, seconds, sig, word
 
 HAVE_LATEXMK = shutil.which("latexmk") is not None
+# The writeup's limits: its pages, its closing section (the one place that speaks of the
+# software) and the words that may appear only there.
+MAX_PAGES = 15
+REPRODUCTION = "Reproducing these results"
+SOFTWARE_WORDS = [
+    re.compile(pattern, re.IGNORECASE)
+    for pattern in (
+        r"\bJSON\b",
+        r"run\.py",
+        r"\bsubcommands?\b",
+        r"\btest(s|ed|ing)?\b",
+        r"test suite",
+        r"command line",
+        r"output folder",
+        r"result files?",
+        r"\bmacros?\b",
+        r"this writeup is generated",
+        r"typed by hand",
+        r"\bGIFs?\b",
+    )
+]
 # CI installs LaTeX (.ci/run), so there the PDF tests must run: skipping them is not allowed.
 NEEDS_LATEXMK = pytest.mark.skipif(
     not HAVE_LATEXMK and not os.environ.get("CI"), reason="latexmk is not installed"
@@ -96,6 +118,15 @@ def test_numbers_are_the_results(small_run):
     straight = math.sqrt(np.dot([0.4, 0.3, 0.2, 0.1, 0.07, 0.05], dq**2))
     assert v["urprm.straight"] == f"{straight:.3f}"
     assert v["urprm.detour"] == sig(1.5 / straight, 2)
+    # The example PRM run against the study's run of its point (k = ceil(10 ln n), seed 0,
+    # n = 700): the stand-in study's run costs 20 - 7 - 0.66 and keeps 700 * 66 // 2 edges in
+    # 700 * 66 * 1e-5 s, the example 7.25 and 12,345 in 0.8 s: another roadmap, 1.7 times apart.
+    assert (v["path.study.found"], v["path.study.same"]) == ("1", "0")
+    assert v["path.study.cost"] == fixed(20 - 7 - 0.66, 2)
+    assert v["path.study.edges"] == integer(700 * 66 // 2)
+    assert v["path.study.ratio"] == sig(0.8 / (700 * 66 * 1e-5), 2)
+    # The share of valid configurations, as the stand-in states it: 4.7% of 1,000.
+    assert (v["path.valid.share"], v["path.valid.samples"]) == (r"4.7\%", "1{,}000")
 
 
 def test_changing_a_result_changes_the_text(out):
@@ -189,12 +220,23 @@ def test_report_pdf_builds_says_the_numbers_of_the_run_and_works_inside_out(
     assert pdf.read_bytes().startswith(b"%PDF")
     assert f"wrote {pdf}" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir() if p.name.startswith(".")) == []  # no temporaries
-    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True)
-    text = " ".join(text.stdout.split())  # line breaks fall anywhere
+    raw = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True)
+    text = " ".join(raw.stdout.split())  # line breaks fall anywhere
     assert "cost 4.32" in text
     assert "61.3%" in text
     for title in ("Tethered robots", "PRM", "local planner", "Inflation factor"):
         assert title in text
+    # The writeup's length and voice: at most 15 pages (pdftotext ends every page with a form
+    # feed), and nothing about the software before the closing section that reproduces it.
+    assert 0 < raw.stdout.count("\f") <= MAX_PAGES
+    assert text.count(REPRODUCTION) == 1
+    body = text[: text.index(REPRODUCTION)]
+    assert len(body) > 20_000  # the whole answer comes before it
+    found = {word.pattern: m.group(0) for word in SOFTWARE_WORDS if (m := word.search(body))}
+    assert found == {}, f"software words before '{REPRODUCTION}': {found}"
+    after = text[text.index(REPRODUCTION) :]
+    for said in ("run.py all", "JSON", "GIF", "python -m pytest", "run.py grade"):
+        assert said in after
 
 
 @NEEDS_LATEXMK
@@ -205,7 +247,7 @@ def test_latex_error_is_one_line_and_keeps_the_log(out, capsys, monkeypatch):
 
     def with_an_undefined_macro(out_dir):
         values = made(out_dir)
-        values.text["tether.ex.map"] = "\\nosuchmacro"
+        values.text["tether.ex.ghnodes"] = "\\nosuchmacro"
         return values
 
     monkeypatch.setattr(build, "generate", with_an_undefined_macro)
