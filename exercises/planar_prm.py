@@ -5,6 +5,8 @@ One ``PRMController.plan`` of n milestones with k neighbours (a number or a rule
 unless given: a planning run of ``exercises.planning_run`` (the cost is the joint-space length
 of the path in radians, the time in seconds the median of the run's repeats). With
 ``reference_n`` a denser roadmap of the same query and seed is planned too, for comparison.
+The JSON also states the share of the joint box that is valid (``valid_share``): the reason the
+milestones are drawn in batches several times the number still needed.
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 import cli
 from exercises import planning_run, shortcutting
@@ -28,6 +32,10 @@ MAP = HERE / "map_mp.json"
 # The milestones of the reference roadmap ``--reference`` plans: eight times the example's 700,
 # the same k rule and seed; how close a shortened sparse path comes to a dense one.
 REFERENCE_N = 5600
+# Uniform configurations of the joint box whose share of valid ones the JSON states, and their
+# seed (a stream of their own: the PRM's milestones are not touched).
+VALID_SAMPLES = 100_000
+VALID_SEED = 0
 
 
 @dataclass
@@ -41,6 +49,34 @@ class PlanarPlan:
     run: planning_run.PlanningRun
     bb: BuildingBlocks2D | None = field(default=None, repr=False, compare=False)
     reference: dict | None = None
+    valid_share: dict | None = None
+
+
+def valid_share(bb: BuildingBlocks2D, samples: int = VALID_SAMPLES, seed: int = VALID_SEED):
+    """The share of the joint box ``bb.limits`` that is valid (``config_validity_checker``),
+    estimated from ``samples`` uniform configurations of generator ``seed``: the count, the
+    share and its standard error sqrt(p (1 - p) / samples).
+
+    Raises
+    ------
+    ValueError
+        When ``samples`` is not a positive whole number.
+    """
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+        raise ValueError(f"samples must be a positive whole number, got {samples!r}")
+    limits = np.asarray(bb.limits, dtype=float)
+    configs = np.random.default_rng(seed).uniform(
+        limits[:, 0], limits[:, 1], size=(int(samples), len(limits))
+    )
+    valid = int(np.count_nonzero(bb.config_validity_checker(configs)))
+    share = valid / samples
+    return {
+        "samples": int(samples),
+        "seed": int(seed),
+        "valid": valid,
+        "share": share,
+        "stderr": float(np.sqrt(share * (1 - share) / samples)),
+    }
 
 
 def reference_plan(bb: BuildingBlocks2D, n: int, k_rule, seed: int) -> dict:
@@ -97,12 +133,13 @@ def compute(
                 f"reference: k = {reference['k']}, cost {reference['cost']}, shortened "
                 f"{reference['shortcut_cost']}"
             )
-    return PlanarPlan(Path(map_path), settings, k, run, bb, reference)
+    return PlanarPlan(Path(map_path), settings, k, run, bb, reference, valid_share(bb))
 
 
 def to_json(plan: PlanarPlan) -> dict:
     """Content of ``prm.json``: the map and settings, the run (``planning_run.to_json``), the
-    k rule's label in the writeup (``k_rule_tex``), and when computed the reference."""
+    k rule's label in the writeup (``k_rule_tex``), the valid share of the joint box
+    (``valid_share``), and when computed the reference."""
     return {
         "map": str(plan.map_path),
         "n": plan.settings.n,
@@ -111,6 +148,7 @@ def to_json(plan: PlanarPlan) -> dict:
         "seed": plan.settings.seed,
         **planning_run.to_json(plan.run),
         "k_rule_tex": rule_labels(plan.settings.k)["tex"],
+        **({} if plan.valid_share is None else {"valid_share": plan.valid_share}),
         **({} if plan.reference is None else {"reference": plan.reference}),
     }
 
