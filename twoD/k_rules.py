@@ -77,7 +77,7 @@ K_RULE_TABLE: tuple[KRule, ...] = (
         "n/10",
         lambda n, d: n / 10,
         "k = ceil(n / 10)",
-        "k = n/10",
+        "k = ⌈n/10⌉",
         r"$k=\lceil n/10\rceil$",
         "ntenth",
     ),
