@@ -41,7 +41,7 @@ import cli  # noqa: E402
 import print_size  # noqa: E402
 from exercises import timing  # noqa: E402
 from exercises.bounds import Bound  # noqa: E402
-from exercises.fits import line_fit  # noqa: E402
+from exercises.inflation_analysis import analyse  # noqa: E402
 from exercises.inflation_bound import F_MIN, cover_analysis  # noqa: E402
 from exercises.inflation_samples import (  # noqa: E402, F401  (the study's samples, re-exported)
     CACHE,
@@ -313,86 +313,6 @@ def draw(study: InflationStudy, out_dir) -> list[Path]:
             fig.supxlabel(f"top axes: sphere radius [m] at f ({names})",
                           fontsize=print_size.SMALL)  # fmt: skip
     return [path]
-
-
-def trend(env: EnvStudy) -> dict:
-    """How the checking time changes with the factor: the medians [s] at the first and the last
-    factor, their ratio minus 1, whether the two factors' ranges of repeats are apart (the
-    change exceeds the spread), how many steps between neighbouring factors fall, and the
-    least-squares line of the medians against the factor (``exercises.fits.line_fit``: seconds
-    per unit of factor and R^2, near 1 for a steady trend, near 0 for none; None with a single
-    factor)."""
-    med = np.asarray(env.time_s, dtype=float)
-    first, last = env.time_s_repeats[0], env.time_s_repeats[-1]
-    apart = max(first) < min(last) or max(last) < min(first)
-    fit = line_fit(env.factor, med)
-    return {
-        "time_first_s": float(med[0]),
-        "time_last_s": float(med[-1]),
-        "time_change": float(med[-1] / med[0] - 1),
-        "time_falls": bool(med[-1] < med[0]),
-        "time_ranges_apart": bool(apart),
-        "falling_steps": int(np.sum(np.diff(med) < 0)),
-        "steps": len(med) - 1,
-        "time_slope_s_per_factor": None if fit is None else fit["slope"],
-        "time_r2": None if fit is None else fit["r2"],
-    }
-
-
-def obstacle_stage(env: EnvStudy, study: InflationStudy) -> dict | None:
-    """What the obstacles add to the time in ``env`` over the empty environment 0 (None when
-    ``env`` is 0 or the study lacks environment 0): per factor the samples that reach the
-    obstacle check (those free of the floor and of self-collision: free in environment 0), the
-    extra median time [s], and the least-squares line extra = fixed + per_sample * reaching over
-    the factors (seconds, with its R^2; None when fewer than two factors differ in reaching
-    samples)."""
-    empty = next((e for e in study.envs if e.env_idx == 0), None)
-    if env.env_idx == 0 or empty is None:
-        return None
-    reach = study.n_samples - np.asarray(empty.in_collision, dtype=float)
-    extra = np.asarray(env.time_s) - np.asarray(empty.time_s)
-    fit = line_fit(reach, extra)
-    return {
-        "reaching_obstacle_check": reach.astype(int).tolist(),
-        "reaching_fraction": (reach / study.n_samples).tolist(),
-        "extra_time_s": extra.tolist(),
-        "extra_time_per_reaching_sample_s": None if fit is None else fit["slope"],
-        "extra_time_fixed_s": None if fit is None else fit["intercept"],
-        "extra_time_r2": None if fit is None else fit["r2"],
-    }
-
-
-def analyse(env: EnvStudy, study: InflationStudy) -> dict:
-    """What the writeup states of one environment: totals and extremes of the counts, the time's
-    range and trend (``trend``), what the obstacles add (``obstacle_stage``), collision and
-    false-positive shares, the first factor at which every sample collides (None if none), the
-    spheres of the model per factor, and the false negatives of all environments together.
-
-    Fractions are of the ``n_samples`` samples, except ``false_positives_last_of_free``: the
-    false positives at the largest factor over the samples free at factor 1.0.
-    """
-    n = study.n_samples
-    hits, fp = env.in_collision, env.false_positives
-    every = [float(f) for f, h in zip(env.factor, hits, strict=True) if h == n]
-    return {
-        "false_negatives_total": int(np.sum(env.false_negatives)),
-        "false_negatives_max": int(np.max(env.false_negatives)),
-        "false_positives_max": int(np.max(fp)),
-        "time_min_s": float(np.min(env.time_s)),
-        "time_max_s": float(np.max(env.time_s)),
-        "time_ratio": float(np.max(env.time_s) / np.min(env.time_s)),
-        **trend(env),
-        "obstacle_stage": obstacle_stage(env, study),
-        "free_first": int(n - hits[0]),
-        "in_collision_fraction_first": float(hits[0] / n),
-        "in_collision_fraction_last": float(hits[-1] / n),
-        "false_positives_fraction_last": float(fp[-1] / n),
-        "false_positives_last_of_free": float(fp[-1] / max(n - hits[0], 1)),
-        "all_collide_from": round(every[0], 10) if every else None,
-        "spheres_total": {f: sum(links.values()) for f, links in study.spheres.items()},
-        "false_negatives_all_envs": int(sum(np.sum(e.false_negatives) for e in study.envs)),
-        "false_negatives_guaranteed_zero": [round(float(f), 10) for f in env.factor if f >= F_MIN],
-    }
 
 
 def to_json(study: InflationStudy) -> dict:
