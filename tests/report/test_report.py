@@ -237,6 +237,30 @@ def test_report_pdf_builds_says_the_numbers_of_the_run_and_works_inside_out(
     after = text[text.index(REPRODUCTION) :]
     for said in ("run.py all", "JSON", "GIF", "python -m pytest", "run.py grade"):
         assert said in after
+    # Every float on the page of its first mention or the next.
+    placed = float_pages(raw.stdout)
+    assert len(placed) >= 15
+    astray = {name: pages for name, pages in placed.items() if pages[0] - pages[1] not in (0, 1)}
+    assert astray == {}, f"floats (caption page, first mention page) away from their text: {astray}"
+
+
+def float_pages(pdf_text: str) -> dict[str, tuple[int, int | None]]:
+    """Per float of the PDF's text (pages split by form feeds) the page of its caption
+    ("Figure 3:") and of its first mention in the text ("figure 3", "figures 9 and 10", "table
+    3"), 1-based; None when it is never mentioned."""
+    captions: dict[str, int] = {}
+    mentions: dict[str, int] = {}
+    for page, content in enumerate(pdf_text.split("\f"), start=1):
+        flat = " ".join(content.split())
+        for kind, number in re.findall(r"\b(Figure|Table) (\d+):", flat):
+            captions.setdefault(f"{kind.lower()} {number}", page)
+        for kind, first, second in re.findall(
+            r"\b(figure|table)s? (\d+)(?!\d|:)(?: and (\d+))?", flat, re.IGNORECASE
+        ):
+            for number in (first, second):
+                if number:
+                    mentions.setdefault(f"{kind.lower()} {number}", page)
+    return {name: (page, mentions.get(name)) for name, page in captions.items()}
 
 
 @NEEDS_LATEXMK
