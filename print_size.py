@@ -1,6 +1,6 @@
 """Print sizes of the writeup's figures: each is drawn at the width it prints at.
 
-The writeup's page is A4 with 2.2 cm margins, a text 16.6 cm wide. A figure drawn
+The writeup's page is A4 with 2 cm margins, a text 17.0 cm wide. A figure drawn
 ``width(f)`` inches wide and included at ``f`` of the text width
 (``\\includegraphics[width=f\\linewidth]``) prints at scale one, so every font prints at its size
 in points: ``FONT`` for labels, ticks and titles, ``SMALL`` (8 pt) the least of any text.
@@ -10,7 +10,7 @@ around the creation and drawing of a figure.
 
 from __future__ import annotations
 
-TEXT_WIDTH_IN = 16.6 / 2.54  # inches
+TEXT_WIDTH_IN = 17.0 / 2.54  # inches
 FONT = 9.0  # points
 SMALL = 8.0  # points, the least size of any text in print
 

@@ -282,7 +282,7 @@ def _draw_eta(study: BallVolumeStudy, path) -> Path:
         fig, (top, bottom) = plt.subplots(
             2,
             1,
-            figsize=(print_size.width(PRINT_WIDTH), 3.7),
+            figsize=(print_size.width(PRINT_WIDTH), 3.4),
             sharex=True,
             gridspec_kw={"height_ratios": [2.6, 1]},
         )

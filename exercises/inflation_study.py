@@ -67,7 +67,7 @@ TIMING_INCLUDES = (
     "unit's repeats"
 )
 ENVS = (0, 1)
-PRINT_WIDTH = 1.0  # of the text width: the figure is drawn at its print size
+PRINT_WIDTH = 0.99  # of the text width: the figure is drawn at its print size
 TOOL_LENGTH = 0.135  # metres, the gripper
 
 

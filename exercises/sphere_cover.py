@@ -68,7 +68,7 @@ from outputs import figure_saved, write_json  # noqa: E402
 from twoD import checks  # noqa: E402
 
 LENGTH = 10.0  # cylinder length in units of its radius r
-PRINT_WIDTH = 0.85  # of the text width: the figure is drawn at its print size
+PRINT_WIDTH = 0.62  # of the text width: the figure is drawn at its print size
 SPHERE_COUNTS = (1, 2, 5, 10)
 CYLINDER_VOLUME = np.pi * LENGTH  # pi r^2 * 10 r, in units of r^3
 
@@ -308,16 +308,14 @@ def _draw_covers(fig, axes, results: list[CoverResult]) -> None:
         ax.set_ylim(-res.radius - 0.3, res.radius + 0.3)
         ax.set_aspect("equal")
         ax.set_title(
-            f"k = {res.k}: R = {res.radius:.4f} r\n"
-            f"excess volume {res.excess_volume_ratio_exact:.4g} $V_{{cyl}}$"
+            f"k = {res.k}: R = {res.radius:.3f} r\n"
+            f"excess {res.excess_volume_ratio_exact:.3g} $V_{{cyl}}$"
         )
         ax.set_xlabel("x / r")
         ax.set_ylabel("z / r")
     for ax in axes.ravel()[len(results) :]:
         ax.set_visible(False)
-    fig.suptitle(
-        "Covering a cylinder (radius r, length 10 r, volume $V_{cyl}$) with k equal spheres"
-    )
+    fig.suptitle("k equal spheres around a cylinder (radius r, length 10 r)")
 
 
 def to_json(study: SphereCoverStudy) -> dict:

@@ -259,7 +259,8 @@ def draw(plan: UR5ePlan, out_dir, progress: Callable[[str], None] | None = None)
     from threeD import visualizer
 
     bb, path = plan.bb, plan.path
-    title = f"{plan.command}, env {plan.query.env}: cost {plan.run.result.cost:.3f}"
+    planner = "PRM" if plan.command == "ur5e-prm" else "RRT"
+    title = f"{planner} path, env {plan.query.env}: cost {plan.run.result.cost:.3f}"
     png, gif = Path(out_dir) / f"{plan.stem}.png", Path(out_dir) / f"{plan.stem}.gif"
     if progress:
         progress("drawing key frames and the GIF ...")

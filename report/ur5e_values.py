@@ -292,14 +292,8 @@ def inflation(data, src: Source, v: Values) -> None:
         v[f"{p}.fp.max"] = integer(need(a, "false_positives_max", src))
         v[f"{p}.time.min"] = seconds(need(a, "time_min_s", src))
         v[f"{p}.time.max"] = seconds(need(a, "time_max_s", src))
-        v[f"{p}.time.ratio"] = sig(need(a, "time_ratio", src), 2)
         v[f"{p}.time.first"] = seconds(need(a, "time_first_s", src))
         v[f"{p}.time.last"] = seconds(need(a, "time_last_s", src))
-        v[f"{p}.time.change"] = percent(abs(need(a, "time_change", src)), 0)
-        v[f"{p}.time.falls"] = flag(need(a, "time_falls", src))
-        v[f"{p}.time.apart"] = flag(need(a, "time_ranges_apart", src))
-        v[f"{p}.time.fallsteps"] = count(need(a, "falling_steps", src))
-        v[f"{p}.time.steps"] = count(need(a, "steps", src))
         slope, r2 = need(a, "time_slope_s_per_factor", src), need(a, "time_r2", src)
         # The line's change of time per 0.1 of factor, and its R^2 (two decimals).
         v[f"{p}.time.slope"] = or_dash(slope, lambda x: seconds(abs(x) / 10))
@@ -307,7 +301,6 @@ def inflation(data, src: Source, v: Values) -> None:
         v[f"{p}.time.r2"] = or_dash(r2, lambda x: fixed(x, 2))
         # 1 when the line explains at least half of the medians' variation (R^2 >= 0.5).
         v[f"{p}.time.fits"] = flag(r2 is not None and r2 >= 0.5)
-        v[f"{p}.time.monotone"] = flag(need(a, "falling_steps", src) in (0, need(a, "steps", src)))
         spreads = [float(need(t, "spread", src)) for t in need(study, "time", src)]
         v[f"{p}.spread.max"] = sig(max(spreads), 2)
         design_values(need(study, "timing", src), "inflation.timing", v)
@@ -325,7 +318,7 @@ def inflation(data, src: Source, v: Values) -> None:
         spheres = need(study, "spheres_per_link", src)
         first = need(spheres, factors[0], src)
         v["inflation.links.head"] = " & ".join(
-            link.removesuffix("_link").replace("_", r"\_") for link in first
+            link.removesuffix("_link").replace("_", " ") for link in first
         )
         v["inflation.links.cols"] = "r" * len(first)
         radii = need(study, "sphere_radius_m", src)

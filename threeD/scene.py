@@ -275,7 +275,7 @@ def add_legend(
 ) -> None:
     """A legend of colour patches (``Scene.legend``: label -> colour, ``HIT_LABEL`` last) along
     the figure's foot in ``rows`` rows (or in ``columns`` columns), in ``fontsize`` points;
-    ``where`` (``loc``, ``bbox_to_anchor``) places it elsewhere."""
+    ``where`` (``loc``, ``bbox_to_anchor``, spacings) places it elsewhere or packs it."""
     if not legend:
         return
     last = {HIT_LABEL: legend[HIT_LABEL]} if HIT_LABEL in legend else {}
@@ -286,9 +286,7 @@ def add_legend(
         ncol=columns or -(-len(handles) // rows),
         fontsize=fontsize,
         frameon=False,
-        handlelength=1.2,
-        columnspacing=1.2,
-        **{"loc": "lower center", **where},
+        **{"handlelength": 1.2, "columnspacing": 1.2, "loc": "lower center", **where},
     )
 
 

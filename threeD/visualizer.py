@@ -47,9 +47,9 @@ from threeD.scene import (  # noqa: E402, F401  (Scene and render are part of th
 )
 
 SNAPSHOT_DPI = 200
-SNAPSHOT_WIDTH = 0.72  # of the text width: the snapshots are drawn at their print size
+SNAPSHOT_WIDTH = 0.49  # of the text width: the snapshots are drawn at their print size
 SNAPSHOT_FONT = print_size.SMALL / TICK_SIZE  # render's font scale: ticks of 8 pt
-KEY_FRAMES_WIDTH = 1.0  # of the text width: the key frames are drawn at their print size
+KEY_FRAMES_WIDTH = 0.85  # of the text width: the key frames are drawn at their print size
 
 
 def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT_DPI, limits=None):
@@ -62,30 +62,32 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT
     (``SNAPSHOT_WIDTH`` of the text width). Returns the path."""
     limits = scene_limits(scene) if limits is None else limits
     title = "; ".join([*([title] if title else []), *(label for _, _, label in scene.gaps)])
-    lines = wrap_title(title, 76)
+    lines = wrap_title(title, 54)
     with plt.rc_context(print_size.RC):
         width = print_size.width(SNAPSHOT_WIDTH)
-        head, body = 0.17 * len(lines) + 0.08, 2.75
+        head, body = 0.17 * len(lines) + 0.08, 2.4
         height = head + body
         fig = plt.figure(figsize=(width, height))
         with figure_saved(fig, path, dpi=dpi):
             # Left the perspective, its tick labels clear of the foot; right the orthographic
             # view over the legend.
-            box = [0.0, 0.55 / height, 0.53, (body - 0.5) / height]
+            box = [0.04, 0.75 / height, 0.53, (body - 0.6) / height]
             ax = fig.add_axes(box, projection="3d")
             render(ax, scene, None, VIEW, limits, font_scale=SNAPSHOT_FONT)
-            ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=0.95)  # room for the labels
-            _ticks_clear_of_the_corner(ax, limits)
-            flat = fig.add_axes([0.62, 1.3 / height, 0.25, (body - 1.6) / height])
+            ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=0.88)  # room for the labels
+            _ticks_clear_of_the_corner(ax, limits, share=0.4)
+            ax.yaxis.labelpad = 7
+            ax.set_zlabel("")  # z is up, in m as x and y; a label would run into the right view
+            flat = fig.add_axes([0.645, 1.05 / height, 0.18, (body - 1.3) / height])
             render_projection(flat, scene, projection_plane(scene), limits)
-            for axis in (flat.xaxis, flat.yaxis):
-                axis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+            flat.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(2))
+            flat.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
             flat.yaxis.tick_right()  # clear of the perspective's z labels
             flat.yaxis.set_label_position("right")
             if lines:
                 fig.suptitle("\n".join(lines), y=1 - 0.04 / height, va="top")
-            add_legend(fig, scene.legend, columns=2, fontsize=print_size.SMALL,
-                       loc="lower left", bbox_to_anchor=(0.57, 0.0))  # fmt: skip
+            add_legend(fig, scene.legend, columns=4, fontsize=print_size.SMALL,
+                       handlelength=0.9, columnspacing=0.7, handletextpad=0.4)  # fmt: skip
     return path
 
 
@@ -152,7 +154,7 @@ def save_key_frames(
     limits = scene_limits(together)
     with plt.rc_context(print_size.RC):
         width = print_size.width(KEY_FRAMES_WIDTH)
-        fig = plt.figure(figsize=(width, 2.3))
+        fig = plt.figure(figsize=(width, 2.0))
         with figure_saved(fig, path, dpi=dpi):
             legend = {}
             for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
@@ -163,7 +165,7 @@ def save_key_frames(
                 ax.title.set_fontsize(print_size.FONT)
                 ax.patch.set_alpha(0.0)  # no panel's background hides its neighbour's labels
                 ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.05)
-                _ticks_clear_of_the_corner(ax, limits)
+                _ticks_clear_of_the_corner(ax, limits, share=0.4)
                 # Axis names in the title, the first panel's ticks for every panel (one box).
                 ax.set_xlabel("")
                 ax.set_ylabel("")

@@ -19,10 +19,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib import ticker  # noqa: E402
 
+import print_size  # noqa: E402
 from outputs import figure_saved  # noqa: E402
 from twoD.k_rules import K_RULE_BY_NAME  # noqa: E402
 
-FONT = 9  # points at the figure's size; printed at the text width it stays above 8
+PRINT_WIDTH = 0.62  # of the writeup's text width: P1 and P2 are drawn at their print size
+HEIGHT_IN = 3.3  # inches, the legend under the axes included
 
 
 def _label(rule: str) -> str:
@@ -39,65 +41,65 @@ def _groups(runs: list[dict]) -> dict:
 
 def _draw(runs: list[dict], x_of: str, path: Path, title: str, xlabel: str) -> Path:
     groups = _groups(runs)
-    fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(6.8, 5.4), sharex=True, gridspec_kw={"height_ratios": [3.2, 1]}
-    )
-    with figure_saved(fig, path, dpi=150):
-        for i, (rule, by_n) in enumerate(groups.items()):
-            colour = f"C{i}"
-            # On the n axis rules that coincide (k = 5 and ceil(ln n) at n = 100) would hide
-            # each other: each rule's seeds stand a few n to the side.
-            dodge = (i - (len(groups) - 1) / 2) * 5.0 if x_of == "n" else 0.0
-            xs, means, shares = [], [], []
-            for n, group in by_n.items():
-                found = [r for r in group if r["success"]]
-                shares.append(100 * len(found) / len(group))
-                x = n + dodge if x_of == "n" else float(np.median([r["runtime_s"] for r in group]))
-                if found:
-                    xs.append(x)
-                    means.append(float(np.mean([r["cost"] for r in found])))
-                for r in found:
-                    steady = r.get("runtime", {}).get("steady", True) or x_of == "n"
-                    top.scatter(
-                        n + dodge if x_of == "n" else r["runtime_s"],
-                        r["cost"],
-                        s=12,
-                        color=colour,
-                        alpha=0.35,
-                        facecolors=colour if steady else "none",
-                        linewidths=0.8,
-                        zorder=1,
-                    )
-            top.plot(xs, means, "o-", color=colour, ms=4, lw=1.6, label=_label(rule), zorder=3)
-            bx = [n + dodge for n in by_n] if x_of == "n" else [
-                float(np.median([r["runtime_s"] for r in g])) for g in by_n.values()
-            ]  # fmt: skip
-            bottom.plot(bx, shares, "o-", color=colour, ms=3, lw=1.2)
-        seeds = max((len(g) for by_n in groups.values() for g in by_n.values()), default=0)
-        top.set_title(
-            f"{title}: mean cost of the seeds with a path (lines), each of {seeds} seeds (points)",
-            fontsize=FONT,
-        )
-        top.set_ylabel("path cost (rad)", fontsize=FONT)
-        top.grid(alpha=0.3)
-        bottom.set_ylabel("paths found (%)", fontsize=FONT)
-        bottom.set_ylim(-5, 105)
-        bottom.set_xlabel(xlabel, fontsize=FONT)
-        bottom.grid(alpha=0.3)
-        for ax in (top, bottom):
-            ax.tick_params(labelsize=FONT)
-        if x_of == "runtime":
-            bottom.set_xscale("log")
-            bottom.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-            bottom.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-            bottom.xaxis.set_minor_formatter(ticker.NullFormatter())
-        handles, labels = top.get_legend_handles_labels()
-        fig.tight_layout(rect=(0, 0.1, 1, 1))
-        fig.legend(
-            handles, labels, loc="lower center", ncol=3, fontsize=FONT, frameon=False,
-            bbox_to_anchor=(0.5, 0.0),
+    with plt.rc_context(print_size.RC):
+        fig, (top, bottom) = plt.subplots(
+            2, 1, figsize=(print_size.width(PRINT_WIDTH), HEIGHT_IN), sharex=True,
+            gridspec_kw={"height_ratios": [3.2, 1]}, layout="constrained",
         )  # fmt: skip
+        with figure_saved(fig, path, dpi=200):
+            _plot(groups, x_of, top, bottom)
+            seeds = max((len(g) for by_n in groups.values() for g in by_n.values()), default=0)
+            top.set_title(f"{title}: mean cost (lines), each of {seeds} seeds' runs (points)")
+            top.set_ylabel("path cost (rad)")
+            top.grid(alpha=0.3)
+            bottom.set_ylabel("found (%)")
+            bottom.set_ylim(-5, 105)
+            bottom.set_xlabel(xlabel)
+            bottom.grid(alpha=0.3)
+            if x_of == "runtime":
+                bottom.set_xscale("log")
+                bottom.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+                bottom.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+                bottom.xaxis.set_minor_formatter(ticker.NullFormatter())
+            handles, labels = top.get_legend_handles_labels()
+            fig.legend(handles, labels, loc="outside lower center", ncol=2, frameon=False)
     return Path(path)
+
+
+def _plot(groups: dict, x_of: str, top, bottom) -> None:
+    """One line per rule on ``top`` (mean cost over the seeds with a path; each seed's run a
+    light point, hollow when unsteady in P2) and its share of paths found on ``bottom``; x is
+    n (each rule a few n to the side) or the median runtime."""
+    for i, (rule, by_n) in enumerate(groups.items()):
+        colour = f"C{i}"
+        # On the n axis rules that coincide (k = 5 and ceil(ln n) at n = 100) would hide
+        # each other: each rule's seeds stand a few n to the side.
+        dodge = (i - (len(groups) - 1) / 2) * 5.0 if x_of == "n" else 0.0
+        xs, means, shares = [], [], []
+        for n, group in by_n.items():
+            found = [r for r in group if r["success"]]
+            shares.append(100 * len(found) / len(group))
+            x = n + dodge if x_of == "n" else float(np.median([r["runtime_s"] for r in group]))
+            if found:
+                xs.append(x)
+                means.append(float(np.mean([r["cost"] for r in found])))
+            for r in found:
+                steady = r.get("runtime", {}).get("steady", True) or x_of == "n"
+                top.scatter(
+                    n + dodge if x_of == "n" else r["runtime_s"],
+                    r["cost"],
+                    s=10,
+                    color=colour,
+                    alpha=0.35,
+                    facecolors=colour if steady else "none",
+                    linewidths=0.8,
+                    zorder=1,
+                )
+        top.plot(xs, means, "o-", color=colour, ms=3.5, lw=1.4, label=_label(rule), zorder=3)
+        bx = [n + dodge for n in by_n] if x_of == "n" else [
+            float(np.median([r["runtime_s"] for r in g])) for g in by_n.values()
+        ]  # fmt: skip
+        bottom.plot(bx, shares, "o-", color=colour, ms=2.5, lw=1.0)
 
 
 def draw(runs: list[dict], p1_path, p2_path) -> list[Path]:
@@ -109,6 +111,6 @@ def draw(runs: list[dict], p1_path, p2_path) -> list[Path]:
         "runtime",
         Path(p2_path),
         "P2",
-        "runtime of a run (s, log scale; hollow points: repeats more than 2 times apart)",
+        "runtime of a run (s, log scale)",
     )
     return [p1, p2]

@@ -16,7 +16,7 @@ from twoD.tether import TetherPlanner, TetherQuery  # noqa: E402
 
 START_COLOUR, TARGET_COLOUR, PATH_COLOUR, CABLE_COLOUR = "tab:blue", "tab:green", "k", "tab:orange"
 RETRACT_COLOUR, RAY_COLOUR = "tab:red", "0.4"
-PRINT_WIDTH = 0.55  # of the text width: the PNG is drawn at its print size
+PRINT_WIDTH = 0.46  # of the text width: the PNG is drawn at its print size
 
 
 def _scene(ax, planner: TetherPlanner, xlim, ylim) -> None:
@@ -49,13 +49,20 @@ def _word(word) -> str:
 
 def _label_away(ax, point, near: np.ndarray, name: str) -> None:
     """Write ``name`` next to ``point`` (2,), on the side away from the lines that leave it
-    towards the points ``near`` (k, 2), so that the label stays off them."""
+    towards the points ``near`` (k, 2), so that the label stays off them; near the left or
+    right border of ``ax`` (whose limits are set) above or below the point instead."""
     point = np.asarray(point, dtype=float)
     ways = near - point
     ways = ways[np.linalg.norm(ways, axis=1) > 0]
     way = (ways / np.linalg.norm(ways, axis=1, keepdims=True)).sum(axis=0) if len(ways) else 0
     away = -np.asarray(way, dtype=float) if np.linalg.norm(way) > 1e-9 else np.array([1.0, 1.0])
     away /= np.linalg.norm(away)
+    (x0, x1), x = ax.get_xlim(), point[0]
+    if (away[0] < -0.3 and x - x0 < 0.15 * (x1 - x0)) or (
+        away[0] > 0.3 and x1 - x < 0.15 * (x1 - x0)
+    ):
+        # Beside the border the label would run over the tick labels: above or below instead.
+        away = np.array([0.0, 1.0 if away[1] > 0 else -1.0])
     ha = "left" if away[0] > 0.3 else "right" if away[0] < -0.3 else "center"
     va = "bottom" if away[1] > 0.3 else "top" if away[1] < -0.3 else "center"
     ax.annotate(name, point, xytext=tuple(7 * away), textcoords="offset points", ha=ha, va=va,

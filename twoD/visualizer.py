@@ -122,7 +122,7 @@ def plot_arm(env, bb, q, out_png: str | os.PathLike, title: str | None = None) -
 
 
 ARM_STYLES = (("tab:green", "o"), ("tab:red", "*"), ("tab:purple", "D"))  # colour, end marker
-ARMS_WIDTH = 0.5  # of the text width: ``plot_arms`` and ``plot_path`` draw at their print size
+ARMS_WIDTH = 0.46  # of the text width: ``plot_arms`` and ``plot_path`` draw at their print size
 
 
 def plot_arms(env, bb, arms, out_png: str | os.PathLike, title: str | None = None) -> Path:

@@ -17,10 +17,11 @@ from tests.printed import overlapping, record_figures
 from threeD import visualizer as ur5e_visualizer
 from threeD.building_blocks import BuildingBlocks3D
 from threeD.environment import query
-from twoD import tether_visualizer
+from twoD import prm_figures, tether_visualizer
 from twoD import visualizer as planar_visualizer
 from twoD.building_blocks import BuildingBlocks2D
 from twoD.environment import HERE, MapEnvironment
+from twoD.k_rules import K_RULES
 
 
 def _inflation_study() -> inflation_study.InflationStudy:
@@ -71,6 +72,15 @@ def _draw_key_frames(out):
     )
 
 
+def _draw_prm(out):
+    runs = [
+        {"n": n, "k_rule": rule, "seed": seed, "success": True, "cost": 10 - n / 100 + seed,
+         "runtime_s": 0.01 * n / 100 * (1 + seed / 10), "runtime": {"steady": seed != 1}}
+        for n in (100, 200, 300) for rule in K_RULES for seed in (0, 1)
+    ]  # fmt: skip
+    prm_figures.draw(runs, out / "p1.png", out / "p2.png")
+
+
 def _draw_inflation(out):
     inflation_study.draw(_inflation_study(), out)
 
@@ -85,6 +95,7 @@ FIGURES = [
     ("UR5e snapshots", _draw_snapshots, ur5e_visualizer.SNAPSHOT_WIDTH),
     ("UR5e key frames", _draw_key_frames, ur5e_visualizer.KEY_FRAMES_WIDTH),
     ("inflation study", _draw_inflation, inflation_study.PRINT_WIDTH),
+    ("P1 and P2", _draw_prm, prm_figures.PRINT_WIDTH),
 ]
 
 

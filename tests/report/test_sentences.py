@@ -134,17 +134,16 @@ def test_a_failure_never_found_and_one_own_rise(out):
 @NEEDS_PDF
 def test_the_inflation_time_trend_follows_its_fit(out):
     # The stand-in's times fall by 10 ms per 0.1 of factor in both environments: a line with
-    # R^2 = 1. Environment 1's times below go up and down around 300 ms: no trend.
+    # R^2 = 1, stated as the fit (not step by step, where two repeats cannot tell 1 ms apart).
+    # Environment 1's times below go up and down around 300 ms: no trend.
     text = pdf_text(out)
-    assert "it falls at every step from one factor to the next" in text
     assert "falls by 10.0 ms per 0.1 of factor with R2 = 1.00: a trend that explains most" in text
     noisy = [0.30, 0.31, 0.29, 0.32, 0.30, 0.31, 0.29, 0.30, 0.31]
     flat = [0.5 - 0.01 * i for i in range(9)]
     write(out, "inflation_study.json", inflation_json(times={0: flat, 1: noisy}))
     v = generate(out).text
-    assert (v["inflation.env1.time.fits"], v["inflation.env1.time.fallsteps"]) == ("0", "3")
+    assert v["inflation.env1.time.fits"] == "0"
     text = pdf_text(out)
-    assert "it falls at 3 of the 8 steps from one factor to the next" in text
     assert "it explains little of the medians’ variation, so the study shows no clear trend" in text
     assert "a trend that explains most" not in text
 
