@@ -27,7 +27,7 @@ RC = {
 
 
 def width(fraction: float) -> float:
-    """Width in inches of ``fraction`` of the writeup's text width (1.0: the full 16.6 cm)."""
+    """Width in inches of ``fraction`` of the writeup's text width (1.0: the full 17.0 cm)."""
     if not 0 < fraction <= 1:
         raise ValueError(f"fraction of the text width must lie in (0, 1], got {fraction!r}")
     return fraction * TEXT_WIDTH_IN
