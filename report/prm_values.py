@@ -151,7 +151,6 @@ def _failures(f: dict, tex: dict, src: Source, v: Values) -> None:
     places = need(later, "places", src)
     v["prm.fail.later.count"] = count(need(later, "count", src))
     v["prm.fail.later.lost"] = count(need(later, "lost", src))
-    v["prm.fail.later.groups"] = count(len(places))
     v["prm.fail.later.places"] = "; ".join(
         f"{tex[p['rule']]}, seed {p['seed']}, at {_ns(p['ns'])}" for p in places
     )

@@ -315,26 +315,11 @@ def inflation(data, src: Source, v: Values) -> None:
         v[f"{p}.total"] = seconds(need(study, "total_time_s", src))
         v[f"{p}.allfrom"] = or_dash(need(a, "all_collide_from", src), lambda f: f"{f:.1f}")
         v[f"{p}.fmin"], v[f"{p}.fmax"] = factors[0], factors[-1]
-        spheres = need(study, "spheres_per_link", src)
-        first = need(spheres, factors[0], src)
-        v["inflation.links.head"] = " & ".join(
-            link.removesuffix("_link").replace("_", " ") for link in first
-        )
-        v["inflation.links.cols"] = "r" * len(first)
         radii = need(study, "sphere_radius_m", src)
         for f in factors:
             for link, r in need(radii, f, src).items():
                 mm = round(1e3 * float(r), 1)
                 v[f"inflation.radius.{_key(link)}.f{f}"] = f"{mm:g}"
-        v["inflation.links.body"] = " ".join(
-            f"{f} & "
-            + " & ".join(
-                f"{round(1e3 * float(need(need(radii, f, src), link, src)), 1):g} ({c})"
-                for link, c in need(spheres, f, src).items()
-            )
-            + r" \\"
-            for f in factors
-        )
         v["inflation.fn.all"] = count(need(a, "false_negatives_all_envs", src))
         v["inflation.fn.sum"] = integer(need(a, "false_negatives_all_envs", src))
         _cover(need(study, "cover", src), need(a, "false_negatives_guaranteed_zero", src), src, v)

@@ -21,6 +21,7 @@ OBSTACLE_COLOUR = "tab:cyan"
 OBSTACLE_ALPHA = 0.45  # translucent, so that links inside or behind a wall of spheres show
 HIT_COLOUR, HIT_LABEL = "red", "in collision"  # spheres that collide (``sphere_contacts``)
 HIT_OBSTACLE_ALPHA = 0.8
+GAP_COLOUR = "magenta"  # the least gap to the obstacles: no link or obstacle has this colour
 LINE_COLOUR = "tab:orange"
 FLOOR_COLOUR = "0.85"
 LIGHT = np.array([0.4, -0.5, 0.8]) / np.linalg.norm([0.4, -0.5, 0.8])
@@ -328,9 +329,9 @@ def render_projection(ax, scene: Scene, plane: str, limits=LIMITS, title: str | 
     """Draw ``scene`` on the 2-D axes ``ax`` as seen orthographically (``PLANES[plane]``):
     each sphere a disc, the nearer drawn over the farther, except that obstacles lie under the
     arm and those in collision over the other obstacles; the floor (in side views) as a band
-    under z = 0; the polylines of ``scene.lines``; each of ``scene.gaps`` as a black segment
-    (its label is the caller's to place). ``limits`` are the
-    scene's ((x0, x1), (y0, y1), (z0, z1)) [m]; the axes have equal scale."""
+    under z = 0; the polylines of ``scene.lines``; each of ``scene.gaps`` as a ``GAP_COLOUR``
+    segment (its label is the caller's to place). ``limits`` are the scene's ((x0, x1), (y0, y1),
+    (z0, z1)) [m]; the axes have equal scale."""
     if plane not in PLANES:
         raise ValueError(f"plane must be one of {sorted(PLANES)}, got {plane!r}")
     (u, v), depth, side, name = PLANES[plane]
@@ -354,8 +355,8 @@ def render_projection(ax, scene: Scene, plane: str, limits=LIMITS, title: str | 
     for line in scene.lines:
         ax.plot(line[:, u], line[:, v], "-o", color=LINE_COLOUR, lw=1.5, ms=2.5, zorder=4)
     for a, b, _ in scene.gaps:
-        ax.plot([a[u], b[u]], [a[v], b[v]], "-", color="black", lw=1.5, zorder=5)
-        ax.plot([a[u], b[u]], [a[v], b[v]], "o", color="black", ms=2.5, zorder=5)
+        ax.plot([a[u], b[u]], [a[v], b[v]], "-", color=GAP_COLOUR, lw=2.2, zorder=5)
+        ax.plot([a[u], b[u]], [a[v], b[v]], "o", color=GAP_COLOUR, ms=3.5, zorder=5)
     ax.set_xlim(*limits[u])
     ax.set_ylim(low, limits[v][1])
     ax.set_aspect("equal")

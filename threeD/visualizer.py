@@ -65,17 +65,17 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT
     lines = wrap_title(title, 54)
     with plt.rc_context(print_size.RC):
         width = print_size.width(SNAPSHOT_WIDTH)
-        head, body = 0.17 * len(lines) + 0.08, 2.4
+        head, body = 0.17 * len(lines) + 0.08, 2.25
         height = head + body
         fig = plt.figure(figsize=(width, height))
         with figure_saved(fig, path, dpi=dpi):
             # Left the perspective, its tick labels clear of the foot; right the orthographic
             # view over the legend.
-            box = [0.04, 0.75 / height, 0.53, (body - 0.6) / height]
+            box = [0.04, 1.0 / height, 0.53, (body - 0.85) / height]
             ax = fig.add_axes(box, projection="3d")
             render(ax, scene, None, VIEW, limits, font_scale=SNAPSHOT_FONT)
             ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=0.88)  # room for the labels
-            _ticks_clear_of_the_corner(ax, limits, share=0.4)
+            _ticks_clear_of_the_corner(ax, limits, share=0.4, bins=2)
             ax.yaxis.labelpad = 7
             ax.set_zlabel("")  # z is up, in m as x and y; a label would run into the right view
             flat = fig.add_axes([0.645, 1.05 / height, 0.18, (body - 1.3) / height])
@@ -91,11 +91,11 @@ def save_views(path, scene: Scene, title: str | None = None, dpi: int = SNAPSHOT
     return path
 
 
-def _ticks_clear_of_the_corner(ax, limits, share: float = 0.3) -> None:
-    """At most three ticks per axis of the 3-D axes ``ax`` (drawn in ``VIEW``), none of x or y
-    in the ``share`` of the axis next to the corner nearest the viewer (x high, y low), where
+def _ticks_clear_of_the_corner(ax, limits, share: float = 0.3, bins: int = 3) -> None:
+    """At most ``bins`` ticks per axis of the 3-D axes ``ax`` (drawn in ``VIEW``), none of x or
+    y in the ``share`` of the axis next to the corner nearest the viewer (x high, y low), where
     the two axes' tick labels would run into each other; the x label clear of its ticks."""
-    locator = matplotlib.ticker.MaxNLocator(3)
+    locator = matplotlib.ticker.MaxNLocator(bins)
     (x0, x1), (y0, y1), (z0, z1) = limits
     ax.set_xticks([t for t in locator.tick_values(x0, x1) if x0 <= t <= x1 - share * (x1 - x0)])
     ax.set_yticks([t for t in locator.tick_values(y0, y1) if y0 + share * (y1 - y0) <= t <= y1])
@@ -154,7 +154,7 @@ def save_key_frames(
     limits = scene_limits(together)
     with plt.rc_context(print_size.RC):
         width = print_size.width(KEY_FRAMES_WIDTH)
-        fig = plt.figure(figsize=(width, 2.0))
+        fig = plt.figure(figsize=(width, 1.85))
         with figure_saved(fig, path, dpi=dpi):
             legend = {}
             for i, (j, scene) in enumerate(zip(picks, scenes, strict=True)):
@@ -165,7 +165,7 @@ def save_key_frames(
                 ax.title.set_fontsize(print_size.FONT)
                 ax.patch.set_alpha(0.0)  # no panel's background hides its neighbour's labels
                 ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=1.05)
-                _ticks_clear_of_the_corner(ax, limits, share=0.4)
+                _ticks_clear_of_the_corner(ax, limits, share=0.4, bins=2)
                 # Axis names in the title, the first panel's ticks for every panel (one box).
                 ax.set_xlabel("")
                 ax.set_ylabel("")
@@ -175,10 +175,10 @@ def save_key_frames(
                     ax.set_yticklabels([])
                     ax.set_zticklabels([])
                 legend.update(scene.legend)
-            note = "x, y, z in m, the first frame's ticks for all"
-            fig.suptitle(f"{title} ({note})" if title else note)
+            note = "axes in m, one scale"
+            fig.suptitle(f"{title} ({note})" if title else note, y=0.995, va="top")
             add_legend(fig, legend, fontsize=print_size.SMALL)
-            fig.subplots_adjust(left=0.01, right=0.99, bottom=0.17, top=0.88, wspace=0.22)
+            fig.subplots_adjust(left=0.04, right=0.99, bottom=0.17, top=0.8, wspace=0.22)
     return path
 
 

@@ -60,8 +60,9 @@ def _draw_path(out):
 
 
 def _draw_snapshots(out):
-    picked = [c for c in collision_demo.CASES if c[0] in ("self_collision", "env1_free")]
-    verdicts = [collision_demo.check(conf, env, f, name) for name, conf, env, f in picked]
+    verdicts = [
+        collision_demo.check(conf, env, f, name) for name, conf, env, f in collision_demo.CASES
+    ]
     collision_demo.draw(collision_demo.CollisionDemo(verdicts), out)
 
 

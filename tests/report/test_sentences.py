@@ -67,7 +67,7 @@ def test_one_later_failure_a_joining_seed_and_no_false_negatives(out):
     assert (v["prm.fail.later.count"], v["prm.fail.later.lost"]) == ("1", "1")
     text = pdf_text(out)
     assert "The other 1 is k = 5, seed 1, at n = 300 after the same seed and rule had" in text
-    assert "(rule, seed, n)" not in text and ", each after" not in text
+    assert ", each after" not in text
     assert "The mean cost rose in 2 of the 36 steps of n over all rules." in text
     assert "In 2 of them a seed without a path is the cause" in text
     assert "(over 1 seed) to 19.45 at n = 200 (over 2)" in text
@@ -98,11 +98,11 @@ def test_several_later_failures_some_never_found_and_own_rises(out):
     write(out, "prm_study.json", prm_study_json(runs))
     text = pdf_text(out)
     assert (
-        "The other 3 are k = 5, seed 0, at n = 200, 300; k = 10, seed 2, at n = 200 (rule, seed, "
-        "n), 2 of them after the same seed and rule had found a path" in text
+        "The other 3 are k = 5, seed 0, at n = 200, 300; k = 10, seed 2, at n = 200, 2 of them "
+        "after the same seed and rule had found a path" in text
     )
     assert "The mean cost rose in 6 of the 36 steps of n over all rules." in text
-    assert "All 6 are rises of the seeds’ own costs that 3 seeds do not average out." in text
+    assert "All 6 are rises of the seeds’ own costs, which 3 seeds do not average out." in text
     assert "a seed without a path is the cause" not in text
     assert "it rose in 9 of 49 steps, by up to 2.00 rad" in text
     # The stand-in's false negatives, 1 + 2 in each environment.
@@ -125,7 +125,7 @@ def test_a_failure_never_found_and_one_own_rise(out):
         "The other 1 is k = 5, seed 1, at n = 200: seeds that had found no path with fewer "
         "milestones either." in text
     )
-    assert "It is a rise of the seeds’ own costs that 2 seeds do not average out." in text
+    assert "It is a rise of the seeds’ own costs, which 2 seeds do not average out." in text
     assert "by at most 4.00 rad (k = 10, seed 0, n = 400 → 500)." in text
     assert "it rose in 1 of 34 steps, by up to 4.00 rad; for the rules with more" in text
     assert "in 0 of 36 steps. With more neighbours the rises are rarer and smaller." in text
