@@ -377,11 +377,47 @@ class SphereCollisionChecker:
         return clear
 
 
+def sphere_hits(transform: Transform, checker: SphereCollisionChecker, pairs, q):
+    """Every sphere pair of configuration ``q`` (6,) [rad] compared, with no pruning: the one
+    statement of the checker's rules sphere by sphere (``collision_report``,
+    ``threeD.contacts.sphere_contacts``).
+
+    Returns
+    -------
+    centres : ndarray (S, 3)
+        The arm's sphere centres [m], in ``Transform.sphere_centres`` order; ``radius`` (S,) [m].
+    self_hits : list of (str, str, ndarray (a, b) bool)
+        Per pair of ``pairs``: which spheres of the first link meet which of the second.
+    floor : ndarray (S,) bool
+        Spheres of links other than the shoulder that reach below z = 0.
+    obstacle_hits : ndarray (S, M) bool
+        Which arm sphere meets which of the M obstacle spheres.
+    """
+    centres = transform.sphere_centres(q)
+    radius = transform.sphere_radii
+    self_hits = []
+    for link_a, link_b in pairs:
+        sa, sb = transform.link_slices[link_a], transform.link_slices[link_b]
+        hits = spheres_overlap(
+            centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
+        )
+        self_hits.append((link_a, link_b, hits))
+    floor = np.zeros(len(centres), dtype=bool)
+    for link in transform.frame_list:
+        if link != "shoulder_link":  # the shoulder stands on the floor
+            sl = transform.link_slices[link]
+            floor[sl] = centres[sl, 2] < radius[sl]
+    obstacle_hits = spheres_overlap(
+        centres[:, None], radius[:, None], checker.obstacles[None], checker.obstacle_radius
+    ).reshape(len(centres), len(checker.obstacles))
+    return centres, radius, self_hits, floor, obstacle_hits
+
+
 def collision_report(transform: Transform, checker: SphereCollisionChecker, pairs, q) -> dict:
     """What one configuration collides with: link pairs, links on the floor, obstacles.
 
-    Every sphere pair is compared (no pruning), so this is also an independent statement of the
-    rules that ``SphereCollisionChecker`` applies.
+    Every sphere pair is compared (``sphere_hits``, no pruning), so this is also an independent
+    statement of the rules that ``SphereCollisionChecker`` applies.
 
     Parameters
     ----------
@@ -401,25 +437,16 @@ def collision_report(transform: Transform, checker: SphereCollisionChecker, pair
         than their radius; ``obstacles``: list of {"link", "obstacle"} (index into the
         obstacles), one entry per link and obstacle that intersect.
     """
-    centres = transform.sphere_centres(q)
-    radius = transform.sphere_radii
-    report = {"self": [], "floor": [], "obstacles": []}
-    for link_a, link_b in pairs:
-        sa, sb = transform.link_slices[link_a], transform.link_slices[link_b]
-        hits = spheres_overlap(
-            centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
-        )
-        if hits.any():
-            report["self"].append([link_a, link_b])
+    _, _, self_hits, floor, obstacle_hits = sphere_hits(transform, checker, pairs, q)
+    report = {
+        "self": [[a, b] for a, b, hits in self_hits if hits.any()],
+        "floor": [],
+        "obstacles": [],
+    }
     for link in transform.frame_list:
         sl = transform.link_slices[link]
-        if link != "shoulder_link" and np.any(centres[sl, 2] < radius[sl]):
+        if floor[sl].any():
             report["floor"].append(link)
-        if len(checker.obstacles):
-            obstacles = checker.obstacles[None]
-            hits = spheres_overlap(
-                centres[sl, None], radius[sl, None], obstacles, checker.obstacle_radius
-            )
-            for obstacle in np.flatnonzero(hits.any(axis=0)):
-                report["obstacles"].append({"link": link, "obstacle": int(obstacle)})
+        for obstacle in np.flatnonzero(obstacle_hits[sl].any(axis=0)):
+            report["obstacles"].append({"link": link, "obstacle": int(obstacle)})
     return report

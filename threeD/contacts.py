@@ -1,14 +1,14 @@
 """Which spheres of one UR5e configuration collide, and how near the arm comes to obstacles.
 
-The rules are those of ``threeD.collision.collision_report`` (and so of the checker), applied
-sphere by sphere, for the pictures that mark the colliding spheres and the least gap.
+The rules are those of the checker, sphere by sphere (``threeD.collision.sphere_hits``, as in
+``collision_report``), for the pictures that mark the colliding spheres and the least gap.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from threeD.collision import SphereCollisionChecker, spheres_overlap
+from threeD.collision import SphereCollisionChecker, sphere_hits
 from threeD.kinematics import Transform
 
 
@@ -36,28 +36,13 @@ def sphere_contacts(transform: Transform, checker: SphereCollisionChecker, pairs
         (centre distance minus both radii; negative when they intersect), None without
         obstacles; ``gap_spheres``: [arm sphere, obstacle sphere] indices of that gap, or None.
     """
-    centres = transform.sphere_centres(q)
-    radius = transform.sphere_radii
-    arm = np.zeros(len(centres), dtype=bool)
-    for link_a, link_b in pairs:
-        sa, sb = transform.link_slices[link_a], transform.link_slices[link_b]
-        hits = spheres_overlap(
-            centres[sa, None], radius[sa, None], centres[None, sb], radius[None, sb]
-        )
-        arm[sa] |= hits.any(axis=1)
-        arm[sb] |= hits.any(axis=0)
-    for link in transform.frame_list:
-        if link != "shoulder_link":
-            sl = transform.link_slices[link]
-            arm[sl] |= centres[sl, 2] < radius[sl]
-    obstacles = np.zeros(len(checker.obstacles), dtype=bool)
-    out = {"arm": arm, "obstacles": obstacles, "gap_m": None, "gap_spheres": None}
+    centres, radius, self_hits, floor, obstacle_hits = sphere_hits(transform, checker, pairs, q)
+    arm = floor | obstacle_hits.any(axis=1)
+    for link_a, link_b, hits in self_hits:
+        arm[transform.link_slices[link_a]] |= hits.any(axis=1)
+        arm[transform.link_slices[link_b]] |= hits.any(axis=0)
+    out = {"arm": arm, "obstacles": obstacle_hits.any(axis=0), "gap_m": None, "gap_spheres": None}
     if len(checker.obstacles):
-        hits = spheres_overlap(
-            centres[:, None], radius[:, None], checker.obstacles[None], checker.obstacle_radius
-        )
-        arm |= hits.any(axis=1)
-        obstacles |= hits.any(axis=0)
         gaps = (
             np.linalg.norm(centres[:, None] - checker.obstacles[None], axis=2)
             - radius[:, None]
