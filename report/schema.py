@@ -1,12 +1,12 @@
 r"""What each result file may hold, checked before any of its values is formatted for the text.
 
 A result file is input: the output folder may hold a stale, damaged or hand-edited one. Every
-value the writeup reads is described here, file by file (``SCHEMAS``): its type, for numbers a
-finite value in a plausible range (a cost above 0, a fraction in [0, 1], a count a whole
-number, ...), for strings one the writeup knows (a k rule, a link of the UR5e, a figure's file
-name, ...). ``validate`` walks a file's content against its schema and refuses the first value
-that does not fit, in one line naming the file, the key and the value. Keys the writeup does
-not read are not looked at.
+value the writeup reads is described here and in ``report.schema_ur5e``, file by file
+(``SCHEMAS``), in the kinds of ``report.kinds``: its type, for numbers a finite value in a
+plausible range (a cost above 0, a fraction in [0, 1], a count a whole number, ...), for strings
+one the writeup knows (a k rule, a link of the UR5e, a figure's file name, ...). ``validate``
+walks a file's content against its schema and refuses the first value that does not fit, in one
+line naming the file, the key and the value. Keys the writeup does not read are not looked at.
 
 No TeX from a result file reaches the text unchecked. Names (links, maps, figures, rules) must be
 plain words, and the extractors make their TeX. The k rules' labels are the one exception: the
@@ -18,273 +18,45 @@ balanced braces), so that no other control sequence (``\input``, ``\def``, ...) 
 
 from __future__ import annotations
 
-import math
-import re
-import reprlib
-from dataclasses import dataclass
-
-from report.ur5e_values import LINK_NAMES
-from report.values import Malformed, Source
-
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict, _REPR.maxstring, _REPR.maxlong = 2, 4, 3, 50, 30
-
-
-def shown(value, limit: int = 80) -> str:
-    """``repr(value)`` cut to ``limit`` characters, for a message."""
-    text = _REPR.repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def _fail(src: Source, where: str, expected: str, value) -> Malformed:
-    return Malformed(
-        f"{src.file}: {where or 'the file'} must be {expected}, got {shown(value)}; rerun "
-        f"`python run.py {src.command}`"
-    )
-
-
-class Kind:
-    """A kind of value: ``check`` raises Malformed unless ``value`` is one."""
-
-    def check(self, value, where: str, src: Source) -> None:
-        raise NotImplementedError
-
-
-@dataclass(frozen=True)
-class Num(Kind):
-    """A JSON number (not a bool), finite, in [lo, hi] (above lo when ``above``), whole when
-    ``whole``."""
-
-    lo: float = -math.inf
-    hi: float = math.inf
-    whole: bool = False
-    above: bool = False
-
-    def expected(self) -> str:
-        what = "a whole number" if self.whole else "a number"
-        low = f"above {self.lo:g}" if self.above else f"at least {self.lo:g}"
-        if math.isinf(self.lo) and math.isinf(self.hi):
-            return f"{what} (finite)"
-        if math.isinf(self.hi):
-            return f"{what} {low}"
-        if math.isinf(self.lo):
-            return f"{what} at most {self.hi:g}"
-        if self.above:
-            return f"{what} above {self.lo:g} and at most {self.hi:g}"
-        return f"{what} in [{self.lo:g}, {self.hi:g}]"
-
-    def check(self, value, where: str, src: Source) -> None:
-        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if ok:
-            try:
-                x = float(value)
-            except OverflowError:
-                x = math.inf
-            ok = math.isfinite(x) and (x > self.lo if self.above else x >= self.lo)
-            ok = ok and x <= self.hi and (not self.whole or x == int(x))
-        if not ok:
-            raise _fail(src, where, self.expected(), value)
-
-
-@dataclass(frozen=True)
-class Flag(Kind):
-    """true or false."""
-
-    def check(self, value, where: str, src: Source) -> None:
-        if not isinstance(value, bool):
-            raise _fail(src, where, "true or false", value)
-
-
-@dataclass(frozen=True)
-class Text(Kind):
-    """A string, one of ``choices`` or matching ``pattern`` whole."""
-
-    choices: tuple[str, ...] = ()
-    pattern: str = ""
-    what: str = "a string"
-
-    def check(self, value, where: str, src: Source) -> None:
-        ok = isinstance(value, str) and (
-            value in self.choices if self.choices else re.fullmatch(self.pattern, value)
-        )
-        if not ok:
-            expected = f"one of {list(self.choices)}" if self.choices else self.what
-            raise _fail(src, where, expected, value)
-
-
-# The TeX of a label: these tokens only (control words among a few of math and typewriter).
-_TEX_TOKEN = re.compile(r"\\(?:lceil|rceil|ln|log|texttt)(?![A-Za-z])|[A-Za-z0-9 =/*^+,.()$-]|[{}]")
-
-
-@dataclass(frozen=True)
-class TexLabel(Kind):
-    r"""A short TeX label such as ``$k=\lceil 10\ln n\rceil$`` or ``\texttt{k17}``: only the
-    tokens of ``_TEX_TOKEN``, braces balanced, math shifts paired."""
-
-    def check(self, value, where: str, src: Source) -> None:
-        ok = isinstance(value, str) and 0 < len(value) <= 80
-        if ok:
-            tokens = _TEX_TOKEN.findall(value)
-            ok = "".join(tokens) == value and value.count("$") % 2 == 0
-            depth = 0
-            for token in tokens if ok else ():
-                depth += {"{": 1, "}": -1}.get(token, 0)
-                ok = ok and depth >= 0
-            ok = ok and depth == 0
-        if not ok:
-            expected = r"a TeX label of letters, digits, $, \lceil, \rceil, \ln, \texttt, {}"
-            raise _fail(src, where, expected, value)
-
-
-@dataclass(frozen=True)
-class Each(Kind):
-    """A list of at most ``most`` (at least ``least``) values of one kind; ``length`` exactly
-    when given."""
-
-    item: object
-    least: int = 0
-    most: int = 10_000_000
-    length: int | None = None
-
-    def check(self, value, where: str, src: Source) -> None:
-        if not isinstance(value, list):
-            raise _fail(src, where, "a list", value)
-        if self.length is not None and len(value) != self.length:
-            raise _fail(src, where, f"a list of {self.length}", value)
-        if not self.least <= len(value) <= self.most:
-            raise _fail(src, where, f"a list of {self.least} to {self.most:,} values", value)
-        for i, item in enumerate(value):
-            walk(self.item, item, f"{where}[{i}]", src)
-
-
-@dataclass(frozen=True)
-class Keyed(Kind):
-    """An object whose keys match ``keys`` (at most ``most`` of them), each value of one kind."""
-
-    item: object
-    keys: str
-    most: int = 10_000
-
-    def check(self, value, where: str, src: Source) -> None:
-        if not isinstance(value, dict) or len(value) > self.most:
-            raise _fail(src, where, f"an object of at most {self.most:,} entries", value)
-        for key, item in value.items():
-            if not re.fullmatch(self.keys, key):
-                raise _fail(src, where, f"an object keyed by {self.keys}", key)
-            walk(self.item, item, f"{where}.{key}" if where else key, src)
-
-
-@dataclass(frozen=True)
-class Maybe(Kind):
-    """``spec``, or one of ``empty`` (null; false where the study writes false for none)."""
-
-    spec: object
-    empty: tuple = (None,)
-
-    def check(self, value, where: str, src: Source) -> None:
-        if any(value is e for e in self.empty):
-            return
-        walk(self.spec, value, where, src)
-
-
-def walk(spec, value, where: str, src: Source) -> None:
-    """Check ``value`` against ``spec``: a Kind, or a dict (an object whose listed keys, where
-    present, hold their kinds; other keys are not read by the writeup and not looked at)."""
-    if isinstance(spec, Kind):
-        spec.check(value, where, src)
-        return
-    if not isinstance(value, dict):
-        raise _fail(src, where, "an object", value)
-    for key, sub in spec.items():
-        if key in value:
-            walk(sub, value[key], f"{where}.{key}" if where else key, src)
-
-
-def validate(src: Source, data) -> None:
-    """Refuse ``data`` (the content of ``src.file``) unless every value the writeup reads fits
-    its schema; a file without a schema is not checked here.
-
-    Raises
-    ------
-    Malformed
-        One line: the file, the key (``summary[3].runtime_median``), what was expected, the
-        value (cut) and the subcommand to rerun.
-    """
-    if src.file in SCHEMAS:
-        walk(SCHEMAS[src.file], data, "", src)
-
-
-# --- the kinds of the studies' values -------------------------------------------------------------
-
-COUNT = Num(0, 1e12, whole=True)
-POSITIVE_COUNT = Num(1, 1e12, whole=True)
-SEED = Num(0, 2**64, whole=True)
-FRACTION = Num(0, 1)
-NONNEGATIVE = Num(0, 1e12)
-POSITIVE = Num(0, 1e12, above=True)
-SIGNED = Num(-1e12, 1e12)
-SECONDS = Num(0, 1e6, above=True)  # a measured time: never 0, at most 11 days
-SIGNED_SECONDS = Num(-1e6, 1e6)  # a difference of times
-COST = Num(0, 1e4, above=True)  # a path's length in joint space (radians)
-ANGLE = Num(-2 * math.pi, 2 * math.pi)  # a joint angle of a path or a snapshot (radians)
-DEGREES = Num(-360, 360)
-METRES = Num(-100, 100)
-MAP_UNITS = Num(-1e9, 1e9)  # twoD.environment.MAX_MAP_SIZE
-ENV = Num(0, 3, whole=True)
-FACTOR = Num(0, 100, above=True)  # an inflation factor (threeD.ur5e_params.MAX_INFLATION)
-RATIO = Num(-1e6, 1e6)
-
-K_RULE = Text(pattern=r"[A-Za-z0-9/]{1,32}", what="a k rule (letters, digits and /)")
-KEY = Text(pattern=r"[A-Za-z0-9]{1,32}", what="a macro key (letters and digits)")
-TEX_LABEL = TexLabel()
-LINK = Text(choices=tuple(LINK_NAMES))
-LINK_KEY = "|".join(LINK_NAMES)
-PAIR = Each(LINK, length=2)
-FIGURE = Text(pattern=r"[A-Za-z0-9_.-]{1,100}\.png", what="a figure's file name (.png)")
-FILE_NAME = Text(pattern=r"[A-Za-z0-9_.-]{1,100}", what="a file name")
-NAME = Text(pattern=r"[a-z0-9_]{1,40}", what="a name of lower-case letters, digits and _")
-FACTOR_KEY = r"\d{1,3}\.\d"
-SOURCE = Text(
-    pattern=r"stand-in: .{0,300}|file (?:.{0,4000}/)?[A-Za-z0-9_.-]{1,100}",
-    what="'stand-in: ...' or 'file <path>' whose name is letters, digits, '_', '.' and '-'",
+from report.kinds import (
+    ANGLE,
+    COST,
+    COUNT,
+    DESIGN,
+    FIGURE,
+    FILE_NAME,
+    FRACTION,
+    K_RULE,
+    KEY,
+    MAP_UNITS,
+    NONNEGATIVE,
+    POSITIVE,
+    POSITIVE_COUNT,
+    RATIO,
+    SECONDS,
+    SEED,
+    SHORTCUT,
+    SIGNED_SECONDS,
+    SUMMARY,
+    TEX_LABEL,
+    TIMED,
+    Each,
+    Flag,
+    Keyed,
+    Maybe,
+    Num,
+    Text,
+    walk,
 )
-
-# A repeated time, as exercises.timing.summary writes it.
-SUMMARY = {
-    "median_s": SECONDS,
-    "min_s": SECONDS,
-    "max_s": SECONDS,
-    "repeats": POSITIVE_COUNT,
-    "spread": Num(1, 1e12),
-    "steady": Flag(),
-    "times_s": Each(SECONDS, least=1),
-}
-# What a study states of its timing, as exercises.timing.design writes it.
-DESIGN = {
-    "rule": {
-        "min_repeats": POSITIVE_COUNT,
-        "max_repeats": POSITIVE_COUNT,
-        "budget_s": NONNEGATIVE,
-        "steady_ratio": Num(1, 1e6),
-    },
-    "units": COUNT,
-    "rounds": COUNT,
-    "runs": COUNT,
-    "unsteady": COUNT,
-}
-
-SHORTCUT = {
-    "cost_before": COST,
-    "cost_after": COST,
-    "time_s": SECONDS,
-    "time": SUMMARY,
-    "vertices_before": POSITIVE_COUNT,
-    "vertices_after": POSITIVE_COUNT,
-    "dense_step_rad": POSITIVE,
-    "dense_valid_after": Flag(),
-}
-
-TIMED = {"runtime_s": SECONDS, "runtime": SUMMARY}  # a timed run, its median and repeats
+from report.schema_ur5e import (
+    COLLISION_DEMO,
+    INFLATION_ENV,
+    LOCAL_PLANNER,
+    SPHERE_COVER,
+    UR5E_PRM,
+    UR5E_RRT,
+)
+from report.values import Source
 
 # --- the files ------------------------------------------------------------------------------------
 
@@ -550,177 +322,6 @@ PRM_STUDY = {
     "timing": Maybe(DESIGN),
 }
 
-SPHERE_COVER = Keyed(
-    {
-        "centres": Each(Each(Num(-1e3, 1e3), length=3)),
-        "radius": POSITIVE,
-        "excess_volume_ratio": NONNEGATIVE,
-        "excess_volume_ratio_exact": NONNEGATIVE,
-        "excess_volume_ratio_stderr": NONNEGATIVE,
-        "sub_cylinder_length": POSITIVE,
-        "n_points_checked": POSITIVE_COUNT,
-        "all_covered": Flag(),
-        "shrunk_1pct_uncovered_random_points": COUNT,
-        "max_lateral_area_ratio": NONNEGATIVE,
-    },
-    keys=r"[1-9]\d{0,2}",
-)
-
-COLLISION_DEMO = {
-    "link_pairs": {
-        "non_adjacent": Each(PAIR),
-        "checked": Each(PAIR),
-        "left_out": Each(PAIR),
-        "grid_poses": COUNT,
-        "f_max": FACTOR,
-        "one_link_apart": Each(
-            {
-                "pair": PAIR,
-                "gap_min_m": METRES,
-                "gap_max_m": METRES,
-                "checked": Flag(),
-                "always_overlap_from": Maybe(FACTOR),
-            }
-        ),
-    },
-    "snapshots": Each(
-        {
-            "name": NAME,
-            "configuration_rad": Each(ANGLE, length=6),
-            "env": ENV,
-            "inflation": FACTOR,
-            "in_collision": Flag(),
-            "collisions": {
-                "self": Each(PAIR),
-                "floor": Each(LINK),
-                "obstacles": Each({"link": LINK, "obstacle": COUNT}),
-            },
-            "file": FIGURE,
-        }
-    ),
-}
-
-LOCAL_PLANNER = {
-    "joint_distance_rad": NONNEGATIVE,
-    "conf1_deg": Each(DEGREES, length=6),
-    "conf2_deg": Each(DEGREES, length=6),
-    "rows": Each(
-        {
-            "min_configs": Num(2, 1e6, whole=True),
-            "resolution": POSITIVE,
-            "configs_checked": POSITIVE_COUNT,
-            "valid": Flag(),
-            "colliding_indices": Each(COUNT),
-        },
-        least=1,
-        most=1000,
-    ),
-    "colliding": {
-        "count": COUNT,
-        "longest_start": FRACTION,
-        "longest_end": FRACTION,
-        "longest_fraction": FRACTION,
-        "longest_rad": NONNEGATIVE,
-        "longer_than_half": Flag(),
-        "scan_points": COUNT,
-        "even_counts_min3": Each(POSITIVE_COUNT),
-    },
-}
-
-UR5E_PLAN = {
-    "success": Flag(),
-    "env": ENV,
-    "seed": SEED,
-    "cost": COST,
-    "straight_cost": NONNEGATIVE,
-    "detour_ratio": NONNEGATIVE,
-    **TIMED,
-    "nodes": COUNT,
-    "edges": COUNT,
-    "path": Each(Each(ANGLE, length=6), least=2),
-    "path_certified": Maybe(Flag()),  # None: not checked (no path, or an older file)
-    "resolution": Maybe(POSITIVE),
-    "edge_check": Text(choices=("certified", "local-planner")),
-    "shortcut": SHORTCUT,
-}
-
-UR5E_PRM = {
-    **UR5E_PLAN,
-    "n": POSITIVE_COUNT,
-    "k": POSITIVE_COUNT,
-    "k_rule": K_RULE,
-    "k_rule_tex": TEX_LABEL,
-}
-UR5E_RRT = {**UR5E_PLAN, "p_bias": FRACTION, "max_step": POSITIVE, "iterations": COUNT}
-
-INFLATION_ENV = {
-    "factor": Each(FACTOR, least=1, most=100),
-    "time_s": Each(SECONDS),
-    "time": Each(SUMMARY, least=1),
-    "timing": Maybe(DESIGN),
-    "in_collision": Each(COUNT),
-    "false_negatives": Each(COUNT),
-    "false_positives": Each(COUNT),
-    "n_samples": POSITIVE_COUNT,
-    "total_time_s": SECONDS,
-    "samples_source": SOURCE,
-    "spheres_per_link": Keyed(Keyed(COUNT, keys=LINK_KEY), keys=FACTOR_KEY),
-    "sphere_radius_m": Keyed(Keyed(Num(0, 100, above=True), keys=LINK_KEY), keys=FACTOR_KEY),
-    "cover": {
-        "f_min": POSITIVE,
-        "not_contained": Each(FACTOR),
-        "per_factor": Keyed(
-            {
-                "contained": Flag(),
-                "theorem": Flag(),
-                "capsule_ratio_min": NONNEGATIVE,
-                "escape_m": METRES,
-                "worst_link": LINK,
-                "worst_length_m": NONNEGATIVE,
-                "worst_spheres": COUNT,
-                "worst_spacing_m": NONNEGATIVE,
-            },
-            keys=FACTOR_KEY,
-        ),
-    },
-    "analysis": {
-        "false_negatives_total": COUNT,
-        "false_negatives_max": COUNT,
-        "false_positives_max": COUNT,
-        "time_min_s": SECONDS,
-        "time_max_s": SECONDS,
-        "time_first_s": SECONDS,
-        "time_last_s": SECONDS,
-        "time_ratio": POSITIVE,
-        "time_change": RATIO,
-        "time_falls": Flag(),
-        "time_ranges_apart": Flag(),
-        "falling_steps": COUNT,
-        "steps": COUNT,
-        "time_slope_s_per_factor": Maybe(SIGNED_SECONDS),
-        "time_r2": Maybe(Num(-1e6, 1)),
-        "obstacle_stage": Maybe(
-            {
-                "reaching_obstacle_check": Each(COUNT, least=1),
-                "reaching_fraction": Each(FRACTION, least=1),
-                "extra_time_s": Each(SIGNED_SECONDS, least=1),
-                "extra_time_per_reaching_sample_s": Maybe(SIGNED_SECONDS),
-                "extra_time_fixed_s": Maybe(SIGNED_SECONDS),
-                "extra_time_r2": Maybe(Num(-1e6, 1)),
-            }
-        ),
-        "free_first": COUNT,
-        "in_collision_fraction_first": FRACTION,
-        "in_collision_fraction_last": FRACTION,
-        "false_positives_fraction_last": FRACTION,
-        "false_positives_last_of_free": FRACTION,
-        "all_collide_from": Maybe(FACTOR),
-        "spheres_total": Keyed(COUNT, keys=FACTOR_KEY),
-        "false_negatives_all_envs": COUNT,
-        "false_negatives_guaranteed_zero": Each(FACTOR),
-    },
-}
-
 # The schema of every result file the writeup reads (report.extract.EXTRACTORS).
 SCHEMAS: dict[str, object] = {
     "ball_volume.json": BALL_VOLUME,
@@ -735,3 +336,17 @@ SCHEMAS: dict[str, object] = {
     "ur5e_rrt.json": UR5E_RRT,
     "inflation_study.json": Keyed(INFLATION_ENV, keys=r"[0-3]", most=4),
 }
+
+
+def validate(src: Source, data) -> None:
+    """Refuse ``data`` (the content of ``src.file``) unless every value the writeup reads fits
+    its schema; a file without a schema is not checked here.
+
+    Raises
+    ------
+    Malformed
+        One line: the file, the key (``summary[3].runtime_median``), what was expected, the
+        value (cut) and the subcommand to rerun.
+    """
+    if src.file in SCHEMAS:
+        walk(SCHEMAS[src.file], data, "", src)
