@@ -27,6 +27,7 @@ import numpy as np
 import cli
 from exercises import timing
 from exercises.bounds import CEILING
+from exercises.fits import line_fit
 from outputs import write_json
 from twoD import tether
 from twoD.tether_planner import GH_MAX_NODES
@@ -147,13 +148,11 @@ def growth_summary(rows: list[dict]) -> dict:
     fastest repeat at the larger L above the slowest at the smaller)."""
     L = np.array([r["L"] for r in rows], dtype=float)
     nodes = np.array([r["gh_nodes"] for r in rows], dtype=float)
-    if len(rows) < 2:
+    fit = line_fit(L, np.log(nodes)) if len(rows) >= 2 else None
+    if fit is None:  # fewer than two cable lengths: no growth to state
         return {"ratios": [], "ratio_geomean": None, "step_L": None, "log_slope": None, "r2": None}
     ratios = nodes[1:] / nodes[:-1]
-    slope, intercept = np.polyfit(L, np.log(nodes), 1)
-    fit = intercept + slope * L
-    ss = float(np.sum((np.log(nodes) - np.log(nodes).mean()) ** 2))
-    r2 = 1.0 - float(np.sum((np.log(nodes) - fit) ** 2)) / ss if ss > 0 else 1.0
+    slope, r2 = fit["slope"], fit["r2"]
     per_node = [r["gh_time_s"] / r["gh_nodes"] for r in rows if "gh_time_s" in r]
     spread = [r["gh_time"] for r in rows if "gh_time" in r]
     grows = [b["min_s"] > a["max_s"] for a, b in itertools.pairwise(spread)]
